@@ -1,0 +1,15 @@
+# hal/: the interfaces the firmware depends on, the CAN message catalogue that firmware and
+# host share, and (host builds only) the host backends.
+
+# Interfaces and the catalogue: header-only, freestanding C++17.
+add_library(dct_hal INTERFACE)
+target_include_directories(dct_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(dct_hal INTERFACE cxx_std_17)
+
+add_library(dct_catalogue INTERFACE)
+target_include_directories(dct_catalogue INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/catalogue/include)
+target_link_libraries(dct_catalogue INTERFACE dct_hal)
+
+if(NOT CMAKE_CROSSCOMPILING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/host/CMakeLists.txt)
+  add_subdirectory(host)
+endif()

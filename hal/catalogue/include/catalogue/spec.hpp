@@ -1,0 +1,50 @@
+#pragma once
+// The shapes of the CAN message catalogue: what a signal and a message declare.
+// Freestanding C++17: included by the firmware and by every host tool alike.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace dct::can {
+
+// Every signal in this catalogue is Intel (little-endian) byte order: start_bit is the LSB
+// position counted from bit 0 of byte 0, as in DBC "@1".
+enum class ByteOrder : std::uint8_t { kLittleEndian };
+
+// Who sends a message. The plant process stands for the engine ECU, the brake/chassis
+// unit and the transmission's own sensors; kTcu is the firmware.
+enum class Node : std::uint8_t { kPlant, kTcu };
+
+struct SignalSpec {
+  const char* name;          // DBC signal name
+  std::uint8_t start_bit;    // LSB position, Intel numbering
+  std::uint8_t length_bits;  // 1..32
+  bool is_signed;            // two's complement raw value
+  double scale;              // physical = raw * scale + offset
+  double offset;
+  double minimum;            // physical range the sender guarantees; outside = invalid
+  double maximum;
+  const char* unit;          // SI unit of the physical value ("" when dimensionless)
+  ByteOrder byte_order = ByteOrder::kLittleEndian;
+};
+
+// AUTOSAR E2E profile 01 placement used by every protected message here:
+// CRC-8 SAE J1850 in byte 0, 4-bit alive counter in the low nibble of byte 1.
+inline constexpr std::uint8_t kE2eCrcStartBit = 0;
+inline constexpr std::uint8_t kE2eCounterStartBit = 8;
+
+struct MessageSpec {
+  const char* name;         // DBC message name
+  std::uint16_t id;         // 11-bit identifier
+  std::uint8_t dlc;         // payload bytes
+  std::uint16_t cycle_ms;   // nominal transmission period
+  std::uint16_t timeout_ms; // receiver declares the message lost after this age
+  Node sender;
+  bool has_e2e;             // CRC + counter per AUTOSAR E2E profile 01
+  std::uint16_t e2e_data_id;  // folded into the CRC, never sent
+  const SignalSpec* const* signals;
+  std::size_t signal_count;
+  const char* comment;
+};
+
+}  // namespace dct::can

@@ -1,0 +1,55 @@
+#pragma once
+// What the plant takes in and gives out each 1 ms exchange period. This is the contract
+// between plant/ and whoever drives it (dct-plant-sim, the SIL plant process, tests).
+// SI units throughout. Field names are stable; add fields, do not rename them.
+
+#include <cstdint>
+
+namespace dct::plant {
+
+// Actuator commands and driver/environment inputs, held constant over one exchange period.
+struct PlantInputs {
+  double solenoid1_current_A = 0.0;   // commanded VFS current, clutch 1
+  double solenoid2_current_A = 0.0;   // commanded VFS current, clutch 2
+  double throttle_request = 0.0;      // TCU throttle request, 0..1
+  bool throttle_request_active = false;  // false: the ECU follows the pedal
+  double pedal_position = 0.0;        // driver's accelerator pedal, 0..1
+  double brake_torque_Nm = 0.0;       // total service-brake torque at the wheels, >= 0
+  double road_grade = 0.0;            // rise over run (0.10 = 10 % uphill)
+};
+
+enum class ClutchState : std::uint8_t { kOpen, kSlipping, kLocked };
+
+// What sensors and the engine ECU report, plus the model's truth for traces and tests.
+struct PlantOutputs {
+  double time_s = 0.0;
+  // Sensors (what goes on the bus)
+  double engine_speed_rad_s = 0.0;
+  double engine_torque_estimate_Nm = 0.0;  // the ECU's net torque estimate
+  double throttle_position = 0.0;          // actual throttle, 0..1
+  bool idle_governor_active = false;
+  double drum_speed_rad_s = 0.0;
+  double input_shaft1_speed_rad_s = 0.0;   // clutch hub 1 / gear 1 side
+  double input_shaft2_speed_rad_s = 0.0;
+  double output_shaft_speed_rad_s = 0.0;
+  double wheel_speed_rad_s = 0.0;          // mean of the two driven wheels
+  double clutch1_pressure_sensor_Pa = 0.0; // with sensor resolution and noise
+  double clutch2_pressure_sensor_Pa = 0.0;
+  // Truth
+  double vehicle_speed_m_s = 0.0;
+  double vehicle_accel_m_s2 = 0.0;
+  double jerk_m_s3 = 0.0;
+  double clutch1_pressure_Pa = 0.0;
+  double clutch2_pressure_Pa = 0.0;
+  double clutch1_torque_Nm = 0.0;   // torque transmitted drum -> hub, positive forward
+  double clutch2_torque_Nm = 0.0;
+  double clutch1_slip_rad_s = 0.0;  // drum speed - hub speed
+  double clutch2_slip_rad_s = 0.0;
+  ClutchState clutch1_state = ClutchState::kOpen;
+  ClutchState clutch2_state = ClutchState::kOpen;
+  double engine_torque_Nm = 0.0;    // true net engine torque (with pulsation)
+  double solenoid1_coil_current_A = 0.0;
+  double solenoid2_coil_current_A = 0.0;
+};
+
+}  // namespace dct::plant

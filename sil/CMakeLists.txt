@@ -1,0 +1,1 @@
+# sil/: the SIL processes (dct-plant, dct-tcu, dct-sil) and the launch report.

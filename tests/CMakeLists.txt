@@ -1,0 +1,23 @@
+# tests/: GoogleTest suites run by ctest, one folder per label (unit, plant, firmware, sil,
+# vm, mcu) plus benchmarks. `ctest -L plant` runs one slice.
+include(GoogleTest)
+
+# dct_add_gtest(NAME LABEL SOURCES... LIBS ...): one GoogleTest binary, registered test by test.
+function(dct_add_gtest name label)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  dct_set_warnings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB _dct_test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS _dct_test_dirs)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -13,3 +13,8 @@ target_link_libraries(dct_catalogue INTERFACE dct_hal)
 if(NOT CMAKE_CROSSCOMPILING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/host/CMakeLists.txt)
   add_subdirectory(host)
 endif()
+
+# In-memory backends for tests (firmware work).
+if(NOT CMAKE_CROSSCOMPILING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/memory/CMakeLists.txt)
+  add_subdirectory(memory)
+endif()

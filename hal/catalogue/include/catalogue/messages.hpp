@@ -95,15 +95,18 @@ inline constexpr SignalSpec kWheelSpeed{"WheelSpeed", 40, 12, false, 0.05, -20, 
 inline constexpr SignalSpec kPedalPosition{"PedalPosition", 52, 8, false, 0.004, 0, 0, 1.02,
                                            ""};
 inline constexpr SignalSpec kBrakePressed{"BrakePressed", 60, 1, false, 1, 0, 0, 1, ""};
+// Driver's launch-mode switch: 0 = calibration default, 1 = ONE_CLUTCH, 2 = TWO_CLUTCH.
+inline constexpr SignalSpec kLaunchModeRequest{"LaunchModeRequest", 61, 2, false, 1, 0, 0, 2,
+                                               ""};
 inline constexpr const SignalSpec* kSignals[] = {&kCrc,           &kCounter,
                                                  &kInputShaft2Speed, &kOutputShaftSpeed,
                                                  &kWheelSpeed,    &kPedalPosition,
-                                                 &kBrakePressed};
+                                                 &kBrakePressed,  &kLaunchModeRequest};
 }  // namespace vehicle_status
 inline constexpr MessageSpec kVehicleStatus{
     "VEHICLE_STATUS", 0x120, 8, 10, 50, Node::kPlant, true, 0x0120,
     vehicle_status::kSignals, sizeof(vehicle_status::kSignals) / sizeof(void*),
-    "Input shaft 2, output shaft and mean driven-wheel speeds; pedal (0..1) and brake switch"};
+    "Input shaft 2, output shaft and mean driven-wheel speeds; pedal (0..1), brake switch, launch-mode switch"};
 
 // 0x7E0 SIL_SYNC, 1 ms, SIL bench only: closes a lockstep tick. Sent after that tick's
 // sensor frames; carries the tick number and how many frames the plant sent in the tick.

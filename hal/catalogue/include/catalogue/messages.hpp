@@ -72,7 +72,7 @@ inline constexpr SignalSpec kEngineSpeed{"EngineSpeed", 12, 16, false, 0.02, 0, 
 inline constexpr SignalSpec kEngineTorque{"EngineTorque", 28, 13, false, 0.25, -500, -500,
                                           1547.75, "Nm"};
 inline constexpr SignalSpec kThrottlePosition{"ThrottlePosition", 41, 10, false, 0.001, 0, 0,
-                                              1.023, ""};
+                                              1.0, ""};
 inline constexpr SignalSpec kIdleGovernorActive{"IdleGovernorActive", 51, 1, false, 1, 0, 0, 1,
                                                 ""};
 inline constexpr const SignalSpec* kSignals[] = {&kCrc,          &kCounter,
@@ -92,7 +92,7 @@ inline constexpr SignalSpec kInputShaft2Speed = detail::ShaftSpeed("InputShaft2S
 inline constexpr SignalSpec kOutputShaftSpeed = detail::ShaftSpeed("OutputShaftSpeed", 26);
 inline constexpr SignalSpec kWheelSpeed{"WheelSpeed", 40, 12, false, 0.05, -20, -20, 184.75,
                                         "rad/s"};
-inline constexpr SignalSpec kPedalPosition{"PedalPosition", 52, 8, false, 0.004, 0, 0, 1.02,
+inline constexpr SignalSpec kPedalPosition{"PedalPosition", 52, 8, false, 0.004, 0, 0, 1.0,
                                            ""};
 inline constexpr SignalSpec kBrakePressed{"BrakePressed", 60, 1, false, 1, 0, 0, 1, ""};
 // Driver's launch-mode switch: 0 = calibration default, 1 = ONE_CLUTCH, 2 = TWO_CLUTCH.
@@ -143,7 +143,7 @@ namespace tcu_engine_request {
 inline constexpr SignalSpec kCrc = detail::Crc();
 inline constexpr SignalSpec kCounter = detail::Counter();
 inline constexpr SignalSpec kThrottleRequest{"ThrottleRequest", 12, 10, false, 0.001, 0, 0,
-                                             1.023, ""};
+                                             1.0, ""};
 inline constexpr SignalSpec kRequestActive{"RequestActive", 22, 1, false, 1, 0, 0, 1, ""};
 inline constexpr const SignalSpec* kSignals[] = {&kCrc, &kCounter, &kThrottleRequest,
                                                  &kRequestActive};

@@ -3,6 +3,7 @@
 // one little-endian 64-bit word. No unions, no bitfields: the layout is the catalogue's, not
 // the compiler's. Freestanding C++17, no floating point in the raw functions.
 
+#include <cstddef>
 #include <cstdint>
 
 #include "catalogue/spec.hpp"
@@ -54,7 +55,7 @@ constexpr void InsertRaw(std::uint8_t (&data)[hal::kCanMaxDlc], const SignalSpec
   StorePayload(word, data);
 }
 
-// The largest raw value the signal's declared physical range allows.
+// The raw values at the ends of the signal's declared physical range.
 constexpr std::int64_t RawMinimum(const SignalSpec& s) {
   const double r = (s.minimum - s.offset) / s.scale;
   return static_cast<std::int64_t>(r + (r >= 0 ? 0.5 : -0.5));
@@ -62,6 +63,23 @@ constexpr std::int64_t RawMinimum(const SignalSpec& s) {
 constexpr std::int64_t RawMaximum(const SignalSpec& s) {
   const double r = (s.maximum - s.offset) / s.scale;
   return static_cast<std::int64_t>(r + (r >= 0 ? 0.5 : -0.5));
+}
+
+// True when the field's raw value lies within the signal's declared physical range.
+[[nodiscard]] constexpr bool SignalInRange(const std::uint8_t (&data)[hal::kCanMaxDlc],
+                                           const SignalSpec& s) {
+  const std::int64_t raw = ExtractRawSigned(data, s);
+  return raw >= RawMinimum(s) && raw <= RawMaximum(s);
+}
+
+// True when every signal of the message lies within its declared range. Receivers call this
+// after the E2E check: a frame with any field out of range is rejected whole.
+[[nodiscard]] constexpr bool AllSignalsInRange(const MessageSpec& m,
+                                               const std::uint8_t (&data)[hal::kCanMaxDlc]) {
+  for (std::size_t i = 0; i < m.signal_count; ++i) {
+    if (!SignalInRange(data, *m.signals[i])) return false;
+  }
+  return true;
 }
 
 }  // namespace dct::can

@@ -1,0 +1,162 @@
+#include "bridge/plant_bridge.hpp"
+
+#include "catalogue/signal_codec.hpp"
+#include "catalogue/signal_physical.hpp"
+
+namespace dct::sil {
+namespace {
+
+constexpr std::uint64_t kStatusTickPhase = 0;   // ENGINE_STATUS on ticks with tick % 10 == 0
+constexpr std::uint64_t kVehicleTickPhase = 5;  // VEHICLE_STATUS half a cycle later
+constexpr double kBrakePressedThreshold_Nm = 1.0;  // assumed: brake switch closes above 1 Nm
+
+hal::CanFrame EmptyFrame(const can::MessageSpec& spec, std::uint64_t time_us) {
+  hal::CanFrame f{};
+  f.id = spec.id;
+  f.dlc = spec.dlc;
+  f.timestamp_us = time_us;
+  return f;
+}
+
+bool IsDue(std::uint64_t tick, const can::MessageSpec& spec, std::uint64_t phase) {
+  return tick % spec.cycle_ms == phase;
+}
+
+bool TimedOut(std::uint64_t now_us, std::uint64_t last_us, const can::MessageSpec& spec) {
+  return now_us - last_us > static_cast<std::uint64_t>(spec.timeout_ms) * kTickPeriod_us;
+}
+
+}  // namespace
+
+std::size_t PlantBridge::PackSensorFrames(std::uint64_t tick, const plant::PlantOutputs& out,
+                                          const plant::PlantInputs& driver,
+                                          const DriverSwitches& switches,
+                                          hal::CanFrame (&frames)[kMaxSensorFramesPerTick]) {
+  const std::uint64_t time_us = tick * kTickPeriod_us;
+  std::size_t n = 0;
+  {
+    namespace m = can::pt_clutch_fast;
+    hal::CanFrame f = EmptyFrame(can::kPtClutchFast, time_us);
+    can::EncodeInto(f.data, m::kClutch1Pressure, out.clutch1_pressure_sensor_Pa);
+    can::EncodeInto(f.data, m::kClutch2Pressure, out.clutch2_pressure_sensor_Pa);
+    can::EncodeInto(f.data, m::kDrumSpeed, out.drum_speed_rad_s);
+    can::EncodeInto(f.data, m::kInputShaft1Speed, out.input_shaft1_speed_rad_s);
+    fast_sender_.Protect(can::kPtClutchFast, f);
+    frames[n++] = f;
+  }
+  if (IsDue(tick, can::kEngineStatus, kStatusTickPhase)) {
+    namespace m = can::engine_status;
+    hal::CanFrame f = EmptyFrame(can::kEngineStatus, time_us);
+    can::EncodeInto(f.data, m::kEngineSpeed, out.engine_speed_rad_s);
+    can::EncodeInto(f.data, m::kEngineTorque, out.engine_torque_estimate_Nm);
+    can::EncodeInto(f.data, m::kThrottlePosition, out.throttle_position);
+    can::InsertRaw(f.data, m::kIdleGovernorActive, out.idle_governor_active ? 1U : 0U);
+    engine_sender_.Protect(can::kEngineStatus, f);
+    frames[n++] = f;
+  }
+  if (IsDue(tick, can::kVehicleStatus, kVehicleTickPhase)) {
+    namespace m = can::vehicle_status;
+    hal::CanFrame f = EmptyFrame(can::kVehicleStatus, time_us);
+    can::EncodeInto(f.data, m::kInputShaft2Speed, out.input_shaft2_speed_rad_s);
+    can::EncodeInto(f.data, m::kOutputShaftSpeed, out.output_shaft_speed_rad_s);
+    can::EncodeInto(f.data, m::kWheelSpeed, out.wheel_speed_rad_s);
+    can::EncodeInto(f.data, m::kPedalPosition, driver.pedal_position);
+    can::InsertRaw(f.data, m::kBrakePressed,
+                   driver.brake_torque_Nm > kBrakePressedThreshold_Nm ? 1U : 0U);
+    can::InsertRaw(f.data, m::kLaunchModeRequest, switches.launch_mode_request);
+    vehicle_sender_.Protect(can::kVehicleStatus, f);
+    frames[n++] = f;
+  }
+  return n;
+}
+
+TcuFrameResult PlantBridge::Count(TcuFrameResult r) {
+  switch (r) {
+    case TcuFrameResult::kApplied: ++counters_.applied; break;
+    case TcuFrameResult::kUnknownId: ++counters_.unknown_id; break;
+    case TcuFrameResult::kWrongLength: ++counters_.wrong_length; break;
+    case TcuFrameResult::kE2eRejected: ++counters_.e2e_rejected; break;
+    case TcuFrameResult::kOutOfRange: ++counters_.out_of_range; break;
+  }
+  return r;
+}
+
+TcuFrameResult PlantBridge::ApplyTcuFrame(const hal::CanFrame& frame, std::uint64_t now_us) {
+  if (frame.id == can::kTcuSolenoidCmd.id) return Count(ApplySolenoidCmd(frame, now_us));
+  if (frame.id == can::kTcuEngineRequest.id) return Count(ApplyEngineRequest(frame, now_us));
+  if (frame.id == can::kTcuStatus.id) return Count(ApplyStatus(frame));
+  return Count(TcuFrameResult::kUnknownId);
+}
+
+namespace {
+// Length, E2E and range checks shared by every protected TCU frame.
+TcuFrameResult CheckFrame(const can::MessageSpec& spec, const hal::CanFrame& frame,
+                          can::E2eReceiver& receiver) {
+  if (frame.dlc != spec.dlc) return TcuFrameResult::kWrongLength;
+  if (!can::E2eStatusIsUsable(receiver.Check(spec, frame))) return TcuFrameResult::kE2eRejected;
+  if (!can::AllSignalsInRange(spec, frame.data)) return TcuFrameResult::kOutOfRange;
+  return TcuFrameResult::kApplied;
+}
+}  // namespace
+
+TcuFrameResult PlantBridge::ApplySolenoidCmd(const hal::CanFrame& frame, std::uint64_t now_us) {
+  const TcuFrameResult r = CheckFrame(can::kTcuSolenoidCmd, frame, solenoid_receiver_);
+  if (r != TcuFrameResult::kApplied) return r;
+  namespace m = can::tcu_solenoid_cmd;
+  solenoid1_current_A_ = can::DecodePhysical<double>(frame.data, m::kSolenoid1Current);
+  solenoid2_current_A_ = can::DecodePhysical<double>(frame.data, m::kSolenoid2Current);
+  solenoid_ = {true, now_us, false};
+  return r;
+}
+
+TcuFrameResult PlantBridge::ApplyEngineRequest(const hal::CanFrame& frame,
+                                               std::uint64_t now_us) {
+  const TcuFrameResult r = CheckFrame(can::kTcuEngineRequest, frame, engine_request_receiver_);
+  if (r != TcuFrameResult::kApplied) return r;
+  namespace m = can::tcu_engine_request;
+  throttle_request_ = can::DecodePhysical<double>(frame.data, m::kThrottleRequest);
+  throttle_request_active_ = can::ExtractRaw(frame.data, m::kRequestActive) != 0U;
+  engine_request_ = {true, now_us, false};
+  return r;
+}
+
+TcuFrameResult PlantBridge::ApplyStatus(const hal::CanFrame& frame) {
+  const TcuFrameResult r = CheckFrame(can::kTcuStatus, frame, status_receiver_);
+  if (r != TcuFrameResult::kApplied) return r;
+  namespace m = can::tcu_status;
+  status_.received = true;
+  status_.phase = static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kPhase));
+  status_.launch_mode = static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kLaunchMode));
+  status_.fault_latched = can::ExtractRaw(frame.data, m::kFaultLatched) != 0U;
+  status_.diagnostic_code =
+      static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kDiagnosticCode));
+  status_.overrun_count =
+      static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kOverrunCount));
+  status_.clutch1_torque_target_Nm =
+      can::DecodePhysical<double>(frame.data, m::kClutch1TorqueTarget);
+  status_.clutch2_torque_target_Nm =
+      can::DecodePhysical<double>(frame.data, m::kClutch2TorqueTarget);
+  return r;
+}
+
+void PlantBridge::UpdateActuators(std::uint64_t now_us, plant::PlantInputs& inputs) {
+  const bool solenoid_ok =
+      solenoid_.received && !TimedOut(now_us, solenoid_.time_us, can::kTcuSolenoidCmd);
+  if (solenoid_.received && !solenoid_ok && !solenoid_.timed_out) {
+    solenoid_.timed_out = true;
+    ++counters_.solenoid_timeouts;
+  }
+  inputs.solenoid1_current_A = solenoid_ok ? solenoid1_current_A_ : 0.0;
+  inputs.solenoid2_current_A = solenoid_ok ? solenoid2_current_A_ : 0.0;
+
+  const bool request_ok = engine_request_.received &&
+                          !TimedOut(now_us, engine_request_.time_us, can::kTcuEngineRequest);
+  if (engine_request_.received && !request_ok && !engine_request_.timed_out) {
+    engine_request_.timed_out = true;
+    ++counters_.engine_request_timeouts;
+  }
+  inputs.throttle_request = request_ok ? throttle_request_ : 0.0;
+  inputs.throttle_request_active = request_ok && throttle_request_active_;
+}
+
+}  // namespace dct::sil

@@ -1,0 +1,134 @@
+// The plant's bus interface: sensor frames decode back to the plant's values, TCU frames are
+// checked before they act, and lost commands time out to the safe actuator values.
+#include <gtest/gtest.h>
+
+#include "bridge/plant_bridge.hpp"
+#include "catalogue/e2e.hpp"
+#include "catalogue/messages.hpp"
+#include "catalogue/signal_physical.hpp"
+
+namespace dct::sil {
+namespace {
+
+hal::CanFrame SolenoidFrame(can::E2eSender& sender, double i1_A, double i2_A) {
+  hal::CanFrame f{};
+  f.id = can::kTcuSolenoidCmd.id;
+  f.dlc = can::kTcuSolenoidCmd.dlc;
+  EXPECT_TRUE(can::EncodeInto(f.data, can::tcu_solenoid_cmd::kSolenoid1Current, i1_A));
+  EXPECT_TRUE(can::EncodeInto(f.data, can::tcu_solenoid_cmd::kSolenoid2Current, i2_A));
+  sender.Protect(can::kTcuSolenoidCmd, f);
+  return f;
+}
+
+TEST(PlantBridge, SensorFramesCarryThePlantValuesAndPassE2e) {
+  PlantBridge bridge;
+  plant::PlantOutputs out;
+  out.clutch1_pressure_sensor_Pa = 812e3;
+  out.drum_speed_rad_s = 250.0;
+  out.input_shaft1_speed_rad_s = -3.5;
+  out.engine_speed_rad_s = 260.0;
+  out.engine_torque_estimate_Nm = -12.25;
+  plant::PlantInputs driver;
+  driver.pedal_position = 0.5;
+  driver.brake_torque_Nm = 800.0;
+  hal::CanFrame frames[kMaxSensorFramesPerTick];
+  can::E2eReceiver fast_rx, engine_rx, vehicle_rx;
+
+  ASSERT_EQ(bridge.PackSensorFrames(0, out, driver, {2}, frames), 2U);  // fast + engine
+  EXPECT_EQ(frames[0].id, can::kPtClutchFast.id);
+  EXPECT_EQ(frames[0].timestamp_us, 0U);
+  EXPECT_TRUE(can::E2eStatusIsUsable(fast_rx.Check(can::kPtClutchFast, frames[0])));
+  EXPECT_NEAR(can::DecodePhysical<double>(frames[0].data, can::pt_clutch_fast::kClutch1Pressure),
+              812e3, 500.0);
+  EXPECT_NEAR(can::DecodePhysical<double>(frames[0].data, can::pt_clutch_fast::kInputShaft1Speed),
+              -3.5, 0.025);
+  EXPECT_EQ(frames[1].id, can::kEngineStatus.id);
+  EXPECT_TRUE(can::E2eStatusIsUsable(engine_rx.Check(can::kEngineStatus, frames[1])));
+  EXPECT_NEAR(can::DecodePhysical<double>(frames[1].data, can::engine_status::kEngineTorque),
+              -12.25, 0.125);
+
+  ASSERT_EQ(bridge.PackSensorFrames(1, out, driver, {2}, frames), 1U);  // fast only
+  EXPECT_EQ(can::E2eCounter(frames[0].data), 1U);
+  EXPECT_EQ(frames[0].timestamp_us, 1000U);
+
+  ASSERT_EQ(bridge.PackSensorFrames(5, out, driver, {2}, frames), 2U);  // fast + vehicle
+  EXPECT_EQ(frames[1].id, can::kVehicleStatus.id);
+  EXPECT_TRUE(can::E2eStatusIsUsable(vehicle_rx.Check(can::kVehicleStatus, frames[1])));
+  EXPECT_EQ(can::ExtractRaw(frames[1].data, can::vehicle_status::kBrakePressed), 1U);
+  EXPECT_EQ(can::ExtractRaw(frames[1].data, can::vehicle_status::kLaunchModeRequest), 2U);
+}
+
+TEST(PlantBridge, SolenoidCommandAppliesAndTimesOutToZero) {
+  PlantBridge bridge;
+  can::E2eSender tcu;
+  plant::PlantInputs in;
+  bridge.UpdateActuators(0, in);
+  EXPECT_EQ(in.solenoid1_current_A, 0.0);  // nothing received yet: normally low
+
+  EXPECT_EQ(bridge.ApplyTcuFrame(SolenoidFrame(tcu, 0.6, 0.25), 1000), TcuFrameResult::kApplied);
+  bridge.UpdateActuators(1000, in);
+  EXPECT_NEAR(in.solenoid1_current_A, 0.6, 25e-6);
+  EXPECT_NEAR(in.solenoid2_current_A, 0.25, 25e-6);
+
+  const std::uint64_t timeout_us = can::kTcuSolenoidCmd.timeout_ms * kTickPeriod_us;
+  bridge.UpdateActuators(1000 + timeout_us, in);  // exactly at the limit: still valid
+  EXPECT_NEAR(in.solenoid1_current_A, 0.6, 25e-6);
+  bridge.UpdateActuators(1001 + timeout_us, in);
+  EXPECT_EQ(in.solenoid1_current_A, 0.0);
+  EXPECT_EQ(in.solenoid2_current_A, 0.0);
+  EXPECT_EQ(bridge.counters().solenoid_timeouts, 1U);
+}
+
+TEST(PlantBridge, RejectsCorruptShortAndUnknownFrames) {
+  PlantBridge bridge;
+  can::E2eSender tcu;
+  hal::CanFrame f = SolenoidFrame(tcu, 0.5, 0.0);
+  f.data[3] ^= 0x01;  // corrupt a payload bit
+  EXPECT_EQ(bridge.ApplyTcuFrame(f, 0), TcuFrameResult::kE2eRejected);
+  hal::CanFrame shortf = SolenoidFrame(tcu, 0.5, 0.0);
+  shortf.dlc = 4;
+  EXPECT_EQ(bridge.ApplyTcuFrame(shortf, 0), TcuFrameResult::kWrongLength);
+  hal::CanFrame unknown{};
+  unknown.id = 0x555;
+  EXPECT_EQ(bridge.ApplyTcuFrame(unknown, 0), TcuFrameResult::kUnknownId);
+  plant::PlantInputs in;
+  bridge.UpdateActuators(0, in);
+  EXPECT_EQ(in.solenoid1_current_A, 0.0);
+  EXPECT_EQ(bridge.counters().e2e_rejected, 1U);
+  EXPECT_EQ(bridge.counters().wrong_length, 1U);
+  EXPECT_EQ(bridge.counters().unknown_id, 1U);
+}
+
+TEST(PlantBridge, OutOfRangeCommandIsRejectedWhole) {
+  PlantBridge bridge;
+  hal::CanFrame f{};
+  f.id = can::kTcuEngineRequest.id;
+  f.dlc = can::kTcuEngineRequest.dlc;
+  can::InsertRaw(f.data, can::tcu_engine_request::kThrottleRequest, 1001);  // 1.001 > 1.0
+  can::InsertRaw(f.data, can::tcu_engine_request::kRequestActive, 1);
+  can::E2eSender tcu;
+  tcu.Protect(can::kTcuEngineRequest, f);
+  EXPECT_EQ(bridge.ApplyTcuFrame(f, 0), TcuFrameResult::kOutOfRange);
+  plant::PlantInputs in;
+  bridge.UpdateActuators(0, in);
+  EXPECT_FALSE(in.throttle_request_active);  // the ECU keeps following the pedal
+
+  can::InsertRaw(f.data, can::tcu_engine_request::kThrottleRequest, 1000);  // 1.0: the limit
+  tcu.Protect(can::kTcuEngineRequest, f);
+  EXPECT_EQ(bridge.ApplyTcuFrame(f, 1000), TcuFrameResult::kApplied);
+  bridge.UpdateActuators(1000, in);
+  EXPECT_TRUE(in.throttle_request_active);
+  EXPECT_DOUBLE_EQ(in.throttle_request, 1.0);
+  hal::CanFrame g{};
+  g.id = can::kTcuStatus.id;
+  g.dlc = can::kTcuStatus.dlc;
+  can::InsertRaw(g.data, can::tcu_status::kClutch1TorqueTarget, 2047);  // 1023.5 Nm: max
+  can::E2eSender status;
+  status.Protect(can::kTcuStatus, g);
+  EXPECT_EQ(bridge.ApplyTcuFrame(g, 0), TcuFrameResult::kApplied);
+  EXPECT_EQ(bridge.counters().out_of_range, 1U);
+  EXPECT_DOUBLE_EQ(bridge.tcu_status().clutch1_torque_target_Nm, 1023.5);
+}
+
+}  // namespace
+}  // namespace dct::sil

@@ -1,0 +1,25 @@
+# hal/host: host-side CAN transports (inproc, UDP multicast compatible with python-can,
+# Linux SocketCAN), the one address syntax, candump logs, and the dct-dbc generator.
+# Debian's libmsgpack-dev (C) and libmsgpack-cxx-dev (C++) both install a "msgpack" config
+# package; point at the C++ one (PLATFORM.md section 4).
+set(msgpack_DIR /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/msgpackc-cxx CACHE PATH
+    "msgpack-cxx (header-only C++ msgpack) CMake package")
+find_package(msgpack REQUIRED CONFIG)
+if(NOT TARGET msgpackc-cxx)
+  message(FATAL_ERROR "msgpack_DIR=${msgpack_DIR} has no msgpackc-cxx target; "
+                      "install libmsgpack-cxx-dev (tools/install-deps build)")
+endif()
+
+add_library(dct_hal_host STATIC
+  src/address.cpp
+  src/inproc_bus.cpp
+  src/socketcan_transport.cpp
+  src/transport.cpp
+  src/udp_transport.cpp
+  src/udp_wire.cpp)
+target_include_directories(dct_hal_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dct_hal_host PUBLIC dct_hal dct_catalogue Threads::Threads
+                      PRIVATE msgpackc-cxx)
+target_compile_definitions(dct_hal_host PRIVATE MSGPACK_NO_BOOST)
+target_compile_features(dct_hal_host PUBLIC cxx_std_20)
+dct_set_warnings(dct_hal_host)

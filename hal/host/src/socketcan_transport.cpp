@@ -1,0 +1,210 @@
+#include "hal_host/socketcan_transport.hpp"
+
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include "fd_wait.hpp"
+
+namespace dct::hal_host {
+
+namespace {
+
+// A full transmit queue (ENOBUFS/EAGAIN) is retried this often, this far apart, before the
+// send is reported as failed: at most 2 ms of waiting, about 2 frame times at 1 Mbit/s x 16.
+constexpr int kSendRetries = 100;
+constexpr std::chrono::microseconds kSendRetryPause{20};
+
+constexpr std::uint64_t kMicrosPerSecond = 1'000'000;
+
+int OpenRawSocket(int& err) {
+  const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  err = fd < 0 ? errno : 0;
+  return fd;
+}
+
+std::uint64_t TimestampFrom(msghdr& msg) {
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMP) {
+      timeval tv{};
+      std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
+      return static_cast<std::uint64_t>(tv.tv_sec) * kMicrosPerSecond +
+             static_cast<std::uint64_t>(tv.tv_usec);
+    }
+  }
+  return detail::RealtimeNow_us();
+}
+
+}  // namespace
+
+bool SocketCanAvailable() {
+  int err = 0;
+  const int fd = OpenRawSocket(err);
+  if (fd < 0) return false;
+  close(fd);
+  return true;
+}
+
+bool SocketCanInterfaceExists(const std::string& interface) {
+  return SocketCanAvailable() && if_nametoindex(interface.c_str()) != 0;
+}
+
+SocketCanTransport::SocketCanTransport(std::string interface)
+    : TransportBase("socketcan:" + interface), interface_(std::move(interface)) {
+  open_status_ = Open();
+}
+
+SocketCanTransport::~SocketCanTransport() {
+  if (fd_ >= 0) close(fd_);
+}
+
+Status SocketCanTransport::Open() {
+  int err = 0;
+  fd_ = OpenRawSocket(err);
+  if (fd_ < 0) {
+    if (err == EAFNOSUPPORT) {
+      return Fail(Status::kUnsupported,
+                  "this kernel has no SocketCAN (socket(PF_CAN, SOCK_RAW, CAN_RAW): " +
+                      std::string(std::strerror(err)) +
+                      "); load the can and can-raw modules, or use the udp transport");
+    }
+    return FailErrno(Status::kIoError, "socket(PF_CAN, SOCK_RAW, CAN_RAW)", err);
+  }
+  const unsigned index = if_nametoindex(interface_.c_str());
+  if (index == 0) {
+    close(fd_);
+    fd_ = -1;
+    return Fail(Status::kNoSuchInterface,
+                "CAN interface '" + interface_ +
+                    "' does not exist (create it: ip link add dev " + interface_ +
+                    " type vcan && ip link set up " + interface_ + ")");
+  }
+  const int on = 1;
+  if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0) {
+    return FailErrno(Status::kIoError, "setsockopt(SO_TIMESTAMP)", errno);
+  }
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(index);
+  if (bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    const int bind_err = errno;
+    close(fd_);
+    fd_ = -1;
+    if (bind_err == ENODEV) {
+      return Fail(Status::kNoSuchInterface, "'" + interface_ + "' is not a CAN interface");
+    }
+    return FailErrno(Status::kIoError, "bind to '" + interface_ + "'", bind_err);
+  }
+  return Status::kOk;
+}
+
+Status SocketCanTransport::Send(const hal::CanFrame& frame) {
+  if (fd_ < 0) return Fail(open_status_, "not open");
+  if (!IsSendable(frame)) {
+    return Fail(Status::kInvalidFrame, "frame id " + std::to_string(frame.id) + " dlc " +
+                                           std::to_string(frame.dlc) +
+                                           " is not a classic 11-bit CAN frame");
+  }
+  can_frame f{};
+  f.can_id = frame.id;
+  f.len = frame.dlc;
+  std::memcpy(f.data, frame.data, frame.dlc);
+  for (int attempt = 0; attempt <= kSendRetries; ++attempt) {
+    const ssize_t n = write(fd_, &f, sizeof f);
+    if (n == static_cast<ssize_t>(sizeof f)) {
+      ++stats_.sent;
+      return Status::kOk;
+    }
+    if (n >= 0) return Fail(Status::kIoError, "short write to " + interface_);
+    if (errno == EINTR) continue;
+    if (errno != ENOBUFS && errno != EAGAIN) {
+      return FailErrno(Status::kIoError, "write to " + interface_, errno);
+    }
+    std::this_thread::sleep_for(kSendRetryPause);
+  }
+  return Fail(Status::kIoError, "transmit queue of " + interface_ + " stayed full");
+}
+
+Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
+  skipped = false;
+  can_frame f{};
+  iovec iov{&f, sizeof f};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval))];
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof control;
+  const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Status::kTimeout;
+    return FailErrno(Status::kIoError, "recvmsg on " + interface_, errno);
+  }
+  skipped = true;
+  const bool classic = n == static_cast<ssize_t>(sizeof f) && (msg.msg_flags & MSG_TRUNC) == 0;
+  if (!classic || (f.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0 ||
+      f.len > hal::kCanMaxDlc) {
+    ++stats_.junk;
+    return Status::kOk;
+  }
+  if (!PassesFilters(f.can_id)) {
+    ++stats_.filtered;
+    return Status::kOk;
+  }
+  skipped = false;
+  out = hal::CanFrame{};
+  out.id = f.can_id & CAN_SFF_MASK;
+  out.dlc = f.len;
+  std::memcpy(out.data, f.data, f.len);
+  out.timestamp_us = TimestampFrom(msg);
+  return Status::kOk;
+}
+
+Status SocketCanTransport::Receive(hal::CanFrame& out, std::chrono::microseconds timeout) {
+  if (fd_ < 0) return Fail(open_status_, "not open");
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline = Clock::now() + timeout;
+  for (;;) {
+    bool skipped = false;
+    const Status s = ReadOne(out, skipped);
+    if (s == Status::kOk && !skipped) {
+      ++stats_.received;
+      return Status::kOk;
+    }
+    if (s != Status::kOk && s != Status::kTimeout) return s;
+    if (s == Status::kOk) continue;  // skipped one; look for the next without waiting
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    if (left.count() <= 0) return Status::kTimeout;
+    int err = 0;
+    const detail::WaitResult w = detail::WaitReadable(fd_, left, err);
+    if (w == detail::WaitResult::kTimeout) return Status::kTimeout;
+    if (w == detail::WaitResult::kError) return FailErrno(Status::kIoError, "ppoll", err);
+  }
+}
+
+Status SocketCanTransport::SetFilters(std::span<const AcceptanceFilter> filters) {
+  const Status status = TransportBase::SetFilters(filters);
+  if (status != Status::kOk) return status;
+  if (fd_ < 0) return Status::kOk;  // kept for the user-space check; nothing to configure
+  // Kernel filters also reject extended and remote frames (EFF/RTR bits in the mask).
+  std::vector<can_filter> k;
+  if (filters_.empty()) k.push_back({0, 0});
+  for (const AcceptanceFilter& f : filters_) {
+    k.push_back({f.id, f.mask | CAN_EFF_FLAG | CAN_RTR_FLAG});
+  }
+  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, k.data(),
+                 static_cast<socklen_t>(k.size() * sizeof(can_filter))) != 0) {
+    return FailErrno(Status::kIoError, "setsockopt(CAN_RAW_FILTER)", errno);
+  }
+  return Status::kOk;
+}
+
+}  // namespace dct::hal_host

@@ -1,0 +1,220 @@
+#include "hal_host/udp_transport.hpp"
+
+#include <arpa/inet.h>
+#include <net/if.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "fd_wait.hpp"
+#include "hal_host/udp_wire.hpp"
+
+namespace dct::hal_host {
+
+namespace {
+
+// Asked for, not guaranteed: the kernel caps it at net.core.rmem_max. Bursts of a lockstep
+// tick are a handful of frames; this covers the unpaced benchmark bursts too.
+constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;
+constexpr double kMicrosToSeconds = 1e-6;
+constexpr std::uint64_t kMicrosPerSecond = 1'000'000;
+
+std::uint64_t KernelTimestamp_us(msghdr& msg) {
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMP) {
+      timeval tv{};
+      std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
+      return static_cast<std::uint64_t>(tv.tv_sec) * kMicrosPerSecond +
+             static_cast<std::uint64_t>(tv.tv_usec);
+    }
+  }
+  return detail::RealtimeNow_us();
+}
+
+}  // namespace
+
+UdpTransport::UdpTransport(UdpOptions options)
+    : TransportBase("udp:" + options.group + ":" + std::to_string(options.port)),
+      options_(std::move(options)) {
+  open_status_ = Open();
+  if (open_status_ != Status::kOk) {
+    if (send_fd_ >= 0) close(send_fd_);
+    if (recv_fd_ >= 0) close(recv_fd_);
+    send_fd_ = recv_fd_ = -1;
+  }
+}
+
+UdpTransport::~UdpTransport() {
+  if (send_fd_ >= 0) close(send_fd_);
+  if (recv_fd_ >= 0) close(recv_fd_);
+}
+
+Status UdpTransport::Open() {
+  in_addr group{};
+  if (inet_pton(AF_INET, options_.group.c_str(), &group) != 1) {
+    return Fail(Status::kInvalidArgument, "'" + options_.group + "' is not an IPv4 address");
+  }
+  if (options_.ttl < 0 || options_.ttl > 255) {
+    return Fail(Status::kInvalidArgument, "ttl " + std::to_string(options_.ttl) + " not in 0..255");
+  }
+  const unsigned ifindex = if_nametoindex(options_.interface.c_str());
+  if (ifindex == 0) {
+    return Fail(Status::kNoSuchInterface,
+                "network interface '" + options_.interface + "' does not exist");
+  }
+  ip_mreqn mreq{};
+  mreq.imr_multiaddr = group;
+  mreq.imr_address.s_addr = htonl(INADDR_ANY);
+  mreq.imr_ifindex = static_cast<int>(ifindex);
+  const int on = 1;
+  const int off = 0;
+
+  // Receive socket: shares the port with every other bus member (python-can binds ""),
+  // bound to the group so other groups on the port are not delivered.
+  recv_fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (recv_fd_ < 0) return FailErrno(Status::kIoError, "socket(AF_INET, SOCK_DGRAM)", errno);
+  if (setsockopt(recv_fd_, SOL_SOCKET, SO_REUSEADDR, &on, sizeof on) != 0 ||
+      setsockopt(recv_fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0 ||
+      setsockopt(recv_fd_, IPPROTO_IP, IP_MULTICAST_ALL, &off, sizeof off) != 0) {
+    return FailErrno(Status::kIoError, "setsockopt on the receive socket", errno);
+  }
+  // Best effort: a smaller buffer still works, it only loses unpaced bursts sooner.
+  (void)setsockopt(recv_fd_, SOL_SOCKET, SO_RCVBUF, &kReceiveBufferBytes,
+                   sizeof kReceiveBufferBytes);
+  sockaddr_in bind_addr{};
+  bind_addr.sin_family = AF_INET;
+  bind_addr.sin_port = htons(options_.port);
+  bind_addr.sin_addr = group;
+  if (bind(recv_fd_, reinterpret_cast<const sockaddr*>(&bind_addr), sizeof bind_addr) != 0) {
+    return FailErrno(Status::kIoError, "bind " + options_.group + ":" + std::to_string(options_.port),
+                     errno);
+  }
+  if (setsockopt(recv_fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) {
+    const int err = errno;
+    return FailErrno(Status::kIoError,
+                     "joining " + options_.group + " on " + options_.interface +
+                         (err == ENODEV ? " (no multicast route: ip route add 224.0.0.0/4 dev " +
+                                              options_.interface + ")"
+                                        : std::string()),
+                     err);
+  }
+
+  // Send socket: its own ephemeral port identifies our datagrams when they loop back.
+  send_fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (send_fd_ < 0) return FailErrno(Status::kIoError, "socket(AF_INET, SOCK_DGRAM)", errno);
+  const unsigned char ttl = static_cast<unsigned char>(options_.ttl);
+  const unsigned char loop = 1;
+  if (setsockopt(send_fd_, IPPROTO_IP, IP_MULTICAST_IF, &mreq, sizeof mreq) != 0 ||
+      setsockopt(send_fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl) != 0 ||
+      setsockopt(send_fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop) != 0) {
+    return FailErrno(Status::kIoError, "setsockopt on the send socket", errno);
+  }
+  sockaddr_in any{};
+  any.sin_family = AF_INET;
+  any.sin_addr.s_addr = htonl(INADDR_ANY);
+  if (bind(send_fd_, reinterpret_cast<const sockaddr*>(&any), sizeof any) != 0) {
+    return FailErrno(Status::kIoError, "bind the send socket", errno);
+  }
+  sockaddr_in local{};
+  socklen_t local_len = sizeof local;
+  if (getsockname(send_fd_, reinterpret_cast<sockaddr*>(&local), &local_len) != 0) {
+    return FailErrno(Status::kIoError, "getsockname", errno);
+  }
+  send_port_ = ntohs(local.sin_port);
+  return Status::kOk;
+}
+
+Status UdpTransport::Send(const hal::CanFrame& frame) {
+  if (send_fd_ < 0) return Fail(open_status_, "not open");
+  if (!IsSendable(frame)) {
+    return Fail(Status::kInvalidFrame, "frame id " + std::to_string(frame.id) + " dlc " +
+                                           std::to_string(frame.dlc) +
+                                           " is not a classic 11-bit CAN frame");
+  }
+  const EncodedDatagram d =
+      EncodeDatagram(frame, static_cast<double>(frame.timestamp_us) * kMicrosToSeconds);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(options_.port);
+  inet_pton(AF_INET, options_.group.c_str(), &to.sin_addr);
+  for (;;) {
+    const ssize_t n =
+        sendto(send_fd_, d.bytes, d.size, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    if (n == static_cast<ssize_t>(d.size)) break;
+    if (n < 0 && errno == EINTR) continue;
+    return FailErrno(Status::kIoError, "sendto " + options_.group, n < 0 ? errno : EMSGSIZE);
+  }
+  ++stats_.sent;
+  return Status::kOk;
+}
+
+Status UdpTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
+  skipped = false;
+  std::uint8_t buffer[kMaxReceivedDatagram];
+  sockaddr_in from{};
+  iovec iov{buffer, sizeof buffer};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval))];
+  msghdr msg{};
+  msg.msg_name = &from;
+  msg.msg_namelen = sizeof from;
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof control;
+  const ssize_t n = recvmsg(recv_fd_, &msg, MSG_DONTWAIT);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Status::kTimeout;
+    return FailErrno(Status::kIoError, "recvmsg", errno);
+  }
+  skipped = true;
+  if (ntohs(from.sin_port) == send_port_) {
+    ++stats_.own;
+    return Status::kOk;
+  }
+  if ((msg.msg_flags & MSG_TRUNC) != 0) {
+    ++stats_.junk;
+    return Status::kOk;
+  }
+  const DecodedDatagram d =
+      DecodeDatagram(std::span<const std::uint8_t>(buffer, static_cast<std::size_t>(n)));
+  if (d.error != WireError::kNone) {
+    ++stats_.junk;
+    return Status::kOk;
+  }
+  if (!PassesFilters(d.frame.id)) {
+    ++stats_.filtered;
+    return Status::kOk;
+  }
+  skipped = false;
+  out = d.frame;
+  out.timestamp_us = KernelTimestamp_us(msg);
+  return Status::kOk;
+}
+
+Status UdpTransport::Receive(hal::CanFrame& out, std::chrono::microseconds timeout) {
+  if (recv_fd_ < 0) return Fail(open_status_, "not open");
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline = Clock::now() + timeout;
+  for (;;) {
+    bool skipped = false;
+    const Status s = ReadOne(out, skipped);
+    if (s == Status::kOk && !skipped) {
+      ++stats_.received;
+      return Status::kOk;
+    }
+    if (s == Status::kOk) continue;  // skipped a datagram; the next may be there already
+    if (s != Status::kTimeout) return s;
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    if (left.count() <= 0) return Status::kTimeout;
+    int err = 0;
+    const detail::WaitResult w = detail::WaitReadable(recv_fd_, left, err);
+    if (w == detail::WaitResult::kTimeout) return Status::kTimeout;
+    if (w == detail::WaitResult::kError) return FailErrno(Status::kIoError, "ppoll", err);
+  }
+}
+
+}  // namespace dct::hal_host

@@ -1,9 +1,14 @@
 #pragma once
-// End-to-end protection in the manner of AUTOSAR E2E profile 01:
-// CRC-8 SAE J1850 (poly 0x1D, init 0xFF, final XOR 0xFF) over the 16-bit Data ID
-// (low byte, then high byte; never sent) and the payload bytes except the CRC byte,
-// a 4-bit alive counter 0..14 (15 is never sent), and a receiver that classifies every
-// reception. Freestanding C++17.
+// End-to-end protection per AUTOSAR E2E profile 01 (data ID mode "both", CRC in byte 0,
+// alive counter in the low nibble of byte 1):
+//   CRC = CRC-8 (poly 0x1D, SAE J1850) over Data ID low byte, Data ID high byte (never sent)
+//         and the payload bytes except the CRC byte. Profile 01 chains Crc_CalculateCRC8 with
+//         start value 0xFF and IsFirstCall = FALSE, so the register starts at 0x00 and the
+//         profile's final XOR cancels the library's: no initial value, no final XOR.
+//   Counter 0..14 (15 is never sent); the receiver classifies every reception.
+// Checked against AUTOSAR's CRC-8 test vectors and profile 01 frames computed by two
+// independent implementations (COVESA vsomeip e2e profile_01, autosar-e2e p01) in
+// tests/can/e2e_test.cpp. Freestanding C++17.
 
 #include <cstddef>
 #include <cstdint>
@@ -15,7 +20,9 @@ namespace dct::can {
 
 inline constexpr std::uint8_t kE2eCounterModulo = 15;  // counter runs 0..14
 
-// Plain CRC-8 SAE J1850 over a byte string; check value for "123456789" is 0x4B.
+// The bare CRC-8 SAE J1850 register update (poly 0x1D, no reflection) starting from `crc`,
+// without the final XOR. The standard CRC-8 SAE J1850 (AUTOSAR Crc_CalculateCRC8) is
+// Crc8J1850(bytes, n, 0xFF) ^ 0xFF: check value 0x4B for "123456789" (see Crc8SaeJ1850).
 [[nodiscard]] constexpr std::uint8_t Crc8J1850(const std::uint8_t* bytes, std::size_t length,
                                                std::uint8_t crc = 0xFF) {
   for (std::size_t i = 0; i < length; ++i) {
@@ -28,14 +35,21 @@ inline constexpr std::uint8_t kE2eCounterModulo = 15;  // counter runs 0..14
   return crc;
 }
 
-// The profile's CRC for a payload whose CRC sits in byte 0.
+// AUTOSAR Crc_CalculateCRC8 (first call): init 0xFF, final XOR 0xFF.
+[[nodiscard]] constexpr std::uint8_t Crc8SaeJ1850(const std::uint8_t* bytes, std::size_t length) {
+  return static_cast<std::uint8_t>(Crc8J1850(bytes, length, 0xFF) ^ 0xFFU);
+}
+
+// The profile 01 CRC for a payload whose CRC sits in byte 0 (see the file comment).
 [[nodiscard]] constexpr std::uint8_t E2eCrc(const std::uint8_t (&data)[hal::kCanMaxDlc],
                                             std::uint8_t dlc, std::uint16_t data_id) {
+  constexpr std::uint8_t kProfile01Register = 0x00;  // 0xFF start value ^ 0xFF (IsFirstCall=FALSE)
   const std::uint8_t id_bytes[2] = {static_cast<std::uint8_t>(data_id & 0xFFU),
                                     static_cast<std::uint8_t>(data_id >> 8)};
-  std::uint8_t crc = Crc8J1850(id_bytes, 2);
-  crc = Crc8J1850(&data[1], dlc > 1 ? static_cast<std::size_t>(dlc - 1) : 0U, crc);
-  return static_cast<std::uint8_t>(crc ^ 0xFFU);
+  const std::size_t payload = dlc > hal::kCanMaxDlc ? hal::kCanMaxDlc : dlc;
+  std::uint8_t crc = Crc8J1850(id_bytes, 2, kProfile01Register);
+  crc = Crc8J1850(&data[1], payload > 1 ? payload - 1U : 0U, crc);
+  return crc;
 }
 
 [[nodiscard]] constexpr std::uint8_t E2eCounter(const std::uint8_t (&data)[hal::kCanMaxDlc]) {

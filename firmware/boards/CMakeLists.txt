@@ -1,0 +1,63 @@
+# firmware/boards: the worked example port on QEMU's Cortex-M machines (cross builds only).
+#   cortex-m4f -> mps2-an386   (float build, hard float)
+#   cortex-m3  -> lm3s6965evb  (fixed-point build, soft float; also runs on mps2-an386)
+# Images (<name>-<board>.elf):
+#   dct-selftest  the catalogue codec and E2E CRC workload, compared with the host by tests/mcu
+#   dct-replay    the firmware on the replay Board (hal/replay), fed a recorded run
+# Every image is checked after the link against the budgets (flash, RAM, stack): the build
+# fails when one is exceeded (tools/check_budgets.py).
+
+if(DCT_ARM_CPU STREQUAL "cortex-m4f")
+  set(DCT_BOARD mps2-an386)
+else()
+  set(DCT_BOARD lm3s6965evb)
+endif()
+set(DCT_BOARD ${DCT_BOARD} PARENT_SCOPE)
+
+set(DCT_FLASH_BUDGET_BYTES 65536 CACHE STRING "Flash budget per image, bytes (issue 6)")
+set(DCT_RAM_BUDGET_BYTES 16384 CACHE STRING "RAM budget per image incl. stack, bytes (issue 6)")
+
+find_program(DCT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(DCT_PYTHON3 python3)
+
+if(NOT TARGET dct_replay)  # until hal/CMakeLists.txt adds hal/replay itself
+  add_subdirectory(${PROJECT_SOURCE_DIR}/hal/replay ${CMAKE_BINARY_DIR}/hal/replay)
+endif()
+
+set(_common ${CMAKE_CURRENT_SOURCE_DIR}/common)
+add_library(dct_board_runtime OBJECT
+  common/startup.cpp common/semihosting.cpp common/console.cpp)
+target_include_directories(dct_board_runtime PUBLIC ${_common})
+target_compile_options(dct_board_runtime PRIVATE -fcallgraph-info=su)
+dct_set_warnings(dct_board_runtime)
+
+function(dct_board_image name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINES" ${ARGN})
+  set(image ${name}-${DCT_BOARD})
+  add_executable(${image} ${ARG_SOURCES} $<TARGET_OBJECTS:dct_board_runtime>)
+  target_include_directories(${image} PRIVATE ${_common})
+  target_link_libraries(${image} PRIVATE ${ARG_LIBS})
+  target_compile_definitions(${image} PRIVATE ${ARG_DEFINES})
+  target_compile_options(${image} PRIVATE -fcallgraph-info=su)
+  set(ld ${CMAKE_CURRENT_SOURCE_DIR}/${DCT_BOARD}/memory.ld)
+  target_link_options(${image} PRIVATE -nostartfiles -L${_common} -T${ld}
+                      -Wl,-Map=$<TARGET_FILE_DIR:${image}>/${image}.map)
+  set_target_properties(${image} PROPERTIES LINK_DEPENDS "${ld};${_common}/sections.ld")
+  dct_set_warnings(${image})
+  add_custom_command(TARGET ${image} POST_BUILD
+    COMMAND ${DCT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_budgets.py
+            --elf $<TARGET_FILE:${image}> --size-tool ${CMAKE_SIZE}
+            --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${image}.dir
+            --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/dct_board_runtime.dir
+            --flash-budget ${DCT_FLASH_BUDGET_BYTES} --ram-budget ${DCT_RAM_BUDGET_BYTES}
+            --report $<TARGET_FILE_DIR:${image}>/${image}.budget.json
+    VERBATIM)
+endfunction()
+
+dct_board_image(dct-selftest SOURCES selftest/selftest_main.cpp
+                LIBS dct_catalogue dct_replay)
+target_include_directories(dct-selftest-${DCT_BOARD} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/selftest)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/replay/CMakeLists.txt)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/replay/CMakeLists.txt)
+endif()

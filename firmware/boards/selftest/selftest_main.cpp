@@ -1,0 +1,29 @@
+// dct-selftest: the catalogue workload on the target, printed for tests/mcu to compare with
+// the host. Output lines (key value), then exit status 0:
+//   selftest frames 0x........ decoded 0x........ crc8 0x0000004b count N
+//   stack high-water B of R
+
+#include "board_runtime.hpp"
+#include "catalogue_digest.hpp"
+#include "console.hpp"
+
+extern "C" int dct_image_main() {
+  const dct::board::selftest::Digests d = dct::board::selftest::ComputeDigests();
+  dct::board::Line()
+      .Text("selftest frames ")
+      .Hex(d.frames)
+      .Text(" decoded ")
+      .Hex(d.decoded)
+      .Text(" crc8 ")
+      .Hex(d.crc8_check)
+      .Text(" count ")
+      .Dec(d.frame_count)
+      .End();
+  dct::board::Line()
+      .Text("stack high-water ")
+      .Dec(dct::board::StackHighWaterBytes())
+      .Text(" of ")
+      .Dec(dct::board::StackReservedBytes())
+      .End();
+  return dct::board::kExitPass;
+}

@@ -1,0 +1,27 @@
+#pragma once
+// Reading a whole replay record on the host (tests, dct-replay-dump), with the same
+// RecordReader the target uses.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "replay/format.hpp"
+#include "replay/step.hpp"
+
+namespace dct::replay {
+
+struct Record {
+  Header header{};
+  std::vector<std::uint8_t> nv;
+  std::vector<Step> steps;
+};
+
+// Parses bytes; false and a message naming what is wrong (and the step) on failure.
+[[nodiscard]] bool ParseRecord(const std::vector<std::uint8_t>& bytes, Record& out,
+                               std::string& error);
+[[nodiscard]] bool ReadRecordFile(const std::string& path, Record& out, std::string& error);
+
+[[nodiscard]] const char* ArithmeticName(Arithmetic a);
+
+}  // namespace dct::replay

@@ -1,0 +1,86 @@
+#include "replay_host/record_file.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "replay/reader.hpp"
+
+namespace dct::replay {
+
+namespace {
+class MemorySource {
+ public:
+  explicit MemorySource(const std::vector<std::uint8_t>& bytes) : bytes_(bytes) {}
+  bool Read(std::uint8_t* dst, std::size_t n) {
+    if (n > bytes_.size() - pos_) return false;
+    if (n > 0) std::memcpy(dst, bytes_.data() + pos_, n);
+    pos_ += n;
+    return true;
+  }
+  [[nodiscard]] std::size_t remaining() const { return bytes_.size() - pos_; }
+
+ private:
+  const std::vector<std::uint8_t>& bytes_;
+  std::size_t pos_ = 0;
+};
+}  // namespace
+
+const char* ArithmeticName(Arithmetic a) {
+  switch (a) {
+    case Arithmetic::kFloat: return "float";
+    case Arithmetic::kFixed: return "fixed";
+    case Arithmetic::kUnknown: break;
+  }
+  return "unknown";
+}
+
+bool ParseRecord(const std::vector<std::uint8_t>& bytes, Record& out, std::string& error) {
+  MemorySource source(bytes);
+  RecordReader<MemorySource> reader(source);
+  std::uint8_t nv[kMaxNvBytes] = {};
+  ReadError e = reader.Open(nv);
+  if (e != ReadError::kNone) {
+    error = std::string("replay record: ") + ReadErrorText(e);
+    if (e == ReadError::kBadHeader) error += std::string(": ") + HeaderErrorText(reader.header_error());
+    return false;
+  }
+  out = Record{};
+  out.header = reader.header();
+  out.nv.assign(nv, nv + out.header.nv_bytes);
+  out.steps.reserve(out.header.step_count);
+  for (;;) {
+    Step step;
+    bool done = false;
+    e = reader.Next(step, done);
+    if (e != ReadError::kNone) {
+      error = std::string("replay record: ") + ReadErrorText(e) + " (at step " +
+              std::to_string(reader.steps_read()) + ")";
+      return false;
+    }
+    if (done) break;
+    out.steps.push_back(step);
+  }
+  if (source.remaining() != 0) {
+    error = "replay record: " + std::to_string(source.remaining()) + " bytes after the trailer";
+    return false;
+  }
+  return true;
+}
+
+bool ReadRecordFile(const std::string& path, Record& out, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = "replay record: cannot open '" + path + "'";
+    return false;
+  }
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  if (!ParseRecord(bytes, out, error)) {
+    error += " in '" + path + "'";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace dct::replay

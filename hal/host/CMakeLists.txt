@@ -12,6 +12,7 @@ endif()
 
 add_library(dct_hal_host STATIC
   src/address.cpp
+  src/candump_log.cpp
   src/inproc_bus.cpp
   src/socketcan_transport.cpp
   src/transport.cpp

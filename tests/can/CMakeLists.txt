@@ -4,3 +4,6 @@
 dct_add_gtest(can_codec_test unit
   SOURCES codec_test.cpp e2e_test.cpp frames_test.cpp
   LIBS dct_catalogue)
+dct_add_gtest(can_transport_test unit
+  SOURCES inproc_bus_test.cpp address_test.cpp udp_wire_test.cpp candump_log_test.cpp
+  LIBS dct_hal_host)

@@ -1,0 +1,111 @@
+// candump -l lines: the exact text candump writes, and the parser's answers to good and bad
+// lines (python-can's logger variant with " R" included).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "hal_host/candump_log.hpp"
+
+namespace dct::hal_host {
+namespace {
+
+hal::CanFrame Frame(std::uint32_t id, std::initializer_list<std::uint8_t> data) {
+  hal::CanFrame f{};
+  f.id = id;
+  for (std::uint8_t b : data) f.data[f.dlc++] = b;
+  return f;
+}
+
+TEST(CandumpLog, FormatMatchesCandump) {
+  // Real candump -L in the VM: "(1797157401.625127) vcan0 123#DEADBEEF".
+  EXPECT_EQ(FormatCandumpLine(1797157401625127ULL, "vcan0", Frame(0x123, {0xDE, 0xAD, 0xBE, 0xEF})),
+            "(1797157401.625127) vcan0 123#DEADBEEF");
+  EXPECT_EQ(FormatCandumpLine(1000, "sil", Frame(0x0A0, {})), "(0000000000.001000) sil 0A0#");
+  EXPECT_EQ(FormatCandumpLine(0, "sil", Frame(0x7FF, {0, 1, 2, 3, 4, 5, 6, 0xFF})),
+            "(0000000000.000000) sil 7FF#00010203040506FF");
+}
+
+TEST(CandumpLog, ParseRoundTrip) {
+  const hal::CanFrame f = Frame(0x3A0, {0x12, 0x34, 0x56});
+  const std::string line = FormatCandumpLine(123456789, "vcan0", f);
+  const ParsedCandumpLine p = ParseCandumpLine(line + "\n");
+  ASSERT_TRUE(p.ok) << p.error;
+  EXPECT_EQ(p.record.timestamp_us, 123456789U);
+  EXPECT_EQ(p.record.iface, "vcan0");
+  EXPECT_EQ(p.record.frame.id, 0x3A0U);
+  EXPECT_EQ(p.record.frame.dlc, 3);
+  EXPECT_EQ(p.record.frame.data[2], 0x56);
+  EXPECT_EQ(p.record.frame.timestamp_us, 123456789U);
+}
+
+TEST(CandumpLog, AcceptsPythonCanLoggerLines) {
+  const ParsedCandumpLine p = ParseCandumpLine("(1702400000.123456) can0 1A0#0102 R");
+  ASSERT_TRUE(p.ok) << p.error;
+  EXPECT_EQ(p.record.frame.id, 0x1A0U);
+  const ParsedCandumpLine lower = ParseCandumpLine("(1.000001) vcan0 0a0#abcd");
+  ASSERT_TRUE(lower.ok) << lower.error;
+  EXPECT_EQ(lower.record.frame.data[1], 0xCD);
+  EXPECT_EQ(lower.record.timestamp_us, 1000001U);
+}
+
+void ExpectBad(const std::string& line, const std::string& fragment) {
+  const ParsedCandumpLine p = ParseCandumpLine(line);
+  EXPECT_FALSE(p.ok) << line;
+  EXPECT_NE(p.error.find(fragment), std::string::npos) << line << " -> " << p.error;
+}
+
+TEST(CandumpLog, RejectsWithReasons) {
+  ExpectBad("", "'(SECONDS.MICROS)'");
+  ExpectBad("1.000000 vcan0 123#00", "'(SECONDS.MICROS)'");
+  ExpectBad("(1.0) vcan0 123#00", "6 fraction digits");
+  ExpectBad("(1.000000)vcan0 123#00", "' IFACE'");
+  ExpectBad("(1.000000) vcan0", "IFACE ID#DATA");
+  ExpectBad("(1.000000) vcan0 12300", "no '#'");
+  ExpectBad("(1.000000) vcan0 12#00", "3 (standard) or 8");
+  ExpectBad("(1.000000) vcan0 1G3#00", "not hex");
+  ExpectBad("(1.000000) vcan0 12345678#00", "extended frame");
+  ExpectBad("(1.000000) vcan0 123##1DEAD", "CAN FD");
+  ExpectBad("(1.000000) vcan0 123#R", "remote frame");
+  ExpectBad("(1.000000) vcan0 123#001", "hex byte pairs");
+  ExpectBad("(1.000000) vcan0 123#000102030405060708", "hex byte pairs");
+  ExpectBad("(1.000000) vcan0 123#0x", "not hex");
+  ExpectBad("(1.000000) vcan0 123#00 X", "unexpected text 'X'");
+}
+
+TEST(CandumpLog, WriterAndFileReader) {
+  const std::string path = testing::TempDir() + "/dct_candump_test.log";
+  CandumpWriter w;
+  ASSERT_EQ(w.Open(path, "vcan0"), Status::kOk) << w.last_error();
+  hal::CanFrame a = Frame(0x100, {1, 2});
+  a.timestamp_us = 1000;
+  ASSERT_EQ(w.Write(a), Status::kOk);
+  ASSERT_EQ(w.Write(Frame(0x7E0, {0, 0, 9}), 2000), Status::kOk);
+  EXPECT_EQ(w.Write(Frame(0x800, {}), 3000), Status::kInvalidFrame);
+  EXPECT_EQ(w.lines_written(), 2U);
+  ASSERT_EQ(w.Close(), Status::kOk);
+  EXPECT_EQ(w.Write(a), Status::kClosed);
+
+  const CandumpFile file = ReadCandumpFile(path);
+  ASSERT_TRUE(file.ok) << file.error;
+  ASSERT_EQ(file.records.size(), 2U);
+  EXPECT_EQ(file.records[1].frame.id, 0x7E0U);
+  EXPECT_EQ(file.records[1].timestamp_us, 2000U);
+
+  std::ofstream(path, std::ios::app) << "\n(3.000000) vcan0 garbage\n";
+  const CandumpFile bad = ReadCandumpFile(path);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.error.find(path + ":4: "), std::string::npos) << bad.error;
+  std::remove(path.c_str());
+
+  const CandumpFile missing = ReadCandumpFile("/nonexistent/dct.log");
+  EXPECT_FALSE(missing.ok);
+  EXPECT_NE(missing.error.find("cannot open"), std::string::npos);
+  CandumpWriter nowhere;
+  EXPECT_EQ(nowhere.Open("/nonexistent/dir/x.log", "vcan0"), Status::kIoError);
+  EXPECT_EQ(nowhere.Open(path, "two words"), Status::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace dct::hal_host

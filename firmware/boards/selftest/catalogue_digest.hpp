@@ -80,7 +80,7 @@ inline Digests ComputeDigests() {
     }
   }
   const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
-  d.crc8_check = can::Crc8J1850(check, sizeof(check)) ^ 0xFFU;
+  d.crc8_check = can::Crc8SaeJ1850(check, sizeof(check));
   d.frames = frames_crc.value();
   d.decoded = decoded_crc.value();
   return d;

@@ -1,5 +1,5 @@
 // dct-selftest: the catalogue workload on the target, printed for tests/mcu to compare with
-// the host. Output lines (key value), then exit status 0:
+// the host. Two instruction-count windows (empty, workload). Output, then exit status 0:
 //   selftest frames 0x........ decoded 0x........ crc8 0x0000004b count N
 //   stack high-water B of R
 
@@ -8,7 +8,11 @@
 #include "console.hpp"
 
 extern "C" int dct_image_main() {
+  dct_mark_begin();  // window 0: empty, the markers' own cost
+  dct_mark_end();
+  dct_mark_begin();  // window 1: the workload
   const dct::board::selftest::Digests d = dct::board::selftest::ComputeDigests();
+  dct_mark_end();
   dct::board::Line()
       .Text("selftest frames ")
       .Hex(d.frames)

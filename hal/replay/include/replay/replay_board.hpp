@@ -34,7 +34,7 @@ enum class MismatchKind : std::uint8_t {
 struct Mismatch {
   MismatchKind kind = MismatchKind::kNone;
   std::uint32_t step_index = 0;
-  std::size_t output_index = 0;
+  std::size_t output_index = 0;  // 0-based, in the step's recorded output order
   Output expected{};
   Output actual{};
 };
@@ -55,9 +55,9 @@ class ReplaySession {
   void End() {
     if (step_ == nullptr) return;
     if (next_output_ < step_->output_count) {
-      Note(MismatchKind::kMissingOutput, step_->outputs[next_output_], Output{});
+      Note(MismatchKind::kMissingOutput, next_output_, step_->outputs[next_output_], Output{});
     } else if (next_input_ < step_->input_count) {
-      Note(MismatchKind::kInputNotConsumed, Output{}, Output{});
+      Note(MismatchKind::kInputNotConsumed, next_output_, Output{}, Output{});
     }
     step_ = nullptr;
     ++step_index_;
@@ -74,14 +74,15 @@ class ReplaySession {
   // Compares `actual` with the next recorded output; returns the recorded status.
   hal::Status Produce(const Output& actual) {
     if (step_ == nullptr || next_output_ >= step_->output_count) {
-      Note(MismatchKind::kExtraOutput, Output{}, actual);
+      Note(MismatchKind::kExtraOutput, next_output_, Output{}, actual);
       return hal::Status::kOk;
     }
-    const Output& expected = step_->outputs[next_output_++];
+    const std::size_t index = next_output_++;
+    const Output& expected = step_->outputs[index];
     ++outputs_compared_;
     Output compared = actual;
     compared.status = expected.status;  // the firmware does not choose the Board's status
-    if (!OutputsEqual(expected, compared)) Note(MismatchKind::kDifferent, expected, actual);
+    if (!OutputsEqual(expected, compared)) Note(MismatchKind::kDifferent, index, expected, actual);
     return expected.status;
   }
 
@@ -97,11 +98,12 @@ class ReplaySession {
   void SetIdleTime(std::uint64_t now) { last_now_us_ = now; }
 
  private:
-  void Note(MismatchKind kind, const Output& expected, const Output& actual) {
+  void Note(MismatchKind kind, std::size_t output_index, const Output& expected,
+            const Output& actual) {
     if (mismatches_++ == 0) {
       first_.kind = kind;
       first_.step_index = step_index_;
-      first_.output_index = next_output_;
+      first_.output_index = output_index;
       first_.expected = expected;
       first_.actual = actual;
     }

@@ -1,0 +1,57 @@
+# tests/mcu (label mcu): the firmware on emulated Cortex-M cores.
+#
+# The host build cross-compiles the target images into its own build tree (mcu-cortex-m4f,
+# mcu-cortex-m3: the same configuration as the arm-m4f / arm-m3 presets), builds the QEMU TCG
+# instruction-count plugin, and mcu_test runs the images under qemu-system-arm and compares
+# them with the host. Without the cross toolchain or QEMU the tests skip and say why.
+include(ExternalProject)
+
+find_program(DCT_ARM_GCC arm-none-eabi-gcc)
+find_program(DCT_ARM_NM arm-none-eabi-nm)
+find_program(DCT_QEMU_ARM qemu-system-arm)
+find_program(DCT_TIMEOUT timeout)
+
+# QEMU TCG plugin: instructions between two marker addresses (plugin API v1, QEMU 7.2).
+add_library(dct_insn_window MODULE plugin/insn_window.c)
+set_target_properties(dct_insn_window PROPERTIES C_STANDARD 11 C_EXTENSIONS ON PREFIX lib)
+# C, so not dct_set_warnings (its list has C++-only flags); same strictness otherwise.
+target_compile_options(dct_insn_window PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       $<$<BOOL:${DCT_WERROR}>:-Werror>)
+
+set(_mcu_images "")
+if(DCT_ARM_GCC)
+  foreach(cpu cortex-m4f cortex-m3)
+    ExternalProject_Add(dct_mcu_${cpu}
+      SOURCE_DIR ${PROJECT_SOURCE_DIR}
+      BINARY_DIR ${CMAKE_BINARY_DIR}/mcu-${cpu}
+      CMAKE_GENERATOR Ninja
+      CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/toolchain-arm-none-eabi.cmake
+                 -DDCT_ARM_CPU=${cpu} -DCMAKE_BUILD_TYPE=MinSizeRel -DDCT_WERROR=${DCT_WERROR}
+      BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> -j 2
+      BUILD_ALWAYS ON
+      INSTALL_COMMAND ""
+      USES_TERMINAL_BUILD ON)
+    list(APPEND _mcu_images dct_mcu_${cpu})
+  endforeach()
+endif()
+
+set(_m4f ${CMAKE_BINARY_DIR}/mcu-cortex-m4f/firmware/boards)
+set(_m3 ${CMAKE_BINARY_DIR}/mcu-cortex-m3/firmware/boards)
+
+if(NOT TARGET dct_replay)  # until hal/CMakeLists.txt adds hal/replay itself
+  add_subdirectory(${PROJECT_SOURCE_DIR}/hal/replay ${CMAKE_BINARY_DIR}/hal/replay)
+endif()
+
+set(_mcu_sources mcu_selftest_test.cpp qemu_run.cpp budget_test.cpp replay_format_test.cpp)
+dct_add_gtest(mcu_test mcu TIMEOUT 180
+  SOURCES ${_mcu_sources}
+  LIBS dct_catalogue dct_replay_host nlohmann_json::nlohmann_json)
+target_include_directories(mcu_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/boards/selftest)
+# The host side of every bit-exact comparison computes with the target's float rules.
+target_compile_options(mcu_test PRIVATE -ffp-contract=off)
+target_compile_definitions(mcu_test PRIVATE
+  DCT_MCU_M4F_DIR="${_m4f}" DCT_MCU_M3_DIR="${_m3}"
+  DCT_QEMU_ARM="${DCT_QEMU_ARM}" DCT_ARM_NM="${DCT_ARM_NM}" DCT_TIMEOUT="${DCT_TIMEOUT}"
+  DCT_INSN_PLUGIN="$<TARGET_FILE:dct_insn_window>"
+  DCT_MCU_HAVE_TOOLCHAIN=$<BOOL:${DCT_ARM_GCC}>)
+add_dependencies(mcu_test dct_insn_window ${_mcu_images})

@@ -1,3 +1,22 @@
 # plant/: the powertrain and hydraulics model (see docs/plant-model.md).
 add_library(dct_plant_io INTERFACE)
 target_include_directories(dct_plant_io INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+add_library(dct_plant
+  src/engine.cpp
+  src/hydraulic_circuit.cpp
+  src/mechanics.cpp
+  src/param_table.cpp
+  src/params.cpp
+  src/params_toml.cpp
+  src/plant.cpp
+)
+target_include_directories(dct_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dct_plant PUBLIC dct_plant_io Eigen3::Eigen tomlplusplus::tomlplusplus)
+target_compile_features(dct_plant PUBLIC cxx_std_20)
+dct_set_warnings(dct_plant)
+
+# Offline tool: open-loop launch from a scenario file -> trace.csv
+add_executable(dct-plant-sim app/main.cpp app/scenario.cpp)
+target_link_libraries(dct-plant-sim PRIVATE dct_plant CLI11::CLI11)
+dct_set_warnings(dct-plant-sim)

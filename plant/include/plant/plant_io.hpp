@@ -50,6 +50,14 @@ struct PlantOutputs {
   double engine_torque_Nm = 0.0;    // true net engine torque (with pulsation)
   double solenoid1_coil_current_A = 0.0;
   double solenoid2_coil_current_A = 0.0;
+  // Added by the plant owner (additive only):
+  double line_pressure_Pa = 0.0;          // supply pressure incl. pump ripple
+  double brake_torque_Nm = 0.0;           // actual total brake torque at the wheels
+  std::uint32_t clutch1_lock_events = 0;  // slipping -> locked transitions since Reset
+  std::uint32_t clutch2_lock_events = 0;
+  std::uint32_t clutch1_breakaway_events = 0;  // locked -> slipping transitions since Reset
+  std::uint32_t clutch2_breakaway_events = 0;
+  bool input_clamped = false;             // an input was non-finite or out of range this period
 };
 
 }  // namespace dct::plant

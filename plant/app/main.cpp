@@ -1,0 +1,125 @@
+// dct-plant-sim: the plant driven by an open-loop launch profile; writes DIR/trace.csv.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "plant/hydraulic_circuit.hpp"
+#include "plant/param_table.hpp"
+#include "plant/plant.hpp"
+#include "scenario.hpp"
+
+namespace {
+
+using dct::plant::PlantOutputs;
+
+constexpr const char* kHeader =
+    "time_s,engine_speed_rad_s,drum_speed_rad_s,hub1_speed_rad_s,hub2_speed_rad_s,"
+    "output_shaft_speed_rad_s,wheel_speed_rad_s,vehicle_speed_m_s,vehicle_accel_m_s2,jerk_m_s3,"
+    "clutch1_pressure_Pa,clutch2_pressure_Pa,clutch1_torque_Nm,clutch2_torque_Nm,"
+    "clutch1_slip_rad_s,clutch2_slip_rad_s,clutch1_state,clutch2_state,throttle_position,"
+    "pedal_position,engine_torque_Nm,solenoid1_command_A,solenoid2_command_A,"
+    "solenoid1_current_A,solenoid2_current_A,line_pressure_Pa,brake_torque_Nm\n";
+
+void WriteRow(std::FILE* f, const PlantOutputs& o, const dct::plant::PlantInputs& in) {
+  std::fprintf(f,
+               "%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
+               "%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+               o.time_s, o.engine_speed_rad_s, o.drum_speed_rad_s, o.input_shaft1_speed_rad_s,
+               o.input_shaft2_speed_rad_s, o.output_shaft_speed_rad_s, o.wheel_speed_rad_s,
+               o.vehicle_speed_m_s, o.vehicle_accel_m_s2, o.jerk_m_s3, o.clutch1_pressure_Pa,
+               o.clutch2_pressure_Pa, o.clutch1_torque_Nm, o.clutch2_torque_Nm,
+               o.clutch1_slip_rad_s, o.clutch2_slip_rad_s, static_cast<int>(o.clutch1_state),
+               static_cast<int>(o.clutch2_state), o.throttle_position, in.pedal_position,
+               o.engine_torque_Nm, in.solenoid1_current_A, in.solenoid2_current_A,
+               o.solenoid1_coil_current_A, o.solenoid2_coil_current_A, o.line_pressure_Pa,
+               o.brake_torque_Nm);
+}
+
+int PrintVfsCurve(const std::string& params_file) {
+  dct::plant::PlantParams p = dct::plant::DefaultParams();
+  if (!params_file.empty()) {
+    auto r = dct::plant::ParamsFromTomlFile(params_file, p);
+    if (!r) {
+      std::fprintf(stderr, "dct-plant-sim: %s\n", r.error().c_str());
+      return 2;
+    }
+    p = r.value();
+  }
+  std::printf("| current (A) | steady clutch pressure (Pa) |\n|---|---|\n");
+  constexpr int kPoints = 24;        // 0 .. 1.15 A in 0.05 A steps
+  constexpr double kStep_A = 0.05;
+  for (int i = 0; i < kPoints; ++i) {
+    const double current = i * kStep_A;
+    std::printf("| %.2f | %.0f |\n", current, dct::plant::SteadyStatePressure_Pa(p, current));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "dct-plant-sim: the 13-body DCT plant driven by an open-loop launch profile.\n"
+      "Writes OUT/trace.csv (units in the column names). See docs/plant-model.md."};
+  std::string scenario_path, out_dir, params_file;
+  bool print_params = false, vfs_curve = false;
+  app.add_option("--scenario", scenario_path, "scenario TOML file")->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "output directory (created)");
+  app.add_flag("--print-params", print_params, "print the parameter table (Markdown) and exit");
+  app.add_flag("--vfs-curve", vfs_curve,
+               "print the steady-state pressure vs current table (Markdown) and exit");
+  app.add_option("--params", params_file, "parameter overrides TOML for --vfs-curve")
+      ->check(CLI::ExistingFile);
+  CLI11_PARSE(app, argc, argv);
+
+  if (print_params) {
+    std::fputs(dct::plant::ParameterTableMarkdown().c_str(), stdout);
+    return 0;
+  }
+  if (vfs_curve) return PrintVfsCurve(params_file);
+  if (scenario_path.empty() || out_dir.empty()) {
+    std::fprintf(stderr, "dct-plant-sim: --scenario FILE and --out DIR are required\n%s",
+                 app.help().c_str());
+    return 2;
+  }
+  auto sc = dct::plant::app::LoadScenario(scenario_path);
+  if (!sc) {
+    std::fprintf(stderr, "dct-plant-sim: %s\n", sc.error().c_str());
+    return 2;
+  }
+  const auto& s = sc.value();
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  const std::string trace_path = (std::filesystem::path(out_dir) / "trace.csv").string();
+  std::FILE* f = std::fopen(trace_path.c_str(), "w");
+  if (f == nullptr) {
+    std::fprintf(stderr, "dct-plant-sim: cannot write %s\n", trace_path.c_str());
+    return 2;
+  }
+  std::fputs(kHeader, f);
+  dct::plant::Plant plant(s.params);
+  const long periods = std::lround(s.duration_s / dct::plant::kExchangePeriod_s);
+  for (long n = 0; n < periods; ++n) {
+    const dct::plant::PlantInputs in =
+        s.InputsAt(static_cast<double>(n) * dct::plant::kExchangePeriod_s);
+    const PlantOutputs& o = plant.Advance(in);
+    if ((n + 1) % s.output_every_ms == 0) WriteRow(f, o, in);
+  }
+  const bool ok = std::fclose(f) == 0;
+  const auto e = plant.energy();
+  const auto& o = plant.outputs();
+  std::printf(
+      "dct-plant-sim: %.3f s simulated -> %s\n  vehicle %.2f m/s, engine %.1f rad/s, clutch1 "
+      "locks %u, breakaways %u\n  energy: engine %.1f J, clutch1 friction %.1f J, clutch2 "
+      "friction %.1f J, residual %.3g J\n",
+      o.time_s, trace_path.c_str(), o.vehicle_speed_m_s, o.engine_speed_rad_s,
+      o.clutch1_lock_events, o.clutch1_breakaway_events, e.engine_work_J, e.clutch1_friction_J,
+      e.clutch2_friction_J, e.Residual_J());
+  if (!ok) {
+    std::fprintf(stderr, "dct-plant-sim: error writing %s\n", trace_path.c_str());
+    return 2;
+  }
+  return 0;
+}

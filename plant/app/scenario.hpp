@@ -1,0 +1,31 @@
+#pragma once
+// Open-loop scenario for dct-plant-sim (format in docs/plant-model.md, "Offline tool").
+#include <string>
+#include <vector>
+
+#include "plant/params.hpp"
+#include "plant/plant_io.hpp"
+#include "plant/result.hpp"
+
+namespace dct::plant::app {
+
+// Piecewise-linear profile over time, clamped at both ends.
+struct Profile {
+  std::vector<double> time_s;
+  std::vector<double> value;
+  double At(double t) const;
+};
+
+struct Scenario {
+  double duration_s = 0.0;
+  int output_every_ms = 1;
+  PlantParams params;
+  Profile pedal, throttle_request, clutch1_current_A, clutch2_current_A, brake_torque_Nm,
+      road_grade;
+  bool throttle_request_active = false;
+  PlantInputs InputsAt(double t) const;
+};
+
+Result<Scenario> LoadScenario(const std::string& path);
+
+}  // namespace dct::plant::app

@@ -1,0 +1,124 @@
+// Clutch hydraulic circuit, equations in docs/plant-model.md section "Hydraulics".
+#include "plant/hydraulic_circuit.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dct::plant {
+
+HydraulicCircuit::HydraulicCircuit(const HydraulicParams& h, const ClutchParams& c,
+                                   double step_s)
+    : h_(h),
+      area_(c.piston_area_m2),
+      kiss_force_N_(c.return_spring_preload_N + c.return_spring_rate_N_m * c.clearance_m),
+      preload_N_(c.return_spring_preload_N),
+      spring_rate_(c.return_spring_rate_N_m),
+      pack_rate_(c.pack_stiffness_N_m),
+      step_s_(step_s),
+      driver_factor_(1.0 - std::exp(-step_s / h.driver_time_constant_s)),
+      orifice_k_(h.discharge_coefficient * std::sqrt(2.0 / h.oil_density_kg_m3)) {}
+
+double HydraulicCircuit::ClampForce_N(double p) const {
+  const double excess = area_ * p - kiss_force_N_;
+  if (excess <= 0.0) return 0.0;
+  // Past the kiss point the return spring and the plate pack share the extra force.
+  return excess * pack_rate_ / (pack_rate_ + spring_rate_);
+}
+
+double HydraulicCircuit::Compliance_m3_Pa(double p) const {
+  // Oil with entrained air (the Simscape "Hydraulic Fluid" formula), per unit control volume.
+  const double pa = h_.atmospheric_pressure_Pa;
+  const double p_abs = std::max(p + pa, 0.1 * pa);
+  const double r = std::pow(pa / p_abs, 1.0 / h_.polytropic_index);
+  const double beta = h_.oil_bulk_modulus_Pa;
+  const double a = h_.air_fraction;
+  const double beta_eff =
+      beta * (1.0 + a * r) / (1.0 + a * r * beta / (h_.polytropic_index * p_abs));
+  double c = h_.control_volume_m3 / beta_eff;
+  // Piston: between preload and kiss on the return spring, then on spring + pack.
+  const double f = area_ * p;
+  if (f > preload_N_) {
+    c += area_ * area_ / (f < kiss_force_N_ ? std::max(spring_rate_, 1e-9) : spring_rate_ + pack_rate_);
+  }
+  // Damper piston between its preload and its stop.
+  if (h_.damper_enabled) {
+    const double full = h_.damper_preload_Pa +
+                        h_.damper_spring_rate_N_m * h_.damper_travel_m / h_.damper_area_m2;
+    if (p > h_.damper_preload_Pa && p < full) {
+      c += h_.damper_area_m2 * h_.damper_area_m2 / h_.damper_spring_rate_N_m;
+    }
+  }
+  return c;
+}
+
+namespace {
+// Turbulent orifice with a laminar region: q = k A dp / (dp^2 + pt^2)^(1/4).
+double Orifice(double k_area, double dp, double pt, double* dq_ddp) {
+  const double s = dp * dp + pt * pt;
+  const double r4 = std::sqrt(std::sqrt(s));
+  *dq_ddp = k_area * (0.5 * dp * dp + pt * pt) / (s * r4);
+  return k_area * dp / r4;
+}
+}  // namespace
+
+double HydraulicCircuit::NetFlow_m3_s(double x, double p, double supply, double* dq_dp) const {
+  const double w = h_.metering_width_m;
+  const double a_sup = w * std::max(0.0, x - h_.supply_open_at_m);
+  const double a_exh = w * std::max(0.0, h_.exhaust_closed_at_m - x);
+  double ds = 0.0, de = 0.0;
+  const double q_sup = Orifice(orifice_k_ * a_sup, supply - p, h_.laminar_transition_Pa, &ds);
+  const double q_exh = Orifice(orifice_k_ * a_exh, p, h_.laminar_transition_Pa, &de);
+  *dq_dp = -ds - de;
+  return q_sup - q_exh;
+}
+
+void HydraulicCircuit::Step(HydraulicState& s, double current_cmd_A, double supply_Pa) const {
+  const double h = step_s_;
+  // Driver: first-order lag, exact for a held command.
+  const double cmd = std::clamp(current_cmd_A, 0.0, h_.max_current_A);
+  s.coil_current_A += (cmd - s.coil_current_A) * driver_factor_;
+  // Spool: m x'' = k_f i - (F0 + k x) - c x' - A_fb p, implicit in spring and damping.
+  const double m = h_.spool_mass_kg;
+  const double k = h_.spool_spring_rate_N_m;
+  const double c = h_.spool_damping_N_s_m;
+  const double f_ext = h_.magnet_force_per_A * s.coil_current_A - h_.spool_spring_preload_N -
+                       h_.feedback_area_m2 * s.pressure_Pa;
+  const double v_new = (s.spool_velocity_m_s + h / m * (f_ext - k * s.spool_position_m)) /
+                       (1.0 + h * c / m + h * h * k / m);
+  double x_new = s.spool_position_m + h * v_new;
+  double v_out = v_new;
+  if (x_new <= 0.0) {  // end stops: inelastic
+    x_new = 0.0;
+    v_out = std::max(0.0, v_out);
+  } else if (x_new >= h_.spool_travel_m) {
+    x_new = h_.spool_travel_m;
+    v_out = std::min(0.0, v_out);
+  }
+  s.spool_position_m = x_new;
+  s.spool_velocity_m_s = v_out;
+  // Pressure: C(p) dp/dt = Q(x, p), linearly implicit: dp = h Q / (C - h dQ/dp).
+  double dq_dp = 0.0;
+  const double q = NetFlow_m3_s(x_new, s.pressure_Pa, supply_Pa, &dq_dp);
+  const double cp = Compliance_m3_Pa(s.pressure_Pa);
+  const double p_new = s.pressure_Pa + h * q / (cp - h * dq_dp);
+  s.pressure_Pa = std::clamp(p_new, 0.0, supply_Pa);  // no cavitation model: gauge >= 0
+}
+
+double SteadyStatePressure_Pa(const PlantParams& p, double current_A) {
+  const double h = 1e-3 / (p.numerics.mech_substeps * p.numerics.hyd_substeps);
+  const HydraulicCircuit circuit(p.hydraulics, p.clutch1, h);
+  constexpr double kSettle_s = 1.0;   // fill plus settling of the slowest case
+  constexpr double kAverage_s = 0.1;  // averaging window at the end
+  HydraulicState s{};
+  const int n_settle = static_cast<int>(kSettle_s / h);
+  const int n_avg = static_cast<int>(kAverage_s / h);
+  for (int i = 0; i < n_settle; ++i) circuit.Step(s, current_A, p.hydraulics.line_pressure_Pa);
+  double sum = 0.0;
+  for (int i = 0; i < n_avg; ++i) {
+    circuit.Step(s, current_A, p.hydraulics.line_pressure_Pa);
+    sum += s.pressure_Pa;
+  }
+  return sum / n_avg;
+}
+
+}  // namespace dct::plant

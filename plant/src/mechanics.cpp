@@ -1,0 +1,249 @@
+// Driveline mechanics: equations of motion, contact (clutch/brake) switching, RK4 sub-step.
+// docs/plant-model.md sections "Equations of motion" and "Clutch states".
+#include <algorithm>
+#include <cmath>
+
+#include "engine.hpp"
+#include "plant/plant.hpp"
+
+namespace dct::plant {
+
+Plant::Ctx Plant::MakeCtx(const PlantInputs& in) const {
+  Ctx c;
+  c.throttle = s_.throttle_position;
+  const double alpha = std::atan(in.road_grade);
+  c.grade_sin = std::sin(alpha);
+  c.grade_cos = std::cos(alpha);
+  const HydraulicParams& h = p_.hydraulics;
+  c.supply_Pa = h.line_pressure_Pa +
+                h.line_ripple_Pa * std::sin(h.line_ripple_per_rev * s_.angle_rad[kEngine]);
+  const ClutchParams* cl[2] = {&p_.clutch1, &p_.clutch2};
+  for (int k = 0; k < 2; ++k) {
+    const double clamp = circuits_[static_cast<std::size_t>(k)].ClampForce_N(
+        s_.hydraulics[static_cast<std::size_t>(k)].pressure_Pa);
+    const double nrf = cl[k]->friction_surfaces * cl[k]->mean_radius_m * clamp;  // eq. 18
+    c.capacity[static_cast<std::size_t>(k)] = nrf;
+    c.static_capacity[static_cast<std::size_t>(k)] = nrf * cl[k]->mu_static;
+    c.mu[static_cast<std::size_t>(k)] = &cl[k]->mu;
+  }
+  for (int k = kBrakeLeft; k <= kBrakeRight; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    c.capacity[i] = c.static_capacity[i] = 0.5 * in.brake_torque_Nm;
+    c.mu[i] = nullptr;
+  }
+  c.mask = 0;
+  for (int k = 0; k < kNumContacts; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (s_.locked[i]) c.mask |= 1U << k;
+    c.dir[i] = s_.slip_direction[i];
+  }
+  return c;
+}
+
+void Plant::Derivative(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Vec>& w,
+                       const Ctx& c, Vec& a, std::array<double, kNumPowers>& power,
+                       std::array<double, kNumContacts>& torque) const {
+  Vec f = Vec::Zero();
+  // Engine
+  const double te = engine::MeanTorque_Nm(p_.engine, c.throttle, w[kEngine]) +
+                    engine::Pulsation_Nm(p_.engine, c.throttle, w[kEngine], q[kEngine]);
+  f[kEngine] += te;
+  power[kPowerEngine] = te * w[kEngine];
+  // Shafts: spring and damper on each twist
+  double p_damp = 0.0;
+  for (const Spring& sp : springs_) {
+    const double twist = sp.gi * q[sp.i] - sp.gj * q[sp.j];
+    const double rate = sp.gi * w[sp.i] - sp.gj * w[sp.j];
+    const double t = sp.k * twist + sp.c * rate;
+    f[sp.i] -= sp.gi * t;
+    f[sp.j] += sp.gj * t;
+    p_damp += sp.c * rate * rate;
+  }
+  power[kPowerDamping] = p_damp;
+  // Road load on each half vehicle: rolling, aero, grade
+  const VehicleParams& v = p_.vehicle;
+  double p_road = 0.0;
+  for (int b : {kVehicleLeft, kVehicleRight}) {
+    const double speed = w[b] * v.tyre_radius_m;
+    const double force = 0.5 * (v.mass_kg * v.gravity_m_s2 *
+                                    (v.rolling_resistance * c.grade_cos *
+                                         std::tanh(speed / v.rolling_smoothing_m_s) +
+                                     c.grade_sin) +
+                                0.5 * v.air_density_kg_m3 * v.drag_area_m2 * speed *
+                                    std::abs(speed));
+    f[b] -= force * v.tyre_radius_m;
+    p_road += force * speed;
+  }
+  power[kPowerRoad] = p_road;
+  // Slipping contacts: kinetic friction, sign of the slip direction
+  const Eigen::Matrix<double, kNumContacts, 1> slip = g_.transpose() * w;
+  Eigen::Matrix<double, kNumContacts, 1> t = Eigen::Matrix<double, kNumContacts, 1>::Zero();
+  for (int k = 0; k < kNumContacts; ++k) {
+    if (c.mask >> k & 1U) continue;
+    const auto i = static_cast<std::size_t>(k);
+    const double mu = c.mu[i] != nullptr ? c.mu[i]->Eval(std::abs(slip[k])) : 1.0;
+    t[k] = c.dir[i] * c.capacity[i] * mu;
+  }
+  f -= g_ * t;
+  // Locked contacts: constraint torques from the equations of motion (W_LL lambda = b)
+  if (c.mask != 0) {
+    const Eigen::Matrix<double, kNumContacts, 1> b = g_.transpose() * inv_inertia_.cwiseProduct(f);
+    const Eigen::Matrix<double, kNumContacts, 1> lambda = w_inv_[c.mask] * b;
+    f -= g_ * lambda;
+    t += lambda;
+  }
+  a = inv_inertia_.cwiseProduct(f);
+  for (int k = 0; k < kNumContacts; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    torque[i] = t[k];
+    power[kPowerFriction + i] = t[k] * slip[k];
+  }
+}
+
+std::array<double, kNumContacts> Plant::ContactTorques(const Ctx& c) const {
+  Vec a;
+  std::array<double, kNumPowers> power{};
+  std::array<double, kNumContacts> torque{};
+  const Eigen::Map<const Vec> q(s_.angle_rad.data()), w(s_.speed_rad_s.data());
+  Derivative(q, w, c, a, power, torque);
+  return torque;
+}
+
+double Plant::ContactSlip(int k) const {
+  const Eigen::Map<const Vec> w(s_.speed_rad_s.data());
+  return g_.col(k).dot(w);
+}
+
+void Plant::SetLocked(Ctx& c, int k, bool locked) {
+  const auto i = static_cast<std::size_t>(k);
+  const bool was = s_.locked[i];
+  s_.locked[i] = locked;
+  if (locked) {
+    c.mask |= 1U << k;
+    if (!was && k <= kClutch2) ++s_.lock_events[i];
+  } else {
+    c.mask &= ~(1U << k);
+    if (was && k <= kClutch2) ++s_.breakaway_events[i];
+  }
+}
+
+// Start of a sub-step: break away locked contacts whose holding torque exceeds the static
+// capacity; lock contacts resting at exactly zero slip whose holding torque fits.
+void Plant::DecideModes(Ctx& c) {
+  for (int iter = 0; iter < kNumContacts && c.mask != 0; ++iter) {
+    const auto t = ContactTorques(c);
+    int worst = -1;
+    double worst_ratio = 1.0;
+    for (int k = 0; k < kNumContacts; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (!(c.mask >> k & 1U)) continue;
+      const double ratio = c.static_capacity[i] > 0.0 ? std::abs(t[i]) / c.static_capacity[i]
+                                                      : HUGE_VAL;
+      if (ratio > worst_ratio) worst = k, worst_ratio = ratio;
+    }
+    if (worst < 0) break;
+    const auto i = static_cast<std::size_t>(worst);
+    SetLocked(c, worst, false);
+    if (t[i] != 0.0) c.dir[i] = s_.slip_direction[i] = t[i] > 0.0 ? 1 : -1;
+  }
+  for (int k = 0; k < kNumContacts; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (s_.locked[i] || c.static_capacity[i] <= 0.0 || ContactSlip(k) != 0.0) continue;
+    TryLock(c, k);
+  }
+}
+
+// Locks contact k if the torque that holds it is within its static capacity.
+void Plant::TryLock(Ctx& c, int k) {
+  const auto i = static_cast<std::size_t>(k);
+  Ctx trial = c;
+  trial.mask |= 1U << k;
+  const auto t = ContactTorques(trial);
+  if (std::abs(t[i]) <= c.static_capacity[i]) {
+    SetLocked(c, k, true);
+  } else if (t[i] != 0.0) {
+    c.dir[i] = s_.slip_direction[i] = t[i] > 0.0 ? 1 : -1;
+  }
+}
+
+// End of a sub-step: a slip that reached or crossed zero is a lock candidate. Velocities are
+// made consistent with the locked set by an impulse that conserves momentum; the kinetic
+// energy it removes is friction work of the newly locking contact.
+void Plant::DetectLocks(Ctx& c) {
+  for (int k = 0; k < kNumContacts; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (s_.locked[i]) continue;
+    const double s = ContactSlip(k);
+    if (c.static_capacity[i] > 0.0 && c.dir[i] * s <= 0.0) {
+      ProjectLocked(c.mask | 1U << k, k);
+      TryLock(c, k);
+    } else if (s != 0.0) {
+      c.dir[i] = s_.slip_direction[i] = s > 0.0 ? 1 : -1;
+    }
+  }
+  if (c.mask != 0) ProjectLocked(c.mask, -1);  // remove round-off drift of locked slips
+}
+
+void Plant::ProjectLocked(unsigned mask, int charged) {
+  Eigen::Map<Vec> w(s_.speed_rad_s.data());
+  const double before = KineticEnergy();
+  const Eigen::Matrix<double, kNumContacts, 1> impulse = w_inv_[mask] * (g_.transpose() * w);
+  w -= inv_inertia_.cwiseProduct(g_ * impulse);
+  if (charged < 0) {
+    for (int k = 0; k < kNumContacts; ++k) {
+      if (mask >> k & 1U) {
+        charged = k;
+        break;
+      }
+    }
+  }
+  s_.friction_J[static_cast<std::size_t>(charged)] += before - KineticEnergy();
+}
+
+void Plant::MechStep(const PlantInputs& in, double h) {
+  // Hydraulics first (they do not depend on the mechanics within a sub-step).
+  const HydraulicParams& hp = p_.hydraulics;
+  const double supply =
+      hp.line_pressure_Pa + hp.line_ripple_Pa * std::sin(hp.line_ripple_per_rev * s_.angle_rad[kEngine]);
+  const double cmd[2] = {in.solenoid1_current_A, in.solenoid2_current_A};
+  for (std::size_t k = 0; k < 2; ++k) {
+    for (int n = 0; n < p_.numerics.hyd_substeps; ++n) {
+      circuits_[k].Step(s_.hydraulics[k], cmd[k], supply);
+    }
+  }
+  // Throttle actuator: first-order lag, exact for the held command.
+  s_.throttle_position += (throttle_cmd_ - s_.throttle_position) *
+                          (1.0 - std::exp(-h / p_.engine.throttle_time_constant_s));
+
+  Ctx c = MakeCtx(in);
+  DecideModes(c);
+
+  // Classical RK4 on angles, speeds and energy accounts, contact modes frozen.
+  Eigen::Map<Vec> q(s_.angle_rad.data()), w(s_.speed_rad_s.data());
+  Vec a1, a2, a3, a4;
+  std::array<double, kNumPowers> p1{}, p2{}, p3{}, p4{};
+  std::array<double, kNumContacts> t{};
+  const Vec q0 = q, w0 = w;
+  Derivative(q0, w0, c, a1, p1, t);
+  const Vec w2 = w0 + 0.5 * h * a1;
+  Derivative(q0 + 0.5 * h * w0, w2, c, a2, p2, t);
+  const Vec w3 = w0 + 0.5 * h * a2;
+  Derivative(q0 + 0.5 * h * w2, w3, c, a3, p3, t);
+  const Vec w4 = w0 + h * a3;
+  Derivative(q0 + h * w3, w4, c, a4, p4, t);
+  q = q0 + h / 6.0 * (w0 + 2.0 * w2 + 2.0 * w3 + w4);
+  w = w0 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+  auto integrate = [&](int n) {
+    const auto i = static_cast<std::size_t>(n);
+    return h / 6.0 * (p1[i] + 2.0 * p2[i] + 2.0 * p3[i] + p4[i]);
+  };
+  s_.engine_work_J += integrate(kPowerEngine);
+  s_.damping_J += integrate(kPowerDamping);
+  s_.road_load_J += integrate(kPowerRoad);
+  for (int k = 0; k < kNumContacts; ++k) {
+    s_.friction_J[static_cast<std::size_t>(k)] += integrate(kPowerFriction + k);
+  }
+  DetectLocks(c);
+}
+
+}  // namespace dct::plant

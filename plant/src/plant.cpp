@@ -1,0 +1,255 @@
+// The plant: structure, exchange period, outputs. Mechanics in mechanics.cpp.
+#include "plant/plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include <Eigen/LU>
+
+#include "engine.hpp"
+#include "noise.hpp"
+
+namespace dct::plant {
+namespace {
+
+constexpr double kMaxCurrentInput_A = 3.27;   // CAN range of the current command
+constexpr double kMaxBrakeTorque_Nm = 2.0e4;  // beyond any service brake
+constexpr double kMaxGrade = 0.6;             // 60 % is beyond any road
+constexpr double kMaxPressureSignal_Pa = 4.095e6;  // CAN range of the pressure signals
+
+double Clamp(double v, double lo, double hi, bool& clamped) {
+  if (!std::isfinite(v)) {
+    clamped = true;
+    return lo > 0.0 ? lo : (hi < 0.0 ? hi : 0.0);
+  }
+  if (v < lo || v > hi) clamped = true;
+  return std::clamp(v, lo, hi);
+}
+
+}  // namespace
+
+Plant::Plant(const PlantParams& params) : p_(params) {
+  if (auto e = Validate(params)) {
+    std::fprintf(stderr, "dct::plant::Plant: invalid parameters: %s\n", e->c_str());
+    std::abort();
+  }
+  BuildStructure();
+  Reset();
+}
+
+Result<Plant> Plant::Create(const PlantParams& params) {
+  if (auto e = Validate(params)) return Result<Plant>::Error(*e);
+  return Plant(params);
+}
+
+void Plant::BuildStructure() {
+  const DrivelineParams& d = p_.driveline;
+  const double i1 = d.gear1_ratio, i2 = d.gear2_ratio;
+  inertia_[kEngine] = d.engine_inertia_kg_m2;
+  inertia_[kFlywheel] = d.flywheel_inertia_kg_m2;
+  inertia_[kDrum] = d.drum_inertia_kg_m2;
+  inertia_[kHub1] = d.hub1_inertia_kg_m2;
+  inertia_[kHub2] = d.hub2_inertia_kg_m2;
+  // Gears mesh rigidly with the output shaft: their inertia reflected by ratio squared.
+  inertia_[kOutput] =
+      d.final_drive_inertia_kg_m2 + i1 * i1 * d.gear1_inertia_kg_m2 + i2 * i2 * d.gear2_inertia_kg_m2;
+  inertia_[kDifferential] = d.differential_inertia_kg_m2;
+  inertia_[kWheelHubLeft] = inertia_[kWheelHubRight] = d.wheel_hub_inertia_kg_m2;
+  const double r = p_.vehicle.tyre_radius_m;
+  inertia_[kVehicleLeft] = inertia_[kVehicleRight] = 0.5 * p_.vehicle.mass_kg * r * r;
+  inv_inertia_ = inertia_.cwiseInverse();
+
+  // Twist of spring n: gi * q[i] - gj * q[j].
+  const double fd = 1.0 / d.final_drive_ratio;
+  springs_ = {{
+      {kEngine, 1.0, kFlywheel, 1.0, d.k1_Nm_rad, d.c_k1_Nm_s_rad},
+      {kFlywheel, 1.0, kDrum, 1.0, d.k2_Nm_rad, d.c_k2_Nm_s_rad},
+      {kHub1, 1.0, kOutput, i1, d.kc1_Nm_rad, d.c_kc1_Nm_s_rad},
+      {kHub2, 1.0, kOutput, i2, d.kc2_Nm_rad, d.c_kc2_Nm_s_rad},
+      {kOutput, fd, kDifferential, 1.0, d.k5_Nm_rad, d.c_k5_Nm_s_rad},
+      {kDifferential, 1.0, kWheelHubLeft, 1.0, d.k6_Nm_rad, d.c_k6_Nm_s_rad},
+      {kDifferential, 1.0, kWheelHubRight, 1.0, d.k6_Nm_rad, d.c_k6_Nm_s_rad},
+      {kWheelHubLeft, 1.0, kVehicleLeft, 1.0, d.k8_Nm_rad, d.c_k8_Nm_s_rad},
+      {kWheelHubRight, 1.0, kVehicleRight, 1.0, d.k8_Nm_rad, d.c_k8_Nm_s_rad},
+  }};
+
+  // Contact directions: slip = g^T w.
+  g_.setZero();
+  g_(kDrum, kClutch1) = 1.0;
+  g_(kHub1, kClutch1) = -1.0;
+  g_(kDrum, kClutch2) = 1.0;
+  g_(kHub2, kClutch2) = -1.0;
+  g_(kWheelHubLeft, kBrakeLeft) = 1.0;
+  g_(kWheelHubRight, kBrakeRight) = 1.0;
+  const Mat4 w = g_.transpose() * inv_inertia_.asDiagonal() * g_;
+  for (unsigned mask = 0; mask < w_inv_.size(); ++mask) {
+    Mat4 sub = Mat4::Identity();
+    for (int a = 0; a < kNumContacts; ++a) {
+      for (int b = 0; b < kNumContacts; ++b) {
+        if ((mask >> a & 1U) && (mask >> b & 1U)) sub(a, b) = w(a, b);
+      }
+    }
+    Mat4 inv = sub.inverse();
+    for (int a = 0; a < kNumContacts; ++a) {
+      if (!(mask >> a & 1U)) inv.row(a).setZero(), inv.col(a).setZero();
+    }
+    w_inv_[mask] = inv;
+  }
+
+  const double h_mech = kExchangePeriod_s / p_.numerics.mech_substeps;
+  const double h_hyd = h_mech / p_.numerics.hyd_substeps;
+  circuits_[0] = HydraulicCircuit(p_.hydraulics, p_.clutch1, h_hyd);
+  circuits_[1] = HydraulicCircuit(p_.hydraulics, p_.clutch2, h_hyd);
+}
+
+void Plant::Reset() {
+  s_ = PlantState{};
+  const double idle = p_.engine.idle_speed_rad_s;
+  s_.speed_rad_s[kEngine] = s_.speed_rad_s[kFlywheel] = s_.speed_rad_s[kDrum] = idle;
+  s_.slip_direction.fill(1);
+  s_.throttle_position = engine::IdleThrottle(p_.engine);
+  s_.governor_integral = s_.throttle_position;  // the governor holds idle air at rest
+  s_.rng_state = static_cast<std::uint64_t>(p_.sensors.noise_seed);
+  s_.kinetic0_J = KineticEnergy();
+  s_.spring0_J = SpringEnergy();
+  const PlantInputs idle_inputs{};
+  UpdateOutputs(idle_inputs, false, 0.0);
+}
+
+void Plant::set_state(const PlantState& s) { s_ = s; }
+
+double Plant::KineticEnergy() const {
+  const Eigen::Map<const Vec> w(s_.speed_rad_s.data());
+  return 0.5 * w.cwiseProduct(w).dot(inertia_);
+}
+
+double Plant::SpringEnergy() const {
+  double e = 0.0;
+  const Eigen::Map<const Vec> q(s_.angle_rad.data());
+  for (const Spring& sp : springs_) {
+    const double twist = sp.gi * q[sp.i] - sp.gj * q[sp.j];
+    e += 0.5 * sp.k * twist * twist;
+  }
+  return e;
+}
+
+EnergyAccounts Plant::energy() const {
+  EnergyAccounts e;
+  e.engine_work_J = s_.engine_work_J;
+  e.kinetic_J = KineticEnergy();
+  e.kinetic0_J = s_.kinetic0_J;
+  e.spring_J = SpringEnergy();
+  e.spring0_J = s_.spring0_J;
+  e.clutch1_friction_J = s_.friction_J[kClutch1];
+  e.clutch2_friction_J = s_.friction_J[kClutch2];
+  e.damping_J = s_.damping_J;
+  e.road_load_J = s_.road_load_J;
+  e.brake_J = s_.friction_J[kBrakeLeft] + s_.friction_J[kBrakeRight];
+  return e;
+}
+
+void Plant::GovernorAndSupply(const PlantInputs& in) {
+  const EngineParams& e = p_.engine;
+  const double err = e.idle_speed_rad_s - s_.speed_rad_s[kEngine];
+  s_.governor_integral = std::clamp(
+      s_.governor_integral + e.governor_ki_per_rad * err * kExchangePeriod_s, 0.0,
+      e.governor_max_throttle);
+  governor_ = std::clamp(e.governor_kp_per_rad_s * err + s_.governor_integral, 0.0,
+                         e.governor_max_throttle);
+  const double request = in.throttle_request_active ? in.throttle_request : in.pedal_position;
+  throttle_cmd_ = std::clamp(request + governor_, 0.0, 1.0);
+}
+
+const PlantOutputs& Plant::Advance(const PlantInputs& raw) {
+  bool clamped = false;
+  PlantInputs in = raw;
+  in.solenoid1_current_A = Clamp(raw.solenoid1_current_A, 0.0, kMaxCurrentInput_A, clamped);
+  in.solenoid2_current_A = Clamp(raw.solenoid2_current_A, 0.0, kMaxCurrentInput_A, clamped);
+  in.throttle_request = Clamp(raw.throttle_request, 0.0, 1.0, clamped);
+  in.pedal_position = Clamp(raw.pedal_position, 0.0, 1.0, clamped);
+  in.brake_torque_Nm = Clamp(raw.brake_torque_Nm, 0.0, kMaxBrakeTorque_Nm, clamped);
+  in.road_grade = Clamp(raw.road_grade, -kMaxGrade, kMaxGrade, clamped);
+
+  const double v_before = VehicleSpeed();
+  GovernorAndSupply(in);
+  const double h = kExchangePeriod_s / p_.numerics.mech_substeps;
+  for (int n = 0; n < p_.numerics.mech_substeps; ++n) MechStep(in, h);
+  ++s_.tick;
+  s_.time_s = static_cast<double>(s_.tick) * kExchangePeriod_s;
+  const double accel = (VehicleSpeed() - v_before) / kExchangePeriod_s;
+  s_.jerk_m_s3 = (accel - s_.vehicle_accel_m_s2) / kExchangePeriod_s;
+  s_.vehicle_accel_m_s2 = accel;
+  UpdateOutputs(in, clamped, governor_);
+  return out_;
+}
+
+double Plant::VehicleSpeed() const {
+  return 0.5 * (s_.speed_rad_s[kVehicleLeft] + s_.speed_rad_s[kVehicleRight]) *
+         p_.vehicle.tyre_radius_m;
+}
+
+void Plant::UpdateOutputs(const PlantInputs& in, bool clamped, double governor) {
+  PlantOutputs& o = out_;
+  const auto& w = s_.speed_rad_s;
+  o.time_s = s_.time_s;
+  o.throttle_position = s_.throttle_position;
+  o.idle_governor_active = governor > 0.0;
+  o.vehicle_speed_m_s = VehicleSpeed();
+  o.vehicle_accel_m_s2 = s_.vehicle_accel_m_s2;
+  o.jerk_m_s3 = s_.jerk_m_s3;
+  const double mean = engine::MeanTorque_Nm(p_.engine, s_.throttle_position, w[kEngine]);
+  o.engine_torque_estimate_Nm = mean;
+  o.engine_torque_Nm = mean + engine::Pulsation_Nm(p_.engine, s_.throttle_position, w[kEngine],
+                                                   s_.angle_rad[kEngine]);
+  // Contact torques at the end state, from the same equations the integrator used.
+  const Ctx c = MakeCtx(in);
+  Vec a;
+  std::array<double, kNumPowers> power{};
+  std::array<double, kNumContacts> torque{};
+  const Eigen::Map<const Vec> q(s_.angle_rad.data()), wv(s_.speed_rad_s.data());
+  Derivative(q, wv, c, a, power, torque);
+  o.clutch1_torque_Nm = torque[kClutch1];
+  o.clutch2_torque_Nm = torque[kClutch2];
+  o.clutch1_slip_rad_s = w[kDrum] - w[kHub1];
+  o.clutch2_slip_rad_s = w[kDrum] - w[kHub2];
+  o.clutch1_pressure_Pa = s_.hydraulics[0].pressure_Pa;
+  o.clutch2_pressure_Pa = s_.hydraulics[1].pressure_Pa;
+  o.clutch1_state = c.capacity[kClutch1] <= 0.0 ? ClutchState::kOpen
+                    : s_.locked[kClutch1]       ? ClutchState::kLocked
+                                                : ClutchState::kSlipping;
+  o.clutch2_state = c.capacity[kClutch2] <= 0.0 ? ClutchState::kOpen
+                    : s_.locked[kClutch2]       ? ClutchState::kLocked
+                                                : ClutchState::kSlipping;
+  o.solenoid1_coil_current_A = s_.hydraulics[0].coil_current_A;
+  o.solenoid2_coil_current_A = s_.hydraulics[1].coil_current_A;
+  o.line_pressure_Pa = c.supply_Pa;
+  o.brake_torque_Nm = torque[kBrakeLeft] + torque[kBrakeRight];
+  o.clutch1_lock_events = s_.lock_events[0];
+  o.clutch2_lock_events = s_.lock_events[1];
+  o.clutch1_breakaway_events = s_.breakaway_events[0];
+  o.clutch2_breakaway_events = s_.breakaway_events[1];
+  o.input_clamped = clamped;
+  // Sensors: resolution, optional deterministic noise, CAN range.
+  const double sn = p_.sensors.speed_noise_rad_s;
+  auto speed = [&](double v) { return sn > 0.0 ? v + sn * Gaussian(s_.rng_state) : v; };
+  o.engine_speed_rad_s = speed(w[kEngine]);
+  o.drum_speed_rad_s = speed(w[kDrum]);
+  o.input_shaft1_speed_rad_s = speed(w[kHub1]);
+  o.input_shaft2_speed_rad_s = speed(w[kHub2]);
+  o.output_shaft_speed_rad_s = speed(w[kOutput]);
+  o.wheel_speed_rad_s = speed(0.5 * (w[kWheelHubLeft] + w[kWheelHubRight]));
+  const HydraulicParams& hp = p_.hydraulics;
+  auto pressure = [&](double v) {
+    if (hp.sensor_noise_Pa > 0.0) v += hp.sensor_noise_Pa * Gaussian(s_.rng_state);
+    if (hp.sensor_resolution_Pa > 0.0) {
+      v = std::round(v / hp.sensor_resolution_Pa) * hp.sensor_resolution_Pa;
+    }
+    return std::clamp(v, 0.0, kMaxPressureSignal_Pa);
+  };
+  o.clutch1_pressure_sensor_Pa = pressure(o.clutch1_pressure_Pa);
+  o.clutch2_pressure_sensor_Pa = pressure(o.clutch2_pressure_Pa);
+}
+
+}  // namespace dct::plant

@@ -1,0 +1,98 @@
+#pragma once
+// THE calibration parameter table: every tunable of the TCU, declared once, PX4 style, with
+// name, unit, minimum, maximum, default and source. The enum, the default block, the range
+// check, docs/controller.md's table and the host serialiser all come from this list.
+//
+// Sources: [plant] = the plant's DefaultParams() (plant/src/param_table.cpp,
+// docs/plant-model.md): the firmware must not include plant headers, so the numbers are
+// copied here and a test in tests/firmware compares nothing with the plant on purpose;
+// [paper], [src: ...], [typical] as in /work/shared/reference/REFERENCE.md; [tuned] = chosen
+// on the closed-loop launches in tests/firmware (docs/controller.md says how).
+//
+// X(ENUM, unit, min, max, default, description)
+
+#define DCT_TCU_CALIBRATION_PARAMS(X)                                                            \
+  /* --- launch mode and driver interpretation ------------------------------------------- */ \
+  X(kLaunchModeDefault, "-", 1, 2, 1,                                                           \
+    "mode when the driver's switch says 'default': 1 ONE_CLUTCH, 2 TWO_CLUTCH [tuned]")          \
+  X(kPedalLaunchThreshold, "1", 0.01, 0.5, 0.05,                                                \
+    "pedal above which a launch starts (brake released) [tuned]")                              \
+  X(kPedalReleaseThreshold, "1", 0.0, 0.4, 0.02,                                                \
+    "pedal below which a running launch aborts [tuned]")                                        \
+  X(kCreepTorque_Nm, "Nm", 0, 60, 0,                                                            \
+    "clutch 1 torque in ready with brake and pedal released (0 = no creep) [tuned]")            \
+  /* --- fill ------------------------------------------------------------------------------ */ \
+  X(kFillCurrent_A, "A", 0, 2, 1.0, "fast-fill current pulse [tuned on the plant's VFS]")      \
+  X(kFillTime_s, "s", 0, 0.5, 0.06, "fast-fill pulse length [tuned]")                          \
+  X(kKissHoldTime_s, "s", 0, 0.5, 0.06, "hold at the kiss point before slip control [tuned]")  \
+  /* --- slip: engine speed target and engine speed control ------------------------------- */ \
+  X(kTargetPedal0, "1", 0, 1, 0.0, "engine speed target table, pedal axis [tuned]")            \
+  X(kTargetPedal1, "1", 0, 1, 0.3, "")                                                          \
+  X(kTargetPedal2, "1", 0, 1, 0.5, "")                                                          \
+  X(kTargetPedal3, "1", 0, 1, 1.0, "")                                                          \
+  X(kTargetSpeed0_rad_s, "rad/s", 50, 700, 110, "engine speed target at kTargetPedal0")        \
+  X(kTargetSpeed1_rad_s, "rad/s", 50, 700, 150, "")                                             \
+  X(kTargetSpeed2_rad_s, "rad/s", 50, 700, 190, "")                                             \
+  X(kTargetSpeed3_rad_s, "rad/s", 50, 700, 290, "")                                             \
+  X(kTargetRate_rad_s2, "rad/s^2", 10, 5000, 250,                                               \
+    "rate limit of the engine speed target (flare build-up) [tuned]")                          \
+  X(kEngineInertia_kg_m2, "kg m^2", 0.05, 5, 0.8,                                               \
+    "engine + flywheel + drum inertia, 0.4 + 0.2 + 0.2 [paper Table 1]")                        \
+  X(kSpeedKp_Nm_per_rad_s, "Nm/(rad/s)", 0, 200, 4.0,                                           \
+    "engine speed controller P gain (clutch torque per rad/s error) [tuned]")                   \
+  X(kSpeedKi_Nm_per_rad, "Nm/rad", 0, 2000, 20.0, "engine speed controller I gain [tuned]")    \
+  X(kClutchTorqueMax_Nm, "Nm", 10, 1000, 450, "upper clamp of the total clutch torque [tuned]") \
+  X(kTorqueRiseRate_Nm_s, "Nm/s", 10, 20000, 1500,                                              \
+    "rise-rate limit of the total clutch torque in slip (jerk) [tuned]")                       \
+  X(kTwoClutchShare, "1", 0, 0.8, 0.4, "clutch 2 share of the torque in TWO_CLUTCH [tuned]")   \
+  X(kClutch2ReleaseTime_s, "s", 0.01, 2, 0.25,                                                  \
+    "clutch 2 torque ramp to zero at the start of synchronisation [tuned]")                     \
+  /* --- throttle during slip ------------------------------------------------------------ */  \
+  X(kIdleSpeed_rad_s, "rad/s", 40, 200, 83.776, "engine idle speed, 800 rpm [plant]")          \
+  X(kStallMargin_rad_s, "rad/s", 0, 100, 15, "engine speed margin over idle kept by the throttle") \
+  X(kStallGain_per_rad_s, "1/(rad/s)", 0, 1, 0.02, "throttle added per rad/s under the margin") \
+  X(kFlareBand_rad_s, "rad/s", 0, 200, 25, "engine speed over target tolerated before cutting")  \
+  X(kFlareGain_per_rad_s, "1/(rad/s)", 0, 1, 0.01, "throttle cut per rad/s of flare over band") \
+  X(kLaunchThrottleMax, "1", 0.05, 1, 1.0, "throttle ceiling during the launch [tuned]")        \
+  /* --- synchronisation and lock-up ------------------------------------------------------ */ \
+  X(kSyncEntrySlip_rad_s, "rad/s", 5, 200, 35, "clutch 1 slip at which synchronisation starts") \
+  X(kSyncTimeMin_s, "s", 0.05, 3, 0.2, "shortest slip-to-zero trajectory")                     \
+  X(kSyncTimeMax_s, "s", 0.05, 3, 0.8, "longest slip-to-zero trajectory")                      \
+  X(kLockSlip_rad_s, "rad/s", 0.1, 20, 2.0, "clutch 1 slip under which lock-up is declared")   \
+  X(kLockConfirmTime_s, "s", 0, 0.2, 0.02, "time under kLockSlip before locked")                \
+  X(kHoldMargin, "1", 1, 3, 1.3, "locked: clutch torque capacity / engine torque estimate")    \
+  X(kHoldOffset_Nm, "Nm", 0, 200, 40, "locked: capacity added to the margin")                  \
+  X(kHoldRampRate_Nm_s, "Nm/s", 10, 20000, 800, "locked: ramp from lock-up to hold capacity")  \
+  X(kHandbackRate_per_s, "1/s", 0.05, 20, 1.5, "throttle ramp toward the pedal after lock-up") \
+  X(kHandbackTolerance, "1", 0.0005, 0.1, 0.004, "throttle-pedal gap that ends the hand-back") \
+  X(kAbortRampRate_Nm_s, "Nm/s", 10, 50000, 3000, "abort: clutch torque ramp to zero")         \
+  /* --- actuation: clutch geometry (torque -> pressure) ----------------------------------- */ \
+  X(kClutch1Surfaces, "-", 1, 24, 8, "clutch 1 friction surfaces N_s [plant]")                 \
+  X(kClutch1MeanRadius_m, "m", 0.03, 0.3, 0.09, "clutch 1 mean radius R_m [plant]")           \
+  X(kClutch1Mu, "1", 0.03, 0.5, 0.12, "clutch 1 friction estimate [plant mu(slip) mid-curve]")   \
+  X(kClutch1PistonArea_m2, "m^2", 1e-4, 0.05, 0.008, "clutch 1 piston area [plant]")         \
+  X(kClutch1KissPressure_Pa, "Pa", 0, 1e6, 1.5e5,                                               \
+    "clutch 1 pressure at the kiss point (return spring) [plant]")                              \
+  X(kClutch2Surfaces, "-", 1, 24, 8, "clutch 2 friction surfaces N_s [plant]")                 \
+  X(kClutch2MeanRadius_m, "m", 0.03, 0.3, 0.09, "clutch 2 mean radius R_m [plant]")           \
+  X(kClutch2Mu, "1", 0.03, 0.5, 0.12, "clutch 2 friction estimate [plant]")                    \
+  X(kClutch2PistonArea_m2, "m^2", 1e-4, 0.05, 0.008, "clutch 2 piston area [plant]")         \
+  X(kClutch2KissPressure_Pa, "Pa", 0, 1e6, 1.5e5, "clutch 2 kiss-point pressure [plant]")     \
+  X(kPressureMax_Pa, "Pa", 1e5, 4e6, 1.6e6, "clutch pressure ceiling [typical 0-16 bar]")      \
+  /* --- actuation: inverse VFS characteristic (pressure -> current), both circuits ------- */ \
+  X(kVfsPressure0_Pa, "Pa", 0, 4e6, 0, "inverse VFS table, pressure axis [plant steady state]") \
+  X(kVfsPressure1_Pa, "Pa", 0, 4e6, 2e5, "")                                                    \
+  X(kVfsPressure2_Pa, "Pa", 0, 4e6, 4e5, "")                                                    \
+  X(kVfsPressure3_Pa, "Pa", 0, 4e6, 6e5, "")                                                    \
+  X(kVfsPressure4_Pa, "Pa", 0, 4e6, 8e5, "")                                                    \
+  X(kVfsPressure5_Pa, "Pa", 0, 4e6, 1.0e6, "")                                                  \
+  X(kVfsPressure6_Pa, "Pa", 0, 4e6, 1.2e6, "")                                                  \
+  X(kVfsPressure7_Pa, "Pa", 0, 4e6, 1.6e6, "")                                                  \
+  X(kVfsCurrent0_A, "A", 0, 2, 0.0, "current giving kVfsPressure0 [plant steady state]")       \
+  X(kVfsCurrent1_A, "A", 0, 2, 0.2, "")                                                         \
+  X(kVfsCurrent2_A, "A", 0, 2, 0.3, "")                                                         \
+  X(kVfsCurrent3_A, "A", 0, 2, 0.4, "")                                                         \
+  X(kVfsCurrent4_A, "A", 0, 2, 0.5, "")                                                         \
+  X(kVfsCurrent5_A, "A", 0, 2, 0.6, "")                                                         \
+  X(kVfsCurrent6_A, "A", 0, 2, 0.7, "")                                                         \
+  X(kVfsCurrent7_A, "A", 0, 2, 0.9, "")

@@ -1,0 +1,293 @@
+#pragma once
+// LaunchController definitions; included only by the per-arithmetic instantiation sources
+// (firmware/src/instantiate_*.cpp), so each firmware library holds one arithmetic's code.
+
+#include "tcu/actuation.hpp"
+#include "tcu/interpolation.hpp"
+#include "tcu/launch_controller.hpp"
+
+namespace dct::tcu {
+
+namespace lc_detail {
+inline constexpr std::uint32_t kMinSlipTicks = 50;  // slip phase lasts at least 50 ms
+inline constexpr double kClutchTaskPeriod_s = 0.001;
+inline constexpr double kRateWindow_s = (kRateWindowTicks - 1) * kClutchTaskPeriod_s;
+inline constexpr double kMinSlipDecel_rad_s2 = 1.0;  // floor of the sync-duration estimate
+
+inline constexpr LaunchMode EffectiveMode(std::uint8_t request, LaunchMode calibration) {
+  if (request == 1) return LaunchMode::kOneClutch;
+  if (request == 2) return LaunchMode::kTwoClutch;
+  return calibration;
+}
+}  // namespace lc_detail
+
+template <class A>
+void LaunchController<A>::Reset(const ControllerParams<A>& p) {
+  s_ = ControllerState<A>{};
+  s_.mode = p.default_mode;
+}
+
+template <class A>
+void LaunchController<A>::EnterSafe() {
+  Enter(Phase::kSafe);
+  s_.total_torque = Torque{};
+  for (int k = 0; k < 2; ++k) {
+    s_.clutch_torque[k] = Torque{};
+    s_.engaged[k] = false;
+    s_.current[k] = typename A::Current{};
+  }
+  s_.throttle = typename A::Ratio{};
+  s_.throttle_active = true;
+}
+
+template <class A>
+void LaunchController<A>::Enter(Phase phase) {
+  s_.phase = phase;
+  s_.phase_ticks = 0;
+  s_.lock_ticks = 0;
+}
+
+// ---------------------------------------------------------------------------------------
+// 10 ms strategy task
+// ---------------------------------------------------------------------------------------
+template <class A>
+void LaunchController<A>::StrategyStep(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  if (s_.phase == Phase::kSafe) {
+    EnterSafe();
+    return;
+  }
+  s_.engine_torque = in.engine_torque;
+  s_.target_final = Interpolate<A>(p.target_pedal, p.target_speed, in.pedal);
+  const LaunchMode requested = lc_detail::EffectiveMode(in.launch_mode_request, p.default_mode);
+  switch (s_.phase) {
+    case Phase::kReady:
+      s_.mode = requested;
+      if (!in.brake_pressed && in.pedal > p.pedal_launch) {
+        Enter(Phase::kFill);
+        s_.engaged[0] = true;
+        s_.engaged[1] = s_.mode == LaunchMode::kTwoClutch;
+        s_.clutch_torque[0] = s_.clutch_torque[1] = Torque{};
+      }
+      break;
+    case Phase::kFill:
+    case Phase::kSlip:
+    case Phase::kSync:
+      if (in.brake_pressed || in.pedal < p.pedal_release || requested != s_.mode) {
+        Enter(Phase::kAbort);
+      }
+      break;
+    case Phase::kLocked:
+      if (in.engine_speed < p.idle_speed - p.stall_margin) Enter(Phase::kAbort);
+      break;
+    case Phase::kAbort:
+    case Phase::kSafe:
+      break;
+  }
+  Throttle(in, p);
+}
+
+template <class A>
+void LaunchController<A>::Throttle(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  using Ratio = typename A::Ratio;
+  switch (s_.phase) {
+    case Phase::kFill:
+    case Phase::kSlip:
+    case Phase::kSync: {
+      const Speed reference = s_.phase == Phase::kFill ? s_.target_final : s_.target;
+      const Speed flare = Max(in.engine_speed - (reference + p.flare_band), Speed{});
+      const Speed stall = Max(p.idle_speed + p.stall_margin - in.engine_speed, Speed{});
+      const Ratio base = Min(in.pedal, p.throttle_max);
+      const Ratio request =
+          base - Cast<Ratio>(p.flare_gain * flare) + Cast<Ratio>(p.stall_gain * stall);
+      s_.throttle = Clamp(request, Ratio{}, p.throttle_max);
+      s_.throttle_active = true;
+      break;
+    }
+    case Phase::kLocked:
+      if (s_.throttle_active) {  // hand back: ramp to the pedal, then release the request
+        s_.throttle += Clamp(in.pedal - s_.throttle, -p.handback_step, p.handback_step);
+        if (Abs(in.pedal - s_.throttle) <= p.handback_tolerance) s_.throttle_active = false;
+      }
+      if (!s_.throttle_active) s_.throttle = in.pedal;
+      break;
+    case Phase::kReady:
+    case Phase::kAbort:
+      s_.throttle = in.pedal;
+      s_.throttle_active = false;
+      break;
+    case Phase::kSafe:
+      break;
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// 1 ms clutch task
+// ---------------------------------------------------------------------------------------
+template <class A>
+void LaunchController<A>::ClutchStep(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  if (s_.phase == Phase::kSafe) return;
+  ++s_.phase_ticks;
+  UpdateRings(in);
+  switch (s_.phase) {
+    case Phase::kReady: {
+      const bool creep = p.creep_torque > Torque{} && !in.brake_pressed;
+      s_.engaged[0] = creep;
+      s_.engaged[1] = false;
+      s_.clutch_torque[0] = creep ? p.creep_torque : Torque{};
+      s_.clutch_torque[1] = Torque{};
+      s_.total_torque = s_.clutch_torque[0];
+      break;
+    }
+    case Phase::kFill: StepFill(in, p); break;
+    case Phase::kSlip: StepSlip(in, p); break;
+    case Phase::kSync: StepSync(in, p); break;
+    case Phase::kLocked: StepLocked(in, p); break;
+    case Phase::kAbort: StepAbort(p); break;
+    case Phase::kSafe: break;
+  }
+  Actuate(in, p);
+}
+
+template <class A>
+void LaunchController<A>::UpdateRings(const SensorInputs<A>& in) {
+  s_.slip_ring[s_.ring_index] = in.drum_speed - in.shaft1_speed;
+  s_.hub_ring[s_.ring_index] = in.shaft1_speed;
+  s_.ring_index = static_cast<std::uint8_t>((s_.ring_index + 1) % kRateWindowTicks);
+  if (s_.ring_fill < kRateWindowTicks) ++s_.ring_fill;
+}
+
+// d/dt over the ring: (newest - oldest) / 9 ms; 0 until the ring is full.
+template <class A>
+typename A::Accel LaunchController<A>::RingRate(const Speed (&ring)[kRateWindowTicks]) const {
+  using Time = typename A::Time;
+  constexpr Time kWindow = Lit<Time>(lc_detail::kRateWindow_s);
+  if (s_.ring_fill < kRateWindowTicks) return typename A::Accel{};
+  const Speed oldest = ring[s_.ring_index];
+  const Speed newest = ring[(s_.ring_index + kRateWindowTicks - 1) % kRateWindowTicks];
+  return Div<typename A::Accel>(newest - oldest, kWindow);
+}
+
+template <class A>
+void LaunchController<A>::StepFill(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  if (s_.phase_ticks < p.fill_ticks + p.kiss_hold_ticks) return;
+  Enter(Phase::kSlip);
+  s_.target = in.drum_speed;  // the target ramps from where the engine is
+  s_.speed_pi.Reset();
+  s_.total_torque = Torque{};
+  s_.share = s_.mode == LaunchMode::kTwoClutch ? p.two_clutch_share : typename A::Ratio{};
+}
+
+// Engine (drum) speed control through the total clutch torque:
+//   T = clamp(T_e - J_e * d(target)/dt + Kp e + Ki int e, 0, min(T_max, T_prev + rise))
+//   e = drum speed - target (engine above target -> more clutch torque).
+template <class A>
+void LaunchController<A>::SpeedControl(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  const Torque feedforward = s_.engine_torque - Cast<Torque>(p.engine_inertia * s_.target_rate);
+  typename ControllerParams<A>::SpeedPi::Gains gains = p.speed_pi;
+  gains.out_max = Min(p.speed_pi.out_max, s_.total_torque + p.torque_rise_step);
+  s_.total_torque = s_.speed_pi.Step(in.drum_speed - s_.target, feedforward, gains);
+  // Clutch 2 carries its share only while its drum side runs faster than its hub, so it can
+  // never transmit torque backwards through 2nd gear.
+  Torque t2 = Cast<Torque>(s_.share * s_.total_torque);
+  if (in.drum_speed - in.shaft2_speed <= p.lock_slip) t2 = Torque{};
+  s_.clutch_torque[1] = t2;
+  s_.clutch_torque[0] = s_.total_torque - t2;
+}
+
+template <class A>
+void LaunchController<A>::StepSlip(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  const Speed gap = s_.target_final - s_.target;
+  if (gap > p.target_step) {
+    s_.target += p.target_step;
+    s_.target_rate = p.target_rate;
+  } else if (gap < -p.target_step) {
+    s_.target -= p.target_step;
+    s_.target_rate = -p.target_rate;
+  } else {
+    s_.target = s_.target_final;
+    s_.target_rate = typename A::Accel{};
+  }
+  SpeedControl(in, p);
+  const Speed slip = in.drum_speed - in.shaft1_speed;
+  if (s_.phase_ticks < lc_detail::kMinSlipTicks || slip >= p.sync_entry_slip) return;
+  // Slip-to-zero trajectory s*(tau) = s0 (1 - tau/T)^2: its initial slope -2 s0 / T matches
+  // the slip's present rate, so the slip acceleration has no step at the start either.
+  using Accel = typename A::Accel;
+  constexpr Accel kMinDecel = Lit<Accel>(lc_detail::kMinSlipDecel_rad_s2);
+  const Accel decel = Max(-RingRate(s_.slip_ring), kMinDecel);
+  const Speed slip0 = Max(slip, Speed{});
+  s_.sync_slip0 = slip0;
+  s_.sync_duration =
+      Clamp(Div<typename A::Time>(slip0 + slip0, decel), p.sync_time_min, p.sync_time_max);
+  s_.sync_elapsed = typename A::Time{};
+  Enter(Phase::kSync);
+}
+
+template <class A>
+void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  using Ratio = typename A::Ratio;
+  using Time = typename A::Time;
+  constexpr Time kPeriod = Lit<Time>(lc_detail::kClutchTaskPeriod_s);
+  constexpr Ratio kOne = Lit<Ratio>(1.0);
+  s_.sync_elapsed = Min(s_.sync_elapsed + kPeriod, s_.sync_duration);
+  const Ratio r = Max(kOne - Div<Ratio>(s_.sync_elapsed, s_.sync_duration), Ratio{});
+  const Speed slip_target = Cast<Speed>(Cast<Ratio>(r * r) * s_.sync_slip0);
+  const Speed r_slip0 = Cast<Speed>(r * s_.sync_slip0);
+  const typename A::Accel slip_target_rate = -Div<typename A::Accel>(r_slip0 + r_slip0,
+                                                                     s_.sync_duration);
+  s_.target = in.shaft1_speed + slip_target;
+  s_.target_rate = RingRate(s_.hub_ring) + slip_target_rate;
+  s_.share = Max(s_.share - p.share_release_step, Ratio{});
+  SpeedControl(in, p);
+  const bool clutch2_released = s_.share == Ratio{};
+  if (clutch2_released) s_.engaged[1] = false;
+  const Speed slip = in.drum_speed - in.shaft1_speed;
+  s_.lock_ticks = (clutch2_released && Abs(slip) < p.lock_slip) ? s_.lock_ticks + 1 : 0U;
+  if (s_.lock_ticks < p.lock_confirm_ticks) return;
+  Enter(Phase::kLocked);
+  s_.clutch_torque[1] = Torque{};
+  s_.engaged[1] = false;
+}
+
+// Locked: clutch 1 capacity ramps to margin * max(T_e, 0) + offset; clutch 2 open.
+template <class A>
+void LaunchController<A>::StepLocked(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  (void)in;
+  const Torque hold =
+      Cast<Torque>(p.hold_margin * Max(s_.engine_torque, Torque{})) + p.hold_offset;
+  Torque& t1 = s_.clutch_torque[0];
+  t1 += Clamp(hold - t1, -p.hold_step, p.hold_step);
+  s_.clutch_torque[1] = Torque{};
+  s_.engaged[1] = false;
+  s_.total_torque = t1;
+}
+
+template <class A>
+void LaunchController<A>::StepAbort(const ControllerParams<A>& p) {
+  for (int k = 0; k < 2; ++k) {
+    s_.clutch_torque[k] = Max(s_.clutch_torque[k] - p.abort_step, Torque{});
+  }
+  s_.total_torque = s_.clutch_torque[0] + s_.clutch_torque[1];
+  if (s_.total_torque == Torque{}) {
+    Enter(Phase::kReady);
+    s_.engaged[0] = s_.engaged[1] = false;
+  }
+}
+
+template <class A>
+void LaunchController<A>::Actuate(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  (void)in;
+  for (int k = 0; k < 2; ++k) {
+    const ClutchActuationParams<A>& a = p.clutch[k];
+    if (!s_.engaged[k]) {
+      s_.current[k] = typename A::Current{};
+    } else if (s_.phase == Phase::kFill) {
+      s_.current[k] = s_.phase_ticks <= p.fill_ticks ? p.fill_current
+                                                     : PressureToCurrent<A>(a.kiss_pressure, a);
+    } else {
+      s_.current[k] = TorqueToCurrent<A>(s_.clutch_torque[k], a);
+    }
+  }
+}
+
+}  // namespace dct::tcu

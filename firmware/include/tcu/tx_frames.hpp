@@ -1,0 +1,66 @@
+#pragma once
+// The frames the firmware sends itself (the solenoid currents go through the HAL solenoid
+// driver; in SIL the host backend packs TCU_SOLENOID_CMD). Signals saturate at their
+// declared range; E2E counter and CRC are added last.
+
+#include <cstdint>
+
+#include "catalogue/e2e.hpp"
+#include "catalogue/messages.hpp"
+#include "catalogue/signal_codec.hpp"
+#include "hal/can_frame.hpp"
+#include "tcu/arithmetic.hpp"
+#include "tcu/signal_scale.hpp"
+
+namespace dct::tcu {
+
+template <class A>
+[[nodiscard]] constexpr hal::CanFrame PackEngineRequest(typename A::Ratio throttle, bool active,
+                                                        can::E2eSender& sender) {
+  namespace s = can::tcu_engine_request;
+  hal::CanFrame f;
+  f.id = can::kTcuEngineRequest.id;
+  f.dlc = can::kTcuEngineRequest.dlc;
+  can::InsertRaw(f.data, s::kThrottleRequest,
+                 static_cast<std::uint32_t>(ToScaled<SignalScale<s::kThrottleRequest>>(throttle)));
+  can::InsertRaw(f.data, s::kRequestActive, active ? 1U : 0U);
+  sender.Protect(can::kTcuEngineRequest, f);
+  return f;
+}
+
+template <class A>
+struct StatusFields {
+  std::uint8_t phase = 0;
+  std::uint8_t launch_mode = 0;
+  bool fault_latched = false;
+  std::uint8_t diagnostic_code = 0;
+  std::uint32_t overrun_count = 0;  // saturates at 255 on the bus
+  typename A::Torque clutch1_torque_target{};
+  typename A::Torque clutch2_torque_target{};
+};
+
+template <class A>
+[[nodiscard]] constexpr hal::CanFrame PackStatus(const StatusFields<A>& v,
+                                                 can::E2eSender& sender) {
+  namespace s = can::tcu_status;
+  constexpr std::uint32_t kOverrunMax = 255;
+  hal::CanFrame f;
+  f.id = can::kTcuStatus.id;
+  f.dlc = can::kTcuStatus.dlc;
+  can::InsertRaw(f.data, s::kPhase, v.phase);
+  can::InsertRaw(f.data, s::kLaunchMode, v.launch_mode);
+  can::InsertRaw(f.data, s::kFaultLatched, v.fault_latched ? 1U : 0U);
+  can::InsertRaw(f.data, s::kDiagnosticCode, v.diagnostic_code);
+  can::InsertRaw(f.data, s::kOverrunCount,
+                 v.overrun_count > kOverrunMax ? kOverrunMax : v.overrun_count);
+  can::InsertRaw(f.data, s::kClutch1TorqueTarget,
+                 static_cast<std::uint32_t>(
+                     ToScaled<SignalScale<s::kClutch1TorqueTarget>>(v.clutch1_torque_target)));
+  can::InsertRaw(f.data, s::kClutch2TorqueTarget,
+                 static_cast<std::uint32_t>(
+                     ToScaled<SignalScale<s::kClutch2TorqueTarget>>(v.clutch2_torque_target)));
+  sender.Protect(can::kTcuStatus, f);
+  return f;
+}
+
+}  // namespace dct::tcu

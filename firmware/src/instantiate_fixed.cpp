@@ -1,0 +1,8 @@
+// The fixed-point build of the firmware algorithms (tcu::FixedArith).
+#include "tcu/launch_controller_impl.hpp"
+#include "tcu/rx_monitor_impl.hpp"
+
+namespace dct::tcu {
+template class RxMonitor<FixedArith>;
+template class LaunchController<FixedArith>;
+}  // namespace dct::tcu

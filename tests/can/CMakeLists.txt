@@ -7,3 +7,15 @@ dct_add_gtest(can_codec_test unit
 dct_add_gtest(can_transport_test unit
   SOURCES inproc_bus_test.cpp address_test.cpp udp_wire_test.cpp candump_log_test.cpp
   LIBS dct_hal_host)
+add_library(dct_can_test_support STATIC support/netns.cpp support/child_process.cpp)
+target_include_directories(dct_can_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+dct_set_warnings(dct_can_test_support)
+dct_add_gtest(can_udp_python_test sil
+  SOURCES udp_python_test.cpp
+  LIBS dct_hal_host dct_can_test_support)
+# Copied into the VM by tests/vm (target name is part of that contract): statically linked
+# when not sanitizing, so the guest needs no libraries.
+dct_add_gtest(socketcan_test unit SOURCES socketcan_test.cpp LIBS dct_hal_host TIMEOUT 120)
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  target_link_options(socketcan_test PRIVATE -static)
+endif()

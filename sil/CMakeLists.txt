@@ -1,2 +1,41 @@
-# sil/: the SIL processes (dct-plant, dct-tcu, dct-sil) and the launch report.
-add_subdirectory(bridge)
+# sil/: the SIL processes (dct-plant, dct-tcu, dct-sil), their lockstep protocol, scenarios,
+# results (trace.csv, metrics.json, bus.log) and the launch report. See docs/sil.md.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bridge/CMakeLists.txt)
+  add_subdirectory(bridge)
+endif()
+
+# Every SIL binary lands in build/<preset>/sil/ so scripts and tests find them.
+set(DCT_SIL_BIN_DIR ${CMAKE_BINARY_DIR}/sil CACHE INTERNAL "Where the SIL executables go")
+
+# Scenario files, trace and metrics writers, the lockstep protocol: no plant, no firmware.
+add_library(dct_sil_core STATIC
+  core/src/scenario.cpp
+  core/src/trace.cpp
+  core/src/launch_metrics.cpp
+  core/src/lockstep.cpp
+  core/src/faults.cpp
+  core/src/pacer.cpp
+  core/src/bus_log.cpp
+  core/src/tcu_runner.cpp)
+target_include_directories(dct_sil_core PUBLIC core/include)
+target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host
+                      tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_compile_features(dct_sil_core PUBLIC cxx_std_20)
+dct_set_warnings(dct_sil_core)
+
+# The host Board the firmware runs on in the TCU process (needs only the HAL interfaces).
+add_library(dct_sil_board STATIC tcu/src/sil_board.cpp)
+target_include_directories(dct_sil_board PUBLIC tcu/include)
+target_link_libraries(dct_sil_board PUBLIC dct_hal dct_catalogue)
+target_compile_features(dct_sil_board PUBLIC cxx_std_20)
+dct_set_warnings(dct_sil_board)
+
+# The plant process's work: scenario driver, plant model, bridge, records, loops.
+if(TARGET dct_plant AND TARGET dct_sil_bridge)
+  add_library(dct_sil_plant_node STATIC
+    plant_node/src/plant_node.cpp
+    plant_node/src/plant_runner.cpp)
+  target_include_directories(dct_sil_plant_node PUBLIC plant_node/include)
+  target_link_libraries(dct_sil_plant_node PUBLIC dct_sil_core dct_sil_bridge dct_plant)
+  dct_set_warnings(dct_sil_plant_node)
+endif()

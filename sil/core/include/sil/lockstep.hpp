@@ -1,0 +1,122 @@
+#pragma once
+// The lockstep protocol over any CAN transport (docs/sil.md, "Lockstep protocol").
+//
+// Per 1 ms tick k the plant sends its sensor frames, then SIL_SYNC{Tick = k mod 2^16,
+// FramesInTick = n}. The TCU collects frames until SIL_SYNC; when the tick number is the
+// one it expects and it holds exactly n frames, it steps the firmware once, sends its frames
+// and SIL_ACK{Tick = k} (plus FramesInTick when the catalogue's SIL_ACK has that field).
+// The plant integrates only after the matching ACK.
+//
+// Losses are detected, never ignored: a count mismatch or a missing ACK makes the plant
+// resend the whole tick (identical bytes, so E2E counters do not advance); a SYNC for the
+// tick the TCU already stepped means its answer was lost, so it resends the stored answer.
+// Frames of an older tick (late duplicates) are recognised by their ACK's tick number and
+// dropped. Every such event is counted. Bounded: after max_resends for one tick (or the
+// startup timeout for the first) the link fails with a message naming the tick.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hal/can_frame.hpp"
+#include "hal_host/transport.hpp"
+
+namespace dct::sil {
+
+struct LockstepOptions {
+  std::chrono::microseconds ack_timeout{50'000};      // wall time before a tick is resent
+  int max_resends = 40;                               // per tick once the TCU has answered
+  std::chrono::microseconds startup_timeout{15'000'000};  // for the TCU's first answer
+};
+
+struct LockstepCounters {
+  std::uint64_t ticks = 0;             // ticks completed
+  std::uint64_t resends = 0;           // ticks sent again (plant side)
+  std::uint64_t ack_timeouts = 0;      // no matching ACK within ack_timeout
+  std::uint64_t count_mismatches = 0;  // frames received != FramesInTick
+  std::uint64_t stale_acks = 0;        // ACKs (and their frames) of an older tick, dropped
+  std::uint64_t duplicate_ticks = 0;   // TCU side: SYNC of a tick already stepped
+  std::uint64_t out_of_sequence = 0;   // TCU side: SYNC of an unexpected tick
+  std::uint64_t foreign_frames = 0;    // frames of neither side of the protocol
+  std::uint64_t injected_losses = 0;   // frames the fault injection kept off the wire
+};
+
+enum class LinkResult : std::uint8_t { kOk, kTimeout, kTransportError };
+
+// Plant side: drives time.
+class LockstepPlantLink {
+ public:
+  // Runs the peer in the same thread (in-process SIL) while the link waits.
+  using Pump = std::function<void()>;
+
+  LockstepPlantLink(hal_host::CanTransport& bus, LockstepOptions options);
+
+  // Sends the tick and waits for the TCU's answer; tcu_frames gets its frames (not the ACK).
+  [[nodiscard]] LinkResult ExchangeTick(std::uint64_t tick, std::span<const hal::CanFrame> frames,
+                                        std::vector<hal::CanFrame>& tcu_frames,
+                                        const Pump& pump = {});
+
+  // Fault injection: the first transmission of frame `id` in tick `tick` is not sent, as if
+  // the bus lost it. The protocol must notice and resend.
+  void LoseOnce(std::uint32_t id, std::uint64_t tick);
+
+  [[nodiscard]] const LockstepCounters& counters() const { return counters_; }
+  [[nodiscard]] const std::string& error() const { return error_; }
+
+ private:
+  enum class Wait : std::uint8_t { kAcked, kResend, kError };
+  [[nodiscard]] bool SendTick(std::uint64_t tick, std::span<const hal::CanFrame> frames,
+                              bool first_attempt);
+  [[nodiscard]] Wait AwaitAck(std::uint64_t tick, std::vector<hal::CanFrame>& tcu_frames,
+                              const Pump& pump);
+
+  hal_host::CanTransport& bus_;
+  LockstepOptions options_;
+  LockstepCounters counters_;
+  bool peer_seen_ = false;
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> lose_once_;
+  std::string error_;
+};
+
+// TCU side: steps once per tick.
+class LockstepTcuLink {
+ public:
+  explicit LockstepTcuLink(hal_host::CanTransport& bus);
+
+  // Waits up to `timeout` (0: only what is already received) for the next complete tick.
+  // kOk: `frames` holds the plant's frames of tick `tick()`; then call CompleteTick.
+  [[nodiscard]] LinkResult WaitTick(std::vector<hal::CanFrame>& frames,
+                                    std::chrono::microseconds timeout);
+  // Sends the firmware's frames of the tick, then SIL_ACK; keeps them for a resend.
+  [[nodiscard]] LinkResult CompleteTick(std::span<const hal::CanFrame> outputs);
+
+  [[nodiscard]] std::uint64_t tick() const { return current_; }
+  [[nodiscard]] const LockstepCounters& counters() const { return counters_; }
+  [[nodiscard]] const std::string& error() const { return error_; }
+
+ private:
+  enum class Sync : std::uint8_t { kDeliver, kIgnored, kError };
+  [[nodiscard]] Sync OnSync(const hal::CanFrame& sync, std::vector<hal::CanFrame>& frames);
+  [[nodiscard]] bool SendAnswer();
+
+  hal_host::CanTransport& bus_;
+  LockstepCounters counters_;
+  std::uint64_t expected_ = 0;  // next tick to step
+  std::uint64_t current_ = 0;   // tick being stepped (valid between WaitTick and Complete)
+  bool have_answer_ = false;
+  std::vector<hal::CanFrame> pending_;  // plant frames since the last SYNC
+  std::vector<hal::CanFrame> answer_;   // last tick's outputs + ACK
+  std::string error_;
+};
+
+// Frame builders and readers for SIL_SYNC / SIL_ACK.
+[[nodiscard]] hal::CanFrame MakeSync(std::uint64_t tick, std::size_t frames_in_tick);
+[[nodiscard]] hal::CanFrame MakeAck(std::uint64_t tick, std::size_t frames_in_tick);
+[[nodiscard]] std::uint16_t FrameTick(const hal::CanFrame& sync_or_ack);
+// FramesInTick of a SYNC, or of an ACK whose catalogue entry carries it; -1 when absent.
+[[nodiscard]] int FrameCount(const hal::CanFrame& sync_or_ack);
+
+}  // namespace dct::sil

@@ -1,0 +1,66 @@
+#pragma once
+// A SIL scenario: what the driver does, the road, the launch mode, how long to run, plant
+// parameter overrides and which calibration the TCU uses. Loaded from TOML (format in
+// docs/sil.md); every error names the offending field, e.g.
+//   "scenario.toml: driver.pedal[2]: time 0.4 s is not after the previous point (0.5 s)".
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace dct::sil {
+
+enum class LaunchMode : std::uint8_t {
+  kCalibration = 0,  // whatever the TCU calibration says (LaunchModeRequest 0)
+  kOneClutch = 1,
+  kTwoClutch = 2,
+};
+
+[[nodiscard]] const char* ToString(LaunchMode mode);
+
+// A piecewise-linear function of time, held constant before the first and after the last
+// point. Points are (time_s, value) with strictly increasing times.
+class Profile {
+ public:
+  struct Point {
+    double time_s;
+    double value;
+  };
+  Profile() = default;
+  explicit Profile(std::vector<Point> points) : points_(std::move(points)) {}
+
+  [[nodiscard]] double At(double time_s) const;
+  [[nodiscard]] const std::vector<Point>& points() const { return points_; }
+
+ private:
+  std::vector<Point> points_;
+};
+
+struct Scenario {
+  std::string name;         // scenario.name, also the default output folder name
+  std::string description;  // scenario.description, free text
+  double duration_s = 0.0;  // scenario.duration_s, simulated time to run
+  LaunchMode launch_mode = LaunchMode::kCalibration;
+  double road_grade = 0.0;  // road.grade_percent / 100 (rise over run)
+  std::string calibration = "default";  // tcu.calibration: name of a built-in set
+  Profile pedal;            // driver.pedal, 0..1
+  Profile brake_torque_Nm;  // driver.brake_torque_Nm, >= 0 (total at the wheels)
+  toml::table plant_overrides;  // [plant]: passed unchanged to plant::ParamsFromToml
+  std::string source;       // file the scenario came from (for messages)
+
+  [[nodiscard]] std::uint64_t duration_ticks() const;  // whole 1 ms ticks
+};
+
+struct ScenarioResult {
+  std::optional<Scenario> scenario;  // empty on error
+  std::string error;                 // "<file>: <field>: <what is wrong>"
+};
+
+[[nodiscard]] ScenarioResult LoadScenarioFile(const std::string& path);
+// `source` names the text in messages (a file name, or "<string>").
+[[nodiscard]] ScenarioResult ParseScenario(std::string_view text, const std::string& source);
+
+}  // namespace dct::sil

@@ -1,0 +1,52 @@
+#pragma once
+// The TCU process's loops, independent of which firmware build runs: a TcuStepper is the
+// firmware on its SIL board, stepped one tick at a time (tcu/ implements it for the float and
+// the fixed-point builds).
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hal/can_frame.hpp"
+#include "hal_host/transport.hpp"
+#include "sil/lockstep.hpp"
+
+namespace dct::sil {
+
+class TcuStepper {
+ public:
+  virtual ~TcuStepper() = default;
+  // Puts `rx` in the board's receive queue, sets the board tick to now_us, calls Poll() once
+  // and returns everything the firmware sent (its own frames, then TCU_SOLENOID_CMD).
+  virtual void Step(std::uint64_t now_us, std::span<const hal::CanFrame> rx,
+                    std::vector<hal::CanFrame>& tx) = 0;
+  // Board counters for metrics (watchdog kicks, queue overflows, last phase, ...).
+  [[nodiscard]] virtual nlohmann::json Stats() const = 0;
+};
+
+// One in-process service round: steps a tick if a complete one has arrived (no waiting).
+// Returns false on a transport error (link.error() says why).
+bool ServiceTcuOnce(LockstepTcuLink& link, TcuStepper& tcu);
+
+struct TcuRunResult {
+  bool ok = true;
+  std::string error;
+  nlohmann::json metrics;  // lockstep counters or real-time pacing figures
+};
+
+// Lockstep: steps once per complete tick until `stop` is set (polled every 50 ms), or
+// until `idle_exit` passes without a tick after the first (0 = never).
+TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
+                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit);
+
+// Real time: waits for the plant's first frame, then runs Poll() every 1 ms on
+// CLOCK_MONOTONIC with whatever frames arrived (latest data), until `stop`.
+TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
+                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit);
+
+}  // namespace dct::sil

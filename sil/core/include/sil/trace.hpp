@@ -1,0 +1,73 @@
+#pragma once
+// One row of trace.csv per 1 ms tick, and the writer. Numbers are written with
+// std::to_chars (shortest text that reads back to the same double), so a lockstep run's
+// trace.csv is bit-identical whenever the computation is; nothing wall-clock is written.
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace dct::sil {
+
+struct TraceRow {
+  double time_s = 0.0;
+  double engine_speed_rad_s = 0.0;
+  double drum_speed_rad_s = 0.0;
+  double hub1_speed_rad_s = 0.0;  // clutch hub 1 = input shaft 1
+  double hub2_speed_rad_s = 0.0;  // clutch hub 2 = input shaft 2
+  double output_shaft_speed_rad_s = 0.0;
+  double vehicle_speed_m_s = 0.0;
+  double vehicle_accel_m_s2 = 0.0;
+  double jerk_m_s3 = 0.0;
+  double clutch1_pressure_Pa = 0.0;
+  double clutch2_pressure_Pa = 0.0;
+  double clutch1_torque_Nm = 0.0;
+  double clutch2_torque_Nm = 0.0;
+  double clutch1_slip_rad_s = 0.0;
+  double clutch2_slip_rad_s = 0.0;
+  int clutch1_state = 0;  // plant::ClutchState: 0 open, 1 slipping, 2 locked
+  int clutch2_state = 0;
+  double engine_torque_Nm = 0.0;
+  double throttle = 0.0;  // actual throttle position, 0..1
+  double throttle_request = 0.0;
+  int throttle_request_active = 0;
+  double pedal = 0.0;
+  double brake_torque_Nm = 0.0;
+  double solenoid1_current_A = 0.0;  // commanded (as the plant applied it)
+  double solenoid2_current_A = 0.0;
+  int tcu_phase = 0;  // TCU_STATUS Phase (see docs/controller.md)
+  int tcu_fault = 0;  // TCU_STATUS FaultLatched
+  int tcu_diagnostic = 0;
+};
+
+// The CSV header: column names carry the unit ("_rad_s", "_Pa", ...; "_1" = dimensionless).
+[[nodiscard]] const char* TraceHeader();
+
+// Appends one CSV line (with '\n') to out.
+void AppendTraceLine(const TraceRow& row, std::string& out);
+
+class TraceWriter {
+ public:
+  TraceWriter() = default;
+  TraceWriter(const TraceWriter&) = delete;
+  TraceWriter& operator=(const TraceWriter&) = delete;
+  ~TraceWriter();
+
+  // False (and error() set) when the file cannot be created.
+  [[nodiscard]] bool Open(const std::string& path);
+  void Write(const TraceRow& row);
+  [[nodiscard]] bool Close();  // false when a write failed
+  [[nodiscard]] const std::string& error() const { return error_; }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::string line_;
+  std::string error_;
+};
+
+// Reads a trace.csv written by TraceWriter (tests, report tools). Empty + error on failure.
+[[nodiscard]] std::vector<TraceRow> ReadTraceFile(const std::string& path, std::string& error);
+
+}  // namespace dct::sil

@@ -1,0 +1,256 @@
+#include "sil/lockstep.hpp"
+
+#include <algorithm>
+
+#include "catalogue/messages.hpp"
+#include "catalogue/signal_codec.hpp"
+
+namespace dct::sil {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::uint64_t kTickModulo = 1U << 16;   // SIL_SYNC / SIL_ACK Tick field
+constexpr int kIdlePumpsBeforeResend = 2;          // in-process: peer had its chance
+constexpr std::size_t kMaxPendingFrames = 64;      // a tick has 3 sensor frames
+
+std::string HexId(std::uint32_t id) {
+  static constexpr char kDigits[] = "0123456789ABCDEF";
+  std::string s = "0x";
+  for (int shift = 8; shift >= 0; shift -= 4) s += kDigits[(id >> shift) & 0xFU];
+  return s;
+}
+
+bool AckCarriesCount() { return can::kSilAck.signal_count >= 2; }
+
+bool IsSentBy(std::uint32_t id, can::Node node) {
+  const can::MessageSpec* m = can::FindMessage(id);
+  return m != nullptr && m->sender == node;
+}
+
+}  // namespace
+
+hal::CanFrame MakeSync(std::uint64_t tick, std::size_t frames_in_tick) {
+  hal::CanFrame f;
+  f.id = can::kSilSync.id;
+  f.dlc = can::kSilSync.dlc;
+  can::InsertRaw(f.data, can::sil_sync::kTick, static_cast<std::uint32_t>(tick % kTickModulo));
+  can::InsertRaw(f.data, can::sil_sync::kFramesInTick, static_cast<std::uint32_t>(frames_in_tick));
+  return f;
+}
+
+hal::CanFrame MakeAck(std::uint64_t tick, std::size_t frames_in_tick) {
+  hal::CanFrame f;
+  f.id = can::kSilAck.id;
+  f.dlc = can::kSilAck.dlc;
+  can::InsertRaw(f.data, can::sil_ack::kTick, static_cast<std::uint32_t>(tick % kTickModulo));
+  if (AckCarriesCount()) {
+    can::InsertRaw(f.data, *can::kSilAck.signals[1], static_cast<std::uint32_t>(frames_in_tick));
+  }
+  return f;
+}
+
+std::uint16_t FrameTick(const hal::CanFrame& frame) {
+  return static_cast<std::uint16_t>(can::ExtractRaw(frame.data, can::sil_sync::kTick));
+}
+
+int FrameCount(const hal::CanFrame& frame) {
+  if (frame.id == can::kSilSync.id && frame.dlc >= can::kSilSync.dlc) {
+    return static_cast<int>(can::ExtractRaw(frame.data, can::sil_sync::kFramesInTick));
+  }
+  if (frame.id == can::kSilAck.id && AckCarriesCount() && frame.dlc >= can::kSilAck.dlc) {
+    return static_cast<int>(can::ExtractRaw(frame.data, *can::kSilAck.signals[1]));
+  }
+  return -1;
+}
+
+// ---------------------------------------------------------------------------------------
+// Plant side
+// ---------------------------------------------------------------------------------------
+
+LockstepPlantLink::LockstepPlantLink(hal_host::CanTransport& bus, LockstepOptions options)
+    : bus_(bus), options_(options) {}
+
+void LockstepPlantLink::LoseOnce(std::uint32_t id, std::uint64_t tick) {
+  lose_once_.emplace_back(id, tick);
+}
+
+bool LockstepPlantLink::SendTick(std::uint64_t tick, std::span<const hal::CanFrame> frames,
+                                 bool first_attempt) {
+  for (const hal::CanFrame& f : frames) {
+    const auto lost = std::find(lose_once_.begin(), lose_once_.end(), std::make_pair(f.id, tick));
+    if (first_attempt && lost != lose_once_.end()) {
+      ++counters_.injected_losses;
+      continue;
+    }
+    if (bus_.Send(f) != hal_host::Status::kOk) {
+      error_ = "lockstep: sending frame " + HexId(f.id) + " of tick " +
+               std::to_string(tick) + " failed: " + bus_.last_error();
+      return false;
+    }
+  }
+  if (bus_.Send(MakeSync(tick, frames.size())) != hal_host::Status::kOk) {
+    error_ = "lockstep: sending SIL_SYNC of tick " + std::to_string(tick) +
+             " failed: " + bus_.last_error();
+    return false;
+  }
+  return true;
+}
+
+LockstepPlantLink::Wait LockstepPlantLink::AwaitAck(std::uint64_t tick,
+                                                    std::vector<hal::CanFrame>& tcu_frames,
+                                                    const Pump& pump) {
+  const std::uint16_t want = static_cast<std::uint16_t>(tick % kTickModulo);
+  const auto deadline = Clock::now() + options_.ack_timeout;
+  int idle_pumps = 0;
+  tcu_frames.clear();
+  for (;;) {
+    hal::CanFrame f;
+    hal_host::Status st;
+    if (pump) {
+      st = bus_.TryReceive(f);
+      if (st == hal_host::Status::kTimeout) {
+        if (idle_pumps++ >= kIdlePumpsBeforeResend) return Wait::kResend;
+        pump();
+        continue;
+      }
+    } else {
+      const auto now = Clock::now();
+      if (now >= deadline) return Wait::kResend;
+      st = bus_.Receive(f, std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
+      if (st == hal_host::Status::kTimeout) continue;
+    }
+    if (st != hal_host::Status::kOk) {
+      error_ = "lockstep: receive failed at tick " + std::to_string(tick) + ": " + bus_.last_error();
+      return Wait::kError;
+    }
+    idle_pumps = 0;
+    if (f.id == can::kSilAck.id) {
+      if (FrameTick(f) != want) {
+        ++counters_.stale_acks;
+        tcu_frames.clear();
+        continue;
+      }
+      const int count = FrameCount(f);
+      if (count >= 0 && static_cast<std::size_t>(count) != tcu_frames.size()) {
+        ++counters_.count_mismatches;
+        return Wait::kResend;
+      }
+      return Wait::kAcked;
+    }
+    if (IsSentBy(f.id, can::Node::kTcu)) {
+      tcu_frames.push_back(f);
+    } else {
+      ++counters_.foreign_frames;
+    }
+  }
+}
+
+LinkResult LockstepPlantLink::ExchangeTick(std::uint64_t tick,
+                                           std::span<const hal::CanFrame> frames,
+                                           std::vector<hal::CanFrame>& tcu_frames,
+                                           const Pump& pump) {
+  const auto started = Clock::now();
+  for (int attempt = 0;; ++attempt) {
+    if (!SendTick(tick, frames, attempt == 0)) return LinkResult::kTransportError;
+    const Wait w = AwaitAck(tick, tcu_frames, pump);
+    if (w == Wait::kError) return LinkResult::kTransportError;
+    if (w == Wait::kAcked) {
+      peer_seen_ = true;
+      ++counters_.ticks;
+      return LinkResult::kOk;
+    }
+    ++counters_.ack_timeouts;
+    const bool starting = !peer_seen_ && Clock::now() - started < options_.startup_timeout;
+    if (!starting && attempt >= options_.max_resends) {
+      error_ = peer_seen_
+                   ? "lockstep: the TCU did not answer tick " + std::to_string(tick) + " after " +
+                         std::to_string(attempt) + " resends; is dct-tcu still running?"
+                   : "lockstep: no answer from a TCU on " + bus_.name() + " within " +
+                         std::to_string(options_.startup_timeout.count() / 1000) +
+                         " ms; is dct-tcu running on the same bus?";
+      return LinkResult::kTimeout;
+    }
+    ++counters_.resends;
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// TCU side
+// ---------------------------------------------------------------------------------------
+
+LockstepTcuLink::LockstepTcuLink(hal_host::CanTransport& bus) : bus_(bus) {}
+
+LockstepTcuLink::Sync LockstepTcuLink::OnSync(const hal::CanFrame& sync,
+                                              std::vector<hal::CanFrame>& frames) {
+  const std::uint16_t t = FrameTick(sync);
+  const int count = FrameCount(sync);
+  if (t == static_cast<std::uint16_t>(expected_ % kTickModulo)) {
+    if (count < 0 || static_cast<std::size_t>(count) != pending_.size()) {
+      ++counters_.count_mismatches;  // a frame was lost: wait for the plant's resend
+      pending_.clear();
+      return Sync::kIgnored;
+    }
+    frames.swap(pending_);
+    pending_.clear();
+    current_ = expected_;
+    return Sync::kDeliver;
+  }
+  pending_.clear();
+  if (have_answer_ && t == static_cast<std::uint16_t>((expected_ - 1) % kTickModulo)) {
+    ++counters_.duplicate_ticks;  // our answer was lost
+    return SendAnswer() ? Sync::kIgnored : Sync::kError;
+  }
+  ++counters_.out_of_sequence;
+  return Sync::kIgnored;
+}
+
+LinkResult LockstepTcuLink::WaitTick(std::vector<hal::CanFrame>& frames,
+                                     std::chrono::microseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  for (;;) {
+    hal::CanFrame f;
+    const auto now = Clock::now();
+    const auto left = now >= deadline ? std::chrono::microseconds{0}
+                                      : std::chrono::duration_cast<std::chrono::microseconds>(
+                                            deadline - now);
+    const hal_host::Status st = bus_.Receive(f, left);
+    if (st == hal_host::Status::kTimeout) return LinkResult::kTimeout;
+    if (st != hal_host::Status::kOk) {
+      error_ = "lockstep: receive failed: " + bus_.last_error();
+      return LinkResult::kTransportError;
+    }
+    if (f.id == can::kSilSync.id) {
+      const Sync s = OnSync(f, frames);
+      if (s == Sync::kDeliver) return LinkResult::kOk;
+      if (s == Sync::kError) return LinkResult::kTransportError;
+      continue;
+    }
+    if (!IsSentBy(f.id, can::Node::kPlant)) {
+      ++counters_.foreign_frames;
+      continue;
+    }
+    if (pending_.size() < kMaxPendingFrames) pending_.push_back(f);
+  }
+}
+
+bool LockstepTcuLink::SendAnswer() {
+  for (const hal::CanFrame& f : answer_) {
+    if (bus_.Send(f) != hal_host::Status::kOk) {
+      error_ = "lockstep: sending the answer to tick " + std::to_string(current_) +
+               " failed: " + bus_.last_error();
+      return false;
+    }
+  }
+  return true;
+}
+
+LinkResult LockstepTcuLink::CompleteTick(std::span<const hal::CanFrame> outputs) {
+  answer_.assign(outputs.begin(), outputs.end());
+  answer_.push_back(MakeAck(current_, outputs.size()));
+  have_answer_ = true;
+  expected_ = current_ + 1;
+  ++counters_.ticks;
+  return SendAnswer() ? LinkResult::kOk : LinkResult::kTransportError;
+}
+
+}  // namespace dct::sil

@@ -1,0 +1,235 @@
+#include "sil/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace dct::sil {
+namespace {
+
+constexpr double kMaxDuration_s = 600.0;     // a launch is seconds; this bounds trace size
+constexpr double kMaxGrade_percent = 40.0;   // steeper than any public road
+constexpr double kMaxBrakeTorque_Nm = 2.0e4; // well above a car's locked-wheel torque
+constexpr double kTickPeriod_s = 1e-3;
+
+// Thrown inside this file only; converted to ScenarioResult::error at the boundary.
+struct FieldError {
+  std::string field;
+  std::string what;
+};
+
+[[noreturn]] void Fail(const std::string& field, const std::string& what) {
+  throw FieldError{field, what};
+}
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void RejectUnknownKeys(const toml::table& table, const std::string& prefix,
+                       const std::set<std::string>& known) {
+  for (const auto& [key, node] : table) {
+    const std::string k{key.str()};
+    if (known.count(k) == 0) {
+      Fail(prefix + k, "unknown field (known: " + [&] {
+        std::string list;
+        for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+        return list;
+      }() + ")");
+    }
+  }
+}
+
+const toml::table* SubTable(const toml::table& root, const std::string& name, bool required) {
+  const toml::node* node = root.get(name);
+  if (node == nullptr) {
+    if (required) Fail(name, "missing table [" + name + "]");
+    return nullptr;
+  }
+  const toml::table* t = node->as_table();
+  if (t == nullptr) Fail(name, "must be a table [" + name + "]");
+  return t;
+}
+
+double Number(const toml::node& node, const std::string& field) {
+  std::optional<double> v;
+  if (node.is_integer()) v = static_cast<double>(node.as_integer()->get());
+  if (node.is_floating_point()) v = node.as_floating_point()->get();
+  if (!v) Fail(field, "must be a number");
+  if (!std::isfinite(*v)) Fail(field, "must be finite, got " + Num(*v));
+  return *v;
+}
+
+double RequiredNumber(const toml::table& t, const std::string& prefix, const std::string& key,
+                      double lo, double hi) {
+  const toml::node* node = t.get(key);
+  if (node == nullptr) Fail(prefix + key, "missing");
+  const double v = Number(*node, prefix + key);
+  if (v < lo || v > hi) Fail(prefix + key, Num(v) + " is outside " + Num(lo) + " .. " + Num(hi));
+  return v;
+}
+
+double OptionalNumber(const toml::table& t, const std::string& prefix, const std::string& key,
+                      double fallback, double lo, double hi) {
+  return t.get(key) == nullptr ? fallback : RequiredNumber(t, prefix, key, lo, hi);
+}
+
+std::string OptionalString(const toml::table& t, const std::string& prefix,
+                           const std::string& key, const std::string& fallback) {
+  const toml::node* node = t.get(key);
+  if (node == nullptr) return fallback;
+  if (!node->is_string()) Fail(prefix + key, "must be a string");
+  return node->as_string()->get();
+}
+
+// A constant (`pedal = 0.3`) or `{ time_s = [t0, t1, ...], value = [v0, v1, ...] }` with
+// strictly increasing t >= 0 and v in [lo, hi] (the same shape as dct-plant-sim's profiles).
+Profile ReadProfile(const toml::table& t, const std::string& prefix, const std::string& key,
+                    double lo, double hi, bool required) {
+  const std::string field = prefix + key;
+  const toml::node* node = t.get(key);
+  if (node == nullptr) {
+    if (required) Fail(field, "missing (a number or { time_s = [...], value = [...] })");
+    return Profile({{0.0, 0.0}});
+  }
+  if (node->is_number()) {
+    const double value = Number(*node, field);
+    if (value < lo || value > hi) {
+      Fail(field, "value " + Num(value) + " is outside " + Num(lo) + " .. " + Num(hi));
+    }
+    return Profile({{0.0, value}});
+  }
+  const toml::table* table = node->as_table();
+  if (table == nullptr) Fail(field, "must be a number or { time_s = [...], value = [...] }");
+  RejectUnknownKeys(*table, field + ".", {"time_s", "value"});
+  const toml::array* times = table->get("time_s") ? table->get("time_s")->as_array() : nullptr;
+  const toml::array* values = table->get("value") ? table->get("value")->as_array() : nullptr;
+  if (times == nullptr || times->empty()) Fail(field + ".time_s", "missing or not a non-empty array");
+  if (values == nullptr) Fail(field + ".value", "missing or not an array");
+  if (values->size() != times->size()) {
+    Fail(field + ".value", "has " + std::to_string(values->size()) + " entries, time_s has " +
+                               std::to_string(times->size()));
+  }
+  std::vector<Profile::Point> out;
+  for (std::size_t i = 0; i < times->size(); ++i) {
+    std::string index = "[";  // built in steps: GCC 12 -Wrestrict misfires on "[" + string
+    index += std::to_string(i);
+    index += ']';
+    const double time_s = Number(*times->get(i), field + ".time_s" + index);
+    const double value = Number(*values->get(i), field + ".value" + index);
+    if (time_s < 0.0) Fail(field + ".time_s" + index, Num(time_s) + " s is negative");
+    if (!out.empty() && time_s <= out.back().time_s) {
+      Fail(field + ".time_s" + index, Num(time_s) + " s is not after the previous point (" +
+                                          Num(out.back().time_s) + " s)");
+    }
+    if (value < lo || value > hi) {
+      Fail(field + ".value" + index,
+           Num(value) + " is outside " + Num(lo) + " .. " + Num(hi));
+    }
+    out.push_back({time_s, value});
+  }
+  return Profile(std::move(out));
+}
+
+LaunchMode ReadLaunchMode(const toml::table& t, const std::string& prefix) {
+  const std::string text = OptionalString(t, prefix, "launch_mode", "calibration");
+  if (text == "one_clutch") return LaunchMode::kOneClutch;
+  if (text == "two_clutch") return LaunchMode::kTwoClutch;
+  if (text == "calibration") return LaunchMode::kCalibration;
+  Fail(prefix + "launch_mode",
+       "'" + text + "' is not one of one_clutch, two_clutch, calibration");
+}
+
+Scenario Build(const toml::table& root) {
+  RejectUnknownKeys(root, "", {"scenario", "driver", "road", "tcu", "plant"});
+  Scenario s;
+  const toml::table& sc = *SubTable(root, "scenario", true);
+  RejectUnknownKeys(sc, "scenario.", {"name", "description", "duration_s", "launch_mode"});
+  s.name = OptionalString(sc, "scenario.", "name", "");
+  if (s.name.empty()) Fail("scenario.name", "missing or empty");
+  if (s.name.find_first_of("/\\ ") != std::string::npos) {
+    Fail("scenario.name", "'" + s.name + "' must not contain '/', '\\' or spaces");
+  }
+  s.description = OptionalString(sc, "scenario.", "description", "");
+  s.duration_s = RequiredNumber(sc, "scenario.", "duration_s", kTickPeriod_s, kMaxDuration_s);
+  s.launch_mode = ReadLaunchMode(sc, "scenario.");
+
+  const toml::table& driver = *SubTable(root, "driver", true);
+  RejectUnknownKeys(driver, "driver.", {"pedal", "brake_torque_Nm"});
+  s.pedal = ReadProfile(driver, "driver.", "pedal", 0.0, 1.0, true);
+  s.brake_torque_Nm =
+      ReadProfile(driver, "driver.", "brake_torque_Nm", 0.0, kMaxBrakeTorque_Nm, false);
+
+  if (const toml::table* road = SubTable(root, "road", false)) {
+    RejectUnknownKeys(*road, "road.", {"grade_percent"});
+    s.road_grade =
+        OptionalNumber(*road, "road.", "grade_percent", 0.0, -kMaxGrade_percent,
+                       kMaxGrade_percent) / 100.0;
+  }
+  if (const toml::table* tcu = SubTable(root, "tcu", false)) {
+    RejectUnknownKeys(*tcu, "tcu.", {"calibration"});
+    s.calibration = OptionalString(*tcu, "tcu.", "calibration", "default");
+    if (s.calibration.empty()) Fail("tcu.calibration", "must not be empty");
+  }
+  if (const toml::table* plant = SubTable(root, "plant", false)) s.plant_overrides = *plant;
+  return s;
+}
+
+}  // namespace
+
+const char* ToString(LaunchMode mode) {
+  switch (mode) {
+    case LaunchMode::kOneClutch: return "one_clutch";
+    case LaunchMode::kTwoClutch: return "two_clutch";
+    case LaunchMode::kCalibration: break;
+  }
+  return "calibration";
+}
+
+double Profile::At(double time_s) const {
+  if (points_.empty()) return 0.0;
+  if (time_s <= points_.front().time_s) return points_.front().value;
+  if (time_s >= points_.back().time_s) return points_.back().value;
+  const auto upper = std::upper_bound(points_.begin(), points_.end(), time_s,
+                                      [](double t, const Point& p) { return t < p.time_s; });
+  const Point& b = *upper;
+  const Point& a = *(upper - 1);
+  const double f = (time_s - a.time_s) / (b.time_s - a.time_s);
+  return a.value + f * (b.value - a.value);
+}
+
+std::uint64_t Scenario::duration_ticks() const {
+  return static_cast<std::uint64_t>(std::llround(duration_s / kTickPeriod_s));
+}
+
+ScenarioResult ParseScenario(std::string_view text, const std::string& source) {
+  ScenarioResult result;
+  try {
+    const toml::table root = toml::parse(text, source);
+    Scenario s = Build(root);
+    s.source = source;
+    result.scenario = std::move(s);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+        << ": TOML syntax: " << e.description();
+    result.error = msg.str();
+  } catch (const FieldError& e) {
+    result.error = source + ": " + e.field + ": " + e.what;
+  }
+  return result;
+}
+
+ScenarioResult LoadScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {std::nullopt, path + ": cannot open scenario file"};
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return ParseScenario(buffer.str(), path);
+}
+
+}  // namespace dct::sil

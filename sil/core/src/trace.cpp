@@ -1,0 +1,161 @@
+#include "sil/trace.hpp"
+
+#include <charconv>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace dct::sil {
+namespace {
+
+// Column table: the one place that binds a header name to a field, in file order.
+enum class Kind { kDouble, kInt };
+struct Column {
+  const char* name;
+  Kind kind;
+  double TraceRow::*d;
+  int TraceRow::*i;
+};
+
+constexpr Column D(const char* n, double TraceRow::*f) { return {n, Kind::kDouble, f, nullptr}; }
+constexpr Column I(const char* n, int TraceRow::*f) { return {n, Kind::kInt, nullptr, f}; }
+
+const Column kColumns[] = {
+    D("time_s", &TraceRow::time_s),
+    D("engine_speed_rad_s", &TraceRow::engine_speed_rad_s),
+    D("drum_speed_rad_s", &TraceRow::drum_speed_rad_s),
+    D("hub1_speed_rad_s", &TraceRow::hub1_speed_rad_s),
+    D("hub2_speed_rad_s", &TraceRow::hub2_speed_rad_s),
+    D("output_shaft_speed_rad_s", &TraceRow::output_shaft_speed_rad_s),
+    D("vehicle_speed_m_s", &TraceRow::vehicle_speed_m_s),
+    D("vehicle_accel_m_s2", &TraceRow::vehicle_accel_m_s2),
+    D("jerk_m_s3", &TraceRow::jerk_m_s3),
+    D("clutch1_pressure_Pa", &TraceRow::clutch1_pressure_Pa),
+    D("clutch2_pressure_Pa", &TraceRow::clutch2_pressure_Pa),
+    D("clutch1_torque_Nm", &TraceRow::clutch1_torque_Nm),
+    D("clutch2_torque_Nm", &TraceRow::clutch2_torque_Nm),
+    D("clutch1_slip_rad_s", &TraceRow::clutch1_slip_rad_s),
+    D("clutch2_slip_rad_s", &TraceRow::clutch2_slip_rad_s),
+    I("clutch1_state_enum", &TraceRow::clutch1_state),
+    I("clutch2_state_enum", &TraceRow::clutch2_state),
+    D("engine_torque_Nm", &TraceRow::engine_torque_Nm),
+    D("throttle_1", &TraceRow::throttle),
+    D("throttle_request_1", &TraceRow::throttle_request),
+    I("throttle_request_active_bool", &TraceRow::throttle_request_active),
+    D("pedal_1", &TraceRow::pedal),
+    D("brake_torque_Nm", &TraceRow::brake_torque_Nm),
+    D("solenoid1_current_A", &TraceRow::solenoid1_current_A),
+    D("solenoid2_current_A", &TraceRow::solenoid2_current_A),
+    I("tcu_phase_enum", &TraceRow::tcu_phase),
+    I("tcu_fault_bool", &TraceRow::tcu_fault),
+    I("tcu_diagnostic_code", &TraceRow::tcu_diagnostic),
+};
+
+std::string BuildHeader() {
+  std::string h;
+  for (const Column& c : kColumns) {
+    if (!h.empty()) h += ',';
+    h += c.name;
+  }
+  return h;
+}
+
+void AppendDouble(double v, std::string& out) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+}  // namespace
+
+const char* TraceHeader() {
+  static const std::string header = BuildHeader();
+  return header.c_str();
+}
+
+void AppendTraceLine(const TraceRow& row, std::string& out) {
+  bool first = true;
+  for (const Column& c : kColumns) {
+    if (!first) out += ',';
+    first = false;
+    if (c.kind == Kind::kDouble) {
+      AppendDouble(row.*(c.d), out);
+    } else {
+      out += std::to_string(row.*(c.i));
+    }
+  }
+  out += '\n';
+}
+
+TraceWriter::~TraceWriter() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+bool TraceWriter::Open(const std::string& path) {
+  path_ = path;
+  file_ = std::fopen(path.c_str(), "w");
+  if (file_ == nullptr) {
+    error_ = path + ": cannot create trace file";
+    return false;
+  }
+  std::fputs(TraceHeader(), file_);
+  std::fputc('\n', file_);
+  return true;
+}
+
+void TraceWriter::Write(const TraceRow& row) {
+  if (file_ == nullptr) return;
+  line_.clear();
+  AppendTraceLine(row, line_);
+  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
+    error_ = path_ + ": write failed";
+  }
+}
+
+bool TraceWriter::Close() {
+  if (file_ == nullptr) return error_.empty();
+  if (std::fclose(file_) != 0) error_ = path_ + ": close failed";
+  file_ = nullptr;
+  return error_.empty();
+}
+
+std::vector<TraceRow> ReadTraceFile(const std::string& path, std::string& error) {
+  std::vector<TraceRow> rows;
+  std::ifstream in(path);
+  if (!in) {
+    error = path + ": cannot open";
+    return {};
+  }
+  std::string line;
+  if (!std::getline(in, line) || line != TraceHeader()) {
+    error = path + ": header differs from this build's trace format";
+    return {};
+  }
+  std::size_t line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    TraceRow row;
+    std::size_t pos = 0;
+    for (const Column& c : kColumns) {
+      const std::size_t end = line.find(',', pos);
+      const std::string cell = line.substr(pos, end == std::string::npos ? end : end - pos);
+      const char* b = cell.data();
+      const char* e = b + cell.size();
+      std::from_chars_result r{};
+      if (c.kind == Kind::kDouble) {
+        r = std::from_chars(b, e, row.*(c.d));
+      } else {
+        r = std::from_chars(b, e, row.*(c.i));
+      }
+      if (r.ec != std::errc{} || r.ptr != e) {
+        error = path + ":" + std::to_string(line_no) + ": bad value in column " + c.name;
+        return {};
+      }
+      pos = (end == std::string::npos) ? line.size() : end + 1;
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace dct::sil

@@ -1,0 +1,33 @@
+#pragma once
+// The plant process's loops over a transport: lockstep (the plant drives simulated time,
+// tick by tick, over the lockstep protocol) and real time (1 kHz on CLOCK_MONOTONIC).
+
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "hal_host/transport.hpp"
+#include "sil/lockstep.hpp"
+#include "sil/plant_node.hpp"
+
+namespace dct::sil {
+
+// Called about every 100 simulated ms with (simulated s, duration s).
+using ProgressFn = std::function<void(double, double)>;
+
+struct PlantRunResult {
+  bool ok = true;
+  std::string error;
+  nlohmann::json run;  // mode, link counters, wall time, real-time factor, pacing
+};
+
+// pump: in-process runs pass the TCU's service function (same thread); empty otherwise.
+PlantRunResult RunPlantLockstep(PlantNode& node, hal_host::CanTransport& bus,
+                                const LockstepOptions& options,
+                                const LockstepPlantLink::Pump& pump, const ProgressFn& progress);
+
+PlantRunResult RunPlantRealtime(PlantNode& node, hal_host::CanTransport& bus,
+                                const ProgressFn& progress);
+
+}  // namespace dct::sil

@@ -1,0 +1,124 @@
+#include "sil/plant_runner.hpp"
+
+#include <chrono>
+#include <ctime>
+
+#include "sil/pacer.hpp"
+
+namespace dct::sil {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::uint64_t kUsPerTick = 1000;
+constexpr std::uint64_t kTickPeriod_ns = 1'000'000;
+constexpr std::uint64_t kProgressEveryTicks = 100;
+constexpr double kSecondsPerTick = 1e-3;
+constexpr std::size_t kMaxFramesPerPeriod = 64;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+std::uint64_t WallClockUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000U +
+         static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
+}
+
+nlohmann::json CountersJson(const LockstepCounters& c) {
+  return {{"ticks", c.ticks},
+          {"resends", c.resends},
+          {"ack_timeouts", c.ack_timeouts},
+          {"count_mismatches", c.count_mismatches},
+          {"stale_acks", c.stale_acks},
+          {"foreign_frames", c.foreign_frames},
+          {"injected_losses", c.injected_losses}};
+}
+
+void Report(const ProgressFn& progress, std::uint64_t tick, std::uint64_t ticks) {
+  if (progress && (tick % kProgressEveryTicks == 0 || tick == ticks)) {
+    progress(static_cast<double>(tick) * kSecondsPerTick,
+             static_cast<double>(ticks) * kSecondsPerTick);
+  }
+}
+
+}  // namespace
+
+PlantRunResult RunPlantLockstep(PlantNode& node, hal_host::CanTransport& bus,
+                                const LockstepOptions& options,
+                                const LockstepPlantLink::Pump& pump, const ProgressFn& progress) {
+  LockstepPlantLink link(bus, options);
+  PlantRunResult result;
+  std::vector<hal::CanFrame> out;
+  std::vector<hal::CanFrame> in;
+  std::vector<std::uint32_t> lose;
+  const std::uint64_t ticks = node.duration_ticks();
+  const auto started = Clock::now();
+  for (std::uint64_t tick = 0; tick < ticks; ++tick) {
+    Report(progress, tick, ticks);
+    const std::uint64_t stamp_us = tick * kUsPerTick;
+    node.BeginTick(tick, stamp_us, out, lose);
+    for (std::uint32_t id : lose) link.LoseOnce(id, tick);
+    const LinkResult r = link.ExchangeTick(tick, out, in, pump);
+    if (r != LinkResult::kOk) {
+      result.ok = false;
+      result.error = link.error();
+      break;
+    }
+    for (const hal::CanFrame& f : in) node.OnTcuFrame(f, tick, stamp_us);
+    node.EndTick(tick);
+  }
+  if (result.ok) Report(progress, ticks, ticks);
+  const double wall_s = Seconds(Clock::now() - started);
+  const double sim_s = static_cast<double>(link.counters().ticks) * kSecondsPerTick;
+  result.run = {{"mode", "lockstep"},
+                {"transport", bus.name()},
+                {"lockstep", CountersJson(link.counters())},
+                {"wall_time_s", wall_s},
+                {"simulated_s", sim_s},
+                {"realtime_factor", wall_s > 0 ? sim_s / wall_s : 0.0}};
+  if (!result.ok) result.run["error"] = result.error;
+  return result;
+}
+
+PlantRunResult RunPlantRealtime(PlantNode& node, hal_host::CanTransport& bus,
+                                const ProgressFn& progress) {
+  PlantRunResult result;
+  std::vector<hal::CanFrame> out;
+  std::vector<std::uint32_t> lose;
+  std::uint64_t send_errors = 0;
+  std::uint64_t received = 0;
+  const std::uint64_t ticks = node.duration_ticks();
+  Pacer pacer(kTickPeriod_ns);
+  pacer.Start();
+  const auto started = Clock::now();
+  for (std::uint64_t tick = 0; tick < ticks; ++tick) {
+    Report(progress, tick, ticks);
+    // Latest commands first: everything the TCU sent since the last period.
+    hal::CanFrame f;
+    for (std::size_t n = 0; n < kMaxFramesPerPeriod; ++n) {
+      const hal_host::Status st = bus.TryReceive(f);
+      if (st != hal_host::Status::kOk) break;
+      ++received;
+      node.OnTcuFrame(f, tick, f.timestamp_us != 0 ? f.timestamp_us : WallClockUs());
+    }
+    node.BeginTick(tick, WallClockUs(), out, lose);  // lose-once is a lockstep fault only
+    for (const hal::CanFrame& frame : out) {
+      if (bus.Send(frame) != hal_host::Status::kOk) ++send_errors;
+    }
+    node.EndTick(tick);
+    pacer.WaitNext();
+  }
+  Report(progress, ticks, ticks);
+  const double wall_s = Seconds(Clock::now() - started);
+  result.run = {{"mode", "realtime"},
+                {"transport", bus.name()},
+                {"pacing", pacer.Report()},
+                {"frames_received", received},
+                {"send_errors", send_errors},
+                {"wall_time_s", wall_s},
+                {"simulated_s", static_cast<double>(ticks) * kSecondsPerTick},
+                {"realtime_factor", wall_s > 0 ? static_cast<double>(ticks) * kSecondsPerTick / wall_s : 0.0}};
+  return result;
+}
+
+}  // namespace dct::sil

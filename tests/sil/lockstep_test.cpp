@@ -1,0 +1,211 @@
+// The lockstep protocol over the in-process bus: every tick is answered exactly once, in
+// order; lost frames in either direction are detected and recovered by resending, counted,
+// and the TCU never sees a tick twice; a missing TCU is a clear timeout, not a hang.
+#include <atomic>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "catalogue/messages.hpp"
+#include "hal_host/inproc_bus.hpp"
+#include "sil/lockstep.hpp"
+#include "sil/tcu_runner.hpp"
+
+namespace dct::sil {
+namespace {
+
+using std::chrono::microseconds;
+using std::chrono::milliseconds;
+
+// A stand-in firmware: answers every tick with one TCU_STATUS frame carrying the tick and the
+// number of frames it got; remembers every tick it was stepped at.
+class EchoTcu final : public TcuStepper {
+ public:
+  void Step(std::uint64_t now_us, std::span<const hal::CanFrame> rx,
+            std::vector<hal::CanFrame>& tx) override {
+    stepped_us.push_back(now_us);
+    hal::CanFrame f;
+    f.id = can::kTcuStatus.id;
+    f.dlc = can::kTcuStatus.dlc;
+    f.data[2] = static_cast<std::uint8_t>(now_us / 1000);
+    f.data[3] = static_cast<std::uint8_t>(rx.size());
+    tx.push_back(f);
+  }
+  nlohmann::json Stats() const override { return {{"steps", stepped_us.size()}}; }
+  std::vector<std::uint64_t> stepped_us;
+};
+
+// Drops the n-th frame with a given id that passes through Send (0-based), once.
+class LossyTransport final : public hal_host::CanTransport {
+ public:
+  LossyTransport(hal_host::CanTransport& inner, std::uint32_t id, int nth)
+      : inner_(inner), id_(id), nth_(nth) {}
+  hal_host::Status Send(const hal::CanFrame& f) override {
+    if (f.id == id_ && seen_++ == nth_) return hal_host::Status::kOk;  // lost on the wire
+    return inner_.Send(f);
+  }
+  hal_host::Status Receive(hal::CanFrame& out, microseconds timeout) override {
+    return inner_.Receive(out, timeout);
+  }
+  hal_host::Status SetFilters(std::span<const hal_host::AcceptanceFilter> f) override {
+    return inner_.SetFilters(f);
+  }
+  const hal_host::TransportStats& stats() const override { return inner_.stats(); }
+  const std::string& last_error() const override { return inner_.last_error(); }
+  const std::string& name() const override { return inner_.name(); }
+
+ private:
+  hal_host::CanTransport& inner_;
+  std::uint32_t id_;
+  int nth_;
+  int seen_ = 0;
+};
+
+std::vector<hal::CanFrame> SensorFrames(std::uint64_t tick) {
+  hal::CanFrame f;
+  f.id = can::kPtClutchFast.id;
+  f.dlc = can::kPtClutchFast.dlc;
+  f.data[2] = static_cast<std::uint8_t>(tick);
+  std::vector<hal::CanFrame> v{f};
+  if (tick % 10 == 0) {
+    hal::CanFrame e;
+    e.id = can::kEngineStatus.id;
+    e.dlc = can::kEngineStatus.dlc;
+    v.push_back(e);
+  }
+  return v;
+}
+
+struct Harness {
+  std::shared_ptr<hal_host::InprocBus> bus = hal_host::InprocBus::Create();
+  std::unique_ptr<hal_host::InprocEndpoint> plant_end = bus->Connect("plant");
+  std::unique_ptr<hal_host::InprocEndpoint> tcu_end = bus->Connect("tcu");
+};
+
+// Runs `ticks` ticks single-threaded (in-process pump) and checks every answer.
+void RunInProcess(hal_host::CanTransport& tcu_bus,
+                  EchoTcu& tcu, LockstepPlantLink& link, std::uint64_t ticks) {
+  LockstepTcuLink tcu_link(tcu_bus);
+  const LockstepPlantLink::Pump pump = [&] { ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu)); };
+  std::vector<hal::CanFrame> answer;
+  for (std::uint64_t t = 0; t < ticks; ++t) {
+    const auto frames = SensorFrames(t);
+    ASSERT_EQ(link.ExchangeTick(t, frames, answer, pump), LinkResult::kOk) << link.error();
+    ASSERT_EQ(answer.size(), 1U) << "tick " << t;
+    EXPECT_EQ(answer[0].data[2], static_cast<std::uint8_t>(t));
+    EXPECT_EQ(answer[0].data[3], frames.size());
+  }
+  EXPECT_EQ(tcu_link.counters().ticks, ticks);
+}
+
+TEST(Lockstep, EveryTickSteppedOnceInOrder) {
+  Harness h;
+  EchoTcu tcu;
+  LockstepPlantLink link(*h.plant_end, {});
+  RunInProcess(*h.tcu_end, tcu, link, 70'000);  // wraps the 16-bit tick
+  ASSERT_EQ(tcu.stepped_us.size(), 70'000U);
+  for (std::size_t i = 0; i < tcu.stepped_us.size(); ++i) ASSERT_EQ(tcu.stepped_us[i], i * 1000);
+  EXPECT_EQ(link.counters().resends, 0U);
+}
+
+TEST(Lockstep, LostSensorFrameIsResent) {
+  Harness h;
+  EchoTcu tcu;
+  LockstepPlantLink link(*h.plant_end, {});
+  link.LoseOnce(can::kEngineStatus.id, 20);
+  RunInProcess(*h.tcu_end, tcu, link, 50);
+  EXPECT_EQ(link.counters().injected_losses, 1U);
+  EXPECT_EQ(link.counters().resends, 1U);
+  EXPECT_EQ(tcu.stepped_us.size(), 50U);  // the incomplete tick was not stepped
+}
+
+TEST(Lockstep, LostSyncIsResent) {
+  Harness h;
+  EchoTcu tcu;
+  LossyTransport lossy(*h.plant_end, can::kSilSync.id, 7);
+  LockstepPlantLink link(lossy, {});
+  RunInProcess(*h.tcu_end, tcu, link, 30);
+  // First resend: the TCU still holds the first copy of the frames, so its count does not
+  // match and it discards the tick (never guesses); the second resend is stepped.
+  EXPECT_EQ(link.counters().resends, 2U);
+  EXPECT_EQ(tcu.stepped_us.size(), 30U);
+}
+
+TEST(Lockstep, LostAnswerIsResentByTheTcuWithoutSteppingAgain) {
+  Harness h;
+  EchoTcu tcu;
+  LossyTransport lossy_tcu(*h.tcu_end, can::kSilAck.id, 12);
+  LockstepPlantLink link(*h.plant_end, {});
+  LockstepTcuLink tcu_link(lossy_tcu);
+  const LockstepPlantLink::Pump pump = [&] { ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu)); };
+  std::vector<hal::CanFrame> answer;
+  for (std::uint64_t t = 0; t < 30; ++t) {
+    ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk);
+    ASSERT_EQ(answer.size(), 1U);
+    EXPECT_EQ(answer[0].data[2], static_cast<std::uint8_t>(t));
+  }
+  EXPECT_EQ(tcu.stepped_us.size(), 30U);
+  EXPECT_EQ(tcu_link.counters().duplicate_ticks, 1U);
+  EXPECT_EQ(link.counters().resends, 1U);
+}
+
+TEST(Lockstep, TwoThreadsWithLossesRecoverByTimeout) {
+  Harness h;
+  EchoTcu tcu;
+  std::atomic<bool> stop{false};
+  LossyTransport lossy_tcu(*h.tcu_end, can::kSilAck.id, 100);
+  std::thread tcu_thread([&] {
+    const TcuRunResult r = RunTcuLockstep(lossy_tcu, tcu, stop, milliseconds{0});
+    EXPECT_TRUE(r.ok) << r.error;
+  });
+  LockstepOptions opt;
+  opt.ack_timeout = microseconds{20'000};
+  LossyTransport lossy_plant(*h.plant_end, can::kPtClutchFast.id, 300);
+  LockstepPlantLink link(lossy_plant, opt);
+  std::vector<hal::CanFrame> answer;
+  for (std::uint64_t t = 0; t < 1000; ++t) {
+    ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer), LinkResult::kOk) << link.error();
+    ASSERT_EQ(answer.size(), 1U);
+    ASSERT_EQ(answer[0].data[2], static_cast<std::uint8_t>(t));
+  }
+  stop = true;
+  tcu_thread.join();
+  EXPECT_EQ(tcu.stepped_us.size(), 1000U);
+  EXPECT_GE(link.counters().resends, 2U);
+}
+
+TEST(Lockstep, LostTcuFrameIsDetectedByTheAckCount) {
+  if (can::kSilAck.signal_count < 2) {
+    GTEST_SKIP() << "SIL_ACK in this catalogue carries no FramesInTick: a lost TCU frame is "
+                    "only detected by the receivers' E2E counters and timeouts";
+  }
+  Harness h;
+  EchoTcu tcu;
+  LossyTransport lossy_tcu(*h.tcu_end, can::kTcuStatus.id, 9);
+  LockstepPlantLink link(*h.plant_end, {});
+  LockstepTcuLink tcu_link(lossy_tcu);
+  const LockstepPlantLink::Pump pump = [&] { ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu)); };
+  std::vector<hal::CanFrame> answer;
+  for (std::uint64_t t = 0; t < 20; ++t) {
+    ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk);
+    ASSERT_EQ(answer.size(), 1U) << "tick " << t;
+  }
+  EXPECT_EQ(link.counters().count_mismatches, 1U);
+  EXPECT_EQ(tcu.stepped_us.size(), 20U);
+}
+
+TEST(Lockstep, NoTcuIsAClearTimeout) {
+  Harness h;
+  LockstepOptions opt;
+  opt.ack_timeout = microseconds{5'000};
+  opt.startup_timeout = microseconds{50'000};
+  LockstepPlantLink link(*h.plant_end, opt);
+  std::vector<hal::CanFrame> answer;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(link.ExchangeTick(0, SensorFrames(0), answer), LinkResult::kTimeout);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+  EXPECT_NE(link.error().find("no answer from a TCU"), std::string::npos) << link.error();
+}
+
+}  // namespace
+}  // namespace dct::sil

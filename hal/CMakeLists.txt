@@ -18,3 +18,9 @@ endif()
 if(NOT CMAKE_CROSSCOMPILING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/memory/CMakeLists.txt)
   add_subdirectory(memory)
 endif()
+
+# Replay backend (microcontroller port): freestanding part in every build, host recorder on
+# the host.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/replay/CMakeLists.txt)
+  add_subdirectory(replay)
+endif()

@@ -176,15 +176,17 @@ inline constexpr MessageSpec kTcuStatus{
     tcu_status::kSignals, sizeof(tcu_status::kSignals) / sizeof(void*),
     "Launch phase, launch mode, latched diagnostic, task overruns, clutch torque targets"};
 
-// 0x7E8 SIL_ACK, 1 ms, SIL bench only: the TCU has stepped the tick and sent its frames.
+// 0x7E8 SIL_ACK, 1 ms, SIL bench only: the TCU has stepped the tick and sent its frames
+// (tick number modulo 2^16 and the count, so the plant detects a lost TCU frame).
 namespace sil_ack {
 inline constexpr SignalSpec kTick{"Tick", 0, 16, false, 1, 0, 0, 65535, ""};
-inline constexpr const SignalSpec* kSignals[] = {&kTick};
+inline constexpr SignalSpec kFramesInTick{"FramesInTick", 16, 8, false, 1, 0, 0, 255, ""};
+inline constexpr const SignalSpec* kSignals[] = {&kTick, &kFramesInTick};
 }  // namespace sil_ack
 inline constexpr MessageSpec kSilAck{
-    "SIL_ACK", 0x7E8, 2, 1, 0, Node::kTcu, false, 0,
+    "SIL_ACK", 0x7E8, 3, 1, 0, Node::kTcu, false, 0,
     sil_ack::kSignals, sizeof(sil_ack::kSignals) / sizeof(void*),
-    "Lockstep: the TCU's frames for this tick are complete"};
+    "Lockstep: the TCU has stepped the tick; carries how many frames it sent in the tick"};
 
 // Every message, for iteration (DBC generation, bus-load computation, id lookup).
 inline constexpr const MessageSpec* kAllMessages[] = {

@@ -8,15 +8,21 @@
 
 namespace dct::plant {
 
+double Plant::SupplyPressure_Pa() const {
+  const HydraulicParams& h = p_.hydraulics;
+  if (h.line_ripple_Pa == 0.0) return h.line_pressure_Pa;
+  return h.line_pressure_Pa +
+         h.line_ripple_Pa * std::sin(h.line_ripple_per_rev * s_.angle_rad[kEngine]);
+}
+
 Plant::Ctx Plant::MakeCtx(const PlantInputs& in) const {
   Ctx c;
   c.throttle = s_.throttle_position;
-  const double alpha = std::atan(in.road_grade);
-  c.grade_sin = std::sin(alpha);
-  c.grade_cos = std::cos(alpha);
-  const HydraulicParams& h = p_.hydraulics;
-  c.supply_Pa = h.line_pressure_Pa +
-                h.line_ripple_Pa * std::sin(h.line_ripple_per_rev * s_.angle_rad[kEngine]);
+  // Road grade as rise over run: sin and cos of atan(grade) without trigonometry.
+  const double hyp = std::sqrt(1.0 + in.road_grade * in.road_grade);
+  c.grade_sin = in.road_grade / hyp;
+  c.grade_cos = 1.0 / hyp;
+  c.supply_Pa = SupplyPressure_Pa();
   const ClutchParams* cl[2] = {&p_.clutch1, &p_.clutch2};
   for (int k = 0; k < 2; ++k) {
     const double clamp = circuits_[static_cast<std::size_t>(k)].ClampForce_N(
@@ -202,9 +208,7 @@ void Plant::ProjectLocked(unsigned mask, int charged) {
 
 void Plant::MechStep(const PlantInputs& in, double h) {
   // Hydraulics first (they do not depend on the mechanics within a sub-step).
-  const HydraulicParams& hp = p_.hydraulics;
-  const double supply =
-      hp.line_pressure_Pa + hp.line_ripple_Pa * std::sin(hp.line_ripple_per_rev * s_.angle_rad[kEngine]);
+  const double supply = SupplyPressure_Pa();
   const double cmd[2] = {in.solenoid1_current_A, in.solenoid2_current_A};
   for (std::size_t k = 0; k < 2; ++k) {
     for (int n = 0; n < p_.numerics.hyd_substeps; ++n) {

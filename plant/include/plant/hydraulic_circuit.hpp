@@ -4,6 +4,8 @@
 // Integrated with its own sub-step: driver current exactly (linear lag), spool semi-implicitly,
 // pressure linearly-implicitly (Rosenbrock-Euler), so the stiff oil volume is stable at any step.
 
+#include <array>
+
 #include "plant/params.hpp"
 
 namespace dct::plant {
@@ -33,6 +35,11 @@ class HydraulicCircuit {
   double NetFlow_m3_s(double x_m, double p_Pa, double supply_Pa, double* dq_dp) const;
 
  private:
+  // Oil + entrained air compliance V / beta_eff(p), tabulated (the formula needs pow()).
+  static constexpr int kTablePoints = 257;
+  static constexpr double kTableMax_Pa = 4.0e6;
+  double FluidCompliance_m3_Pa(double p) const;
+  std::array<double, kTablePoints> fluid_table_{};
   HydraulicParams h_{};
   double area_ = 1.0;            // piston area
   double kiss_force_N_ = 0.0;    // return spring force at the kiss point

@@ -139,6 +139,7 @@ class Plant {
   double KineticEnergy() const;
   double SpringEnergy() const;
   double VehicleSpeed() const;
+  double SupplyPressure_Pa() const;
   void UpdateOutputs(const PlantInputs& in, bool clamped, double governor);
 
   PlantParams p_;

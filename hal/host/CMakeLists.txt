@@ -24,3 +24,15 @@ target_link_libraries(dct_hal_host PUBLIC dct_hal dct_catalogue Threads::Threads
 target_compile_definitions(dct_hal_host PRIVATE MSGPACK_NO_BOOST)
 target_compile_features(dct_hal_host PUBLIC cxx_std_20)
 dct_set_warnings(dct_hal_host)
+
+# dct-dbc: the catalogue as a DBC file (docs/dct.dbc). The writer is a library so the unit
+# test can compare its output with the committed file.
+add_library(dct_dbc_writer STATIC tools/dbc/dbc_writer.cpp)
+target_include_directories(dct_dbc_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/dbc)
+target_link_libraries(dct_dbc_writer PUBLIC dct_catalogue)
+target_compile_features(dct_dbc_writer PUBLIC cxx_std_20)
+dct_set_warnings(dct_dbc_writer)
+
+add_executable(dct-dbc tools/dbc/main.cpp)
+target_link_libraries(dct-dbc PRIVATE dct_dbc_writer CLI11::CLI11)
+dct_set_warnings(dct-dbc)

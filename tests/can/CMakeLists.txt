@@ -19,3 +19,11 @@ dct_add_gtest(socketcan_test unit SOURCES socketcan_test.cpp LIBS dct_hal_host T
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   target_link_options(socketcan_test PRIVATE -static)
 endif()
+dct_add_gtest(can_dbc_test unit
+  SOURCES dbc_test.cpp bus_load_test.cpp
+  LIBS dct_dbc_writer dct_catalogue)
+target_compile_definitions(can_dbc_test PRIVATE DCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+dct_add_gtest(can_tools_test sil
+  SOURCES canmatrix_test.cpp
+  LIBS dct_catalogue dct_hal_host dct_can_test_support)
+target_compile_definitions(can_tools_test PRIVATE DCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,133 @@
+#include "dbc_writer.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <sstream>
+#include <vector>
+
+#include "catalogue/bus.hpp"
+#include "catalogue/messages.hpp"
+
+namespace dct::dbc {
+
+namespace {
+
+using can::MessageSpec;
+using can::Node;
+using can::SignalSpec;
+
+const char* NodeName(Node n) { return n == Node::kTcu ? "TCU" : "Plant"; }
+const char* OtherNode(Node n) { return n == Node::kTcu ? "Plant" : "TCU"; }
+
+// Shortest decimal that reads back as the same double, never in exponent form.
+std::string Number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+  std::string s(buf, r.ptr);
+  if (s == "-0") s = "0";
+  return s;
+}
+
+std::string Quoted(const std::string& text) {
+  std::string s = "\"";
+  for (char c : text) s += (c == '"') ? '\'' : c;
+  return s + "\"";
+}
+
+std::vector<const MessageSpec*> ById() {
+  std::vector<const MessageSpec*> v(std::begin(can::kAllMessages), std::end(can::kAllMessages));
+  std::sort(v.begin(), v.end(), [](const MessageSpec* a, const MessageSpec* b) { return a->id < b->id; });
+  return v;
+}
+
+constexpr const char* kNewSymbols[] = {
+    "NS_DESC_", "CM_", "BA_DEF_", "BA_", "VAL_", "CAT_DEF_", "CAT_", "FILTER", "BA_DEF_DEF_",
+    "EV_DATA_", "ENVVAR_DATA_", "SGTYPE_", "SGTYPE_VAL_", "BA_DEF_SGTYPE_", "BA_SGTYPE_",
+    "SIG_TYPE_REF_", "VAL_TABLE_", "SIG_GROUP_", "SIG_VALTYPE_", "SIGTYPE_VALTYPE_",
+    "BO_TX_BU_", "BA_DEF_REL_", "BA_REL_", "BA_DEF_DEF_REL_", "BU_SG_REL_", "BU_EV_REL_",
+    "BU_BO_REL_", "SG_MUL_VAL_"};
+
+void WriteHeader(std::ostringstream& out) {
+  out << "VERSION \"\"\n\n\nNS_ :\n";
+  for (const char* s : kNewSymbols) out << "\t" << s << "\n";
+  out << "\nBS_:\n\nBU_: Plant TCU\n\n\n";
+}
+
+void WriteSignal(std::ostringstream& out, const MessageSpec& m, const SignalSpec& s) {
+  out << " SG_ " << s.name << " : " << int{s.start_bit} << "|" << int{s.length_bits} << "@1"
+      << (s.is_signed ? "-" : "+") << " (" << Number(s.scale) << "," << Number(s.offset) << ") ["
+      << Number(s.minimum) << "|" << Number(s.maximum) << "] " << Quoted(s.unit) << " "
+      << OtherNode(m.sender) << "\n";
+}
+
+std::string SignalComment(const MessageSpec& m, const SignalSpec& s) {
+  char id[8];
+  std::snprintf(id, sizeof id, "0x%04X", static_cast<unsigned>(m.e2e_data_id));
+  if (m.has_e2e && s.start_bit == can::kE2eCrcStartBit && std::string(s.name) == "CRC") {
+    return std::string("AUTOSAR E2E profile 01 CRC-8 (poly 0x1D) over Data ID ") + id +
+           " (low byte, high byte) and payload bytes 1.." + std::to_string(m.dlc - 1);
+  }
+  if (m.has_e2e && std::string(s.name) == "Counter") {
+    return "AUTOSAR E2E profile 01 alive counter, 0..14, +1 per transmission";
+  }
+  return "";
+}
+
+void WriteComments(std::ostringstream& out, const std::vector<const MessageSpec*>& messages) {
+  out << "CM_ \"DCT launch-control TCU bus: classic CAN, 11-bit ids, "
+      << can::kNominalBitrate_bit_s / 1000 << " kbit/s. Generated from hal/catalogue by dct-dbc; "
+      << "do not edit, regenerate.\";\n";
+  out << "CM_ BU_ Plant \"Engine ECU, chassis and transmission sensors (in SIL: dct-plant)\";\n";
+  out << "CM_ BU_ TCU \"Transmission control unit (dct-tcu, the firmware)\";\n";
+  for (const MessageSpec* m : messages) {
+    std::string text = m->comment;
+    text += ". Cycle " + std::to_string(m->cycle_ms) + " ms";
+    if (m->timeout_ms > 0) text += ", receiver timeout " + std::to_string(m->timeout_ms) + " ms";
+    if (m->has_e2e) text += ", E2E profile 01";
+    out << "CM_ BO_ " << m->id << " " << Quoted(text) << ";\n";
+    for (std::size_t i = 0; i < m->signal_count; ++i) {
+      const std::string c = SignalComment(*m, *m->signals[i]);
+      if (!c.empty()) out << "CM_ SG_ " << m->id << " " << m->signals[i]->name << " " << Quoted(c) << ";\n";
+    }
+  }
+}
+
+void WriteAttributes(std::ostringstream& out, const std::vector<const MessageSpec*>& messages) {
+  out << "BA_DEF_  \"BusType\" STRING ;\n";
+  out << "BA_DEF_  \"Baudrate\" INT 0 1000000;\n";
+  out << "BA_DEF_ BO_  \"GenMsgCycleTime\" INT 0 65535;\n";
+  out << "BA_DEF_ BO_  \"DctTimeoutMs\" INT 0 65535;\n";
+  out << "BA_DEF_ BO_  \"DctE2eDataId\" INT 0 65535;\n";
+  out << "BA_DEF_DEF_  \"BusType\" \"CAN\";\n";
+  out << "BA_DEF_DEF_  \"Baudrate\" 1000000;\n";
+  out << "BA_DEF_DEF_  \"GenMsgCycleTime\" 0;\n";
+  out << "BA_DEF_DEF_  \"DctTimeoutMs\" 0;\n";
+  out << "BA_DEF_DEF_  \"DctE2eDataId\" 0;\n";
+  out << "BA_ \"BusType\" \"CAN\";\n";
+  out << "BA_ \"Baudrate\" " << can::kNominalBitrate_bit_s << ";\n";
+  for (const MessageSpec* m : messages) {
+    out << "BA_ \"GenMsgCycleTime\" BO_ " << m->id << " " << m->cycle_ms << ";\n";
+    out << "BA_ \"DctTimeoutMs\" BO_ " << m->id << " " << m->timeout_ms << ";\n";
+    if (m->has_e2e) out << "BA_ \"DctE2eDataId\" BO_ " << m->id << " " << m->e2e_data_id << ";\n";
+  }
+}
+
+}  // namespace
+
+std::string GenerateDbc() {
+  std::ostringstream out;
+  const std::vector<const MessageSpec*> messages = ById();
+  WriteHeader(out);
+  for (const MessageSpec* m : messages) {
+    out << "BO_ " << m->id << " " << m->name << ": " << int{m->dlc} << " " << NodeName(m->sender)
+        << "\n";
+    for (std::size_t i = 0; i < m->signal_count; ++i) WriteSignal(out, *m, *m->signals[i]);
+    out << "\n";
+  }
+  out << "\n";
+  WriteComments(out, messages);
+  WriteAttributes(out, messages);
+  return out.str();
+}
+
+}  // namespace dct::dbc

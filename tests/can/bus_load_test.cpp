@@ -1,0 +1,46 @@
+// Worst-case bus load of the catalogue at its nominal bitrate: at most 50 %, SIL-only
+// SIL_SYNC and SIL_ACK included. The same numbers are tabulated in docs/can-bus.md.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "catalogue/bus.hpp"
+#include "catalogue/messages.hpp"
+
+namespace dct::can {
+namespace {
+
+TEST(BusLoad, WorstCaseFrameLengthFormula) {
+  // 8s + 47 + floor((34 + 8s - 1) / 4), Davis et al. 2007.
+  EXPECT_EQ(WorstCaseFrameBits(0), 55U);
+  EXPECT_EQ(WorstCaseFrameBits(1), 65U);
+  EXPECT_EQ(WorstCaseFrameBits(2), 75U);
+  EXPECT_EQ(WorstCaseFrameBits(3), 85U);
+  EXPECT_EQ(WorstCaseFrameBits(6), 115U);
+  EXPECT_EQ(WorstCaseFrameBits(8), 135U);
+  for (std::uint32_t s = 0; s <= 8; ++s) {
+    EXPECT_EQ(WorstCaseFrameBits(s), 8 * s + 47 + (34 + 8 * s - 1) / 4) << s;
+  }
+}
+
+TEST(BusLoad, CatalogueStaysUnderHalfTheBus) {
+  std::printf("%-20s %5s %4s %9s %12s %8s\n", "message", "id", "dlc", "cycle ms", "worst bits",
+              "load %");
+  double sum = 0.0;
+  for (const MessageSpec* m : kAllMessages) {
+    ASSERT_GT(m->cycle_ms, 0) << m->name;
+    const double share = WorstCaseBitsPerSecond(*m) / kNominalBitrate_bit_s;
+    sum += share;
+    std::printf("%-20s 0x%03X %4u %9u %12u %8.2f\n", m->name, unsigned{m->id}, unsigned{m->dlc},
+                unsigned{m->cycle_ms}, WorstCaseFrameBits(m->dlc), 100.0 * share);
+  }
+  std::printf("%-20s %42.2f  (limit %.0f %% at %u bit/s)\n", "total", 100.0 * sum,
+              100.0 * kMaxBusLoad, kNominalBitrate_bit_s);
+  EXPECT_DOUBLE_EQ(WorstCaseBusLoad(), sum);
+  EXPECT_LE(WorstCaseBusLoad(), kMaxBusLoad);
+  // The same traffic would not fit a 500 kbit/s bus: the 1 Mbit/s choice is needed.
+  EXPECT_GT(WorstCaseBusLoad(500'000), kMaxBusLoad);
+}
+
+}  // namespace
+}  // namespace dct::can

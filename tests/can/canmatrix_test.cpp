@@ -1,0 +1,134 @@
+// docs/dct.dbc in Debian's canmatrix: `canconvert` turns it into other formats without error,
+// and canmatrix reads back every message and signal, from the DBC and from the converted
+// .sym, with the catalogue's start bit, length, factor, offset, range, unit and cycle.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "catalogue/messages.hpp"
+#include "support/child_process.hpp"
+
+namespace dct::can {
+namespace {
+
+using std::chrono::milliseconds;
+
+const std::string kDbc = std::string(DCT_SOURCE_DIR) + "/docs/dct.dbc";
+constexpr milliseconds kToolTimeout{60000};
+
+bool HaveCanmatrix(std::string& why) {
+  std::string out;
+  if (access("/usr/bin/canconvert", X_OK) != 0) {
+    why = "/usr/bin/canconvert missing (tools/install-deps sil installs canmatrix-utils)";
+    return false;
+  }
+  if (test::RunProcess({"/usr/bin/python3", "-c", "import canmatrix.formats"}, out,
+                       kToolTimeout) != 0) {
+    why = "python3-canmatrix missing: " + out;
+    return false;
+  }
+  return true;
+}
+
+// One line per frame "F id name dlc cycle" and per signal
+// "S id name start length factor offset min max signed little unit".
+const char* kDumpScript = R"(
+import sys, canmatrix.formats
+db = canmatrix.formats.loadp_flat(sys.argv[1])
+for f in db.frames:
+    print("F", f.arbitration_id.id, f.name, f.size, f.cycle_time)
+    for s in f.signals:
+        print("S", f.arbitration_id.id, s.name, s.get_startbit(bit_numbering=1, start_little=True),
+              s.size, s.factor, s.offset, s.min, s.max, int(s.is_signed), int(s.is_little_endian),
+              s.unit or "-")
+)";
+
+void CheckDump(const std::string& dump, const std::string& source, bool has_cycle) {
+  std::map<std::string, std::string> lines;  // key "F id" / "S id name" -> rest
+  std::istringstream in(dump);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream w(line);
+    std::string kind, id, name;
+    w >> kind >> id >> name;
+    if (kind == "F") lines["F " + id] = line;
+    if (kind == "S") lines["S " + id + " " + name] = line;
+  }
+  for (const MessageSpec* m : kAllMessages) {
+    const std::string id = std::to_string(m->id);
+    ASSERT_EQ(lines.count("F " + id), 1U) << source << " lacks " << m->name << "\n" << dump;
+    std::istringstream f(lines["F " + id]);
+    std::string kind, fid, name;
+    int size = 0;
+    double cycle = 0;
+    f >> kind >> fid >> name >> size >> cycle;
+    EXPECT_EQ(name, m->name) << source;
+    EXPECT_EQ(size, m->dlc) << source << " " << m->name;
+    if (has_cycle) {
+      EXPECT_EQ(cycle, m->cycle_ms) << source << " " << m->name;
+    }
+    for (std::size_t i = 0; i < m->signal_count; ++i) {
+      const SignalSpec& s = *m->signals[i];
+      const std::string key = "S " + id + " " + s.name;
+      ASSERT_EQ(lines.count(key), 1U) << source << " lacks " << m->name << "." << s.name;
+      std::istringstream sl(lines[key]);
+      std::string k, sid, sname, unit;
+      int start = -1, length = -1, is_signed = -1, little = -1;
+      double factor = 0, offset = 0, lo = 0, hi = 0;
+      sl >> k >> sid >> sname >> start >> length >> factor >> offset >> lo >> hi >> is_signed >>
+          little >> unit;
+      const std::string where = source + " " + m->name + "." + s.name;
+      EXPECT_EQ(start, s.start_bit) << where;
+      EXPECT_EQ(length, s.length_bits) << where;
+      EXPECT_DOUBLE_EQ(factor, s.scale) << where;
+      EXPECT_DOUBLE_EQ(offset, s.offset) << where;
+      EXPECT_NEAR(lo, s.minimum, 1e-9 * (1 + std::fabs(s.minimum))) << where;
+      EXPECT_NEAR(hi, s.maximum, 1e-9 * (1 + std::fabs(s.maximum))) << where;
+      EXPECT_EQ(is_signed, s.is_signed ? 1 : 0) << where;
+      EXPECT_EQ(little, 1) << where;
+      EXPECT_EQ(unit, s.unit[0] == '\0' ? "-" : s.unit) << where;
+    }
+  }
+}
+
+class Canmatrix : public testing::Test {
+ protected:
+  void SetUp() override {
+    std::string why;
+    if (!HaveCanmatrix(why)) GTEST_SKIP() << why;
+  }
+};
+
+TEST_F(Canmatrix, ReadsEveryMessageAndSignalOfTheDbc) {
+  std::string dump;
+  ASSERT_EQ(test::RunProcess({"/usr/bin/python3", "-c", kDumpScript, kDbc}, dump, kToolTimeout), 0)
+      << dump;
+  CheckDump(dump, "dct.dbc", true);
+}
+
+TEST_F(Canmatrix, CanconvertToJsonAndSymSucceedsAndSymReadsBackTheSame) {
+  const std::string dir = testing::TempDir() + "/dct_canmatrix_" + std::to_string(getpid());
+  ASSERT_EQ(system(("mkdir -p '" + dir + "'").c_str()), 0);
+  for (const std::string ext : {"json", "sym"}) {
+    const std::string out_file = dir + "/dct." + ext;
+    std::string log;
+    const int rc = test::RunProcess({"/usr/bin/canconvert", kDbc, out_file}, log, kToolTimeout);
+    ASSERT_EQ(rc, 0) << "canconvert " << kDbc << " " << out_file << ":\n" << log;
+    EXPECT_NE(log.find(std::to_string(kMessageCount) + " Frames found"), std::string::npos) << log;
+    EXPECT_EQ(access(out_file.c_str(), R_OK), 0) << out_file;
+  }
+  std::string dump;
+  ASSERT_EQ(test::RunProcess({"/usr/bin/python3", "-c", kDumpScript, dir + "/dct.sym"}, dump,
+                             kToolTimeout),
+            0)
+      << dump;
+  CheckDump(dump, "dct.sym (converted)", true);
+  (void)system(("rm -rf '" + dir + "'").c_str());
+}
+
+}  // namespace
+}  // namespace dct::can

@@ -24,6 +24,6 @@ dct_add_gtest(can_dbc_test unit
   LIBS dct_dbc_writer dct_catalogue)
 target_compile_definitions(can_dbc_test PRIVATE DCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 dct_add_gtest(can_tools_test sil
-  SOURCES canmatrix_test.cpp
+  SOURCES canmatrix_test.cpp log_tools_test.cpp
   LIBS dct_catalogue dct_hal_host dct_can_test_support)
 target_compile_definitions(can_tools_test PRIVATE DCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

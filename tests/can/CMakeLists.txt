@@ -27,3 +27,8 @@ dct_add_gtest(can_tools_test sil
   SOURCES canmatrix_test.cpp log_tools_test.cpp
   LIBS dct_catalogue dct_hal_host dct_can_test_support)
 target_compile_definitions(can_tools_test PRIVATE DCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Benchmark (not a ctest test): see docs/can-bus.md for the figures and the command.
+add_executable(bench_can bench_can.cpp)
+target_link_libraries(bench_can PRIVATE dct_hal_host dct_catalogue dct_can_test_support
+                      benchmark::benchmark)
+dct_set_warnings(bench_can)

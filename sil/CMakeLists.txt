@@ -16,7 +16,8 @@ add_library(dct_sil_core STATIC
   core/src/faults.cpp
   core/src/pacer.cpp
   core/src/bus_log.cpp
-  core/src/tcu_runner.cpp)
+  core/src/tcu_runner.cpp
+  core/src/progress.cpp)
 target_include_directories(dct_sil_core PUBLIC core/include)
 target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host
                       tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
@@ -38,4 +39,32 @@ if(TARGET dct_plant AND TARGET dct_sil_bridge)
   target_include_directories(dct_sil_plant_node PUBLIC plant_node/include)
   target_link_libraries(dct_sil_plant_node PUBLIC dct_sil_core dct_sil_bridge dct_plant)
   dct_set_warnings(dct_sil_plant_node)
+endif()
+
+# The firmware on the SIL board, both arithmetics in one library (chosen at run time by
+# dct-tcu --arithmetic; each is its own compile-time build of the same sources).
+if(TARGET dct_firmware_float AND TARGET dct_firmware_fixed)
+  add_library(dct_sil_tcu_node STATIC
+    tcu/src/calibration_choice.cpp
+    tcu/src/firmware_stepper.cpp)
+  target_include_directories(dct_sil_tcu_node PUBLIC tcu/include)
+  target_link_libraries(dct_sil_tcu_node PUBLIC dct_sil_core dct_sil_board dct_firmware_float
+                        dct_firmware_fixed)
+  dct_set_warnings(dct_sil_tcu_node)
+endif()
+
+# The three processes. Binaries in build/<preset>/sil/ (DCT_SIL_BIN_DIR).
+if(TARGET dct_sil_plant_node AND TARGET dct_sil_tcu_node)
+  add_library(dct_sil_app_common STATIC apps/app_common.cpp)
+  target_link_libraries(dct_sil_app_common PUBLIC dct_sil_core)
+  dct_set_warnings(dct_sil_app_common)
+  foreach(app plant tcu sil)
+    add_executable(dct-${app} apps/dct_${app}_main.cpp)
+    target_link_libraries(dct-${app} PRIVATE dct_sil_app_common CLI11::CLI11)
+    set_target_properties(dct-${app} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${DCT_SIL_BIN_DIR})
+    dct_set_warnings(dct-${app})
+  endforeach()
+  target_link_libraries(dct-plant PRIVATE dct_sil_plant_node)
+  target_link_libraries(dct-tcu PRIVATE dct_sil_tcu_node)
+  target_link_libraries(dct-sil PRIVATE dct_sil_plant_node dct_sil_tcu_node Threads::Threads)
 endif()

@@ -171,9 +171,15 @@ Scenario Build(const toml::table& root) {
                        kMaxGrade_percent) / 100.0;
   }
   if (const toml::table* tcu = SubTable(root, "tcu", false)) {
-    RejectUnknownKeys(*tcu, "tcu.", {"calibration"});
+    RejectUnknownKeys(*tcu, "tcu.", {"calibration", "overrides"});
     s.calibration = OptionalString(*tcu, "tcu.", "calibration", "default");
     if (s.calibration.empty()) Fail("tcu.calibration", "must not be empty");
+    if (const toml::table* overrides = SubTable(*tcu, "overrides", false)) {
+      for (const auto& [key, node] : *overrides) {
+        const std::string name{key.str()};
+        s.calibration_overrides.emplace_back(name, Number(node, "tcu.overrides." + name));
+      }
+    }
   }
   if (const toml::table* plant = SubTable(root, "plant", false)) s.plant_overrides = *plant;
   return s;

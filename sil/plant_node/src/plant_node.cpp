@@ -156,3 +156,14 @@ bool PlantNode::Finish(const nlohmann::json& run) {
 }
 
 }  // namespace dct::sil
+
+namespace dct::sil {
+std::optional<plant::PlantParams> PlantParamsFor(const Scenario& scenario, std::string& error) {
+  auto params = plant::ParamsFromToml(scenario.plant_overrides, plant::DefaultParams());
+  if (!params.ok()) {
+    error = scenario.source + ": plant: " + params.error();
+    return std::nullopt;
+  }
+  return params.value();
+}
+}  // namespace dct::sil

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -46,6 +47,9 @@ struct Scenario {
   LaunchMode launch_mode = LaunchMode::kCalibration;
   double road_grade = 0.0;  // road.grade_percent / 100 (rise over run)
   std::string calibration = "default";  // tcu.calibration: name of a built-in set
+  // [tcu.overrides] Name = value: calibration parameters by their table name (without the
+  // leading 'k', e.g. SpeedKp_Nm_per_rad_s); names and ranges are checked by the TCU side.
+  std::vector<std::pair<std::string, double>> calibration_overrides;
   Profile pedal;            // driver.pedal, 0..1
   Profile brake_torque_Nm;  // driver.brake_torque_Nm, >= 0 (total at the wheels)
   toml::table plant_overrides;  // [plant]: passed unchanged to plant::ParamsFromToml

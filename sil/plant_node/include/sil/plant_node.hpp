@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -71,4 +72,11 @@ class PlantNode {
   std::string error_;
 };
 
+}  // namespace dct::sil
+
+namespace dct::sil {
+// The plant's parameters for a scenario: DefaultParams() with the scenario's [plant]
+// overrides (plant::ParamsFromToml names the bad field). Empty + error on failure.
+[[nodiscard]] std::optional<plant::PlantParams> PlantParamsFor(const Scenario& scenario,
+                                                               std::string& error);
 }  // namespace dct::sil

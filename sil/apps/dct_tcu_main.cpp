@@ -1,0 +1,105 @@
+// dct-tcu: the TCU firmware on the host HAL, on a CAN bus. Lockstep by default (steps once
+// per SIL_SYNC tick from dct-plant); --realtime runs it every 1 ms of CLOCK_MONOTONIC.
+// Runs until SIGINT/SIGTERM (dct-sil sends it when the plant is done) or --idle-exit.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "app_common.hpp"
+#include "hal_host/address.hpp"
+#include "sil/calibration_choice.hpp"
+#include "sil/firmware_stepper.hpp"
+#include "sil/tcu_runner.hpp"
+
+namespace dct::sil {
+namespace {
+
+constexpr const char* kProgram = "dct-tcu";
+
+int Run(int argc, char** argv) {
+  CLI::App cli{"dct-tcu: the DCT launch-control firmware on the host HAL, talking CAN.\n"
+               "Lockstep (default): steps once per SIL_SYNC tick sent by dct-plant.\n"
+               "Example: dct-tcu --bus udp --scenario sil/scenarios/launch_50_flat_two.toml"};
+  std::string bus = "default";
+  std::string arithmetic = "float";
+  std::string scenario_path;
+  std::string calibration = "default";
+  std::string metrics_path;
+  bool realtime = false;
+  bool corrupt_calibration = false;
+  double idle_exit_s = 0.0;
+  cli.add_option("--bus", bus,
+                 "CAN address: socketcan:IFACE | udp[:GROUP:PORT] | default "
+                 "(socketcan:vcan0 if it exists, else udp)")
+      ->capture_default_str();
+  cli.add_option("--arithmetic", arithmetic, "firmware build: float or fixed")
+      ->check(CLI::IsMember({"float", "fixed"}))
+      ->capture_default_str();
+  cli.add_option("--scenario", scenario_path,
+                 "scenario file; its [tcu] table chooses the calibration");
+  cli.add_option("--calibration", calibration, "calibration set when no --scenario is given")
+      ->capture_default_str();
+  cli.add_flag("--realtime", realtime, "run every 1 ms on CLOCK_MONOTONIC with the latest frames");
+  cli.add_option("--idle-exit", idle_exit_s,
+                 "exit after this many seconds without plant traffic once started (0 = never)")
+      ->check(CLI::Range(0.0, 3600.0));
+  cli.add_option("--metrics", metrics_path, "write the TCU's run figures (JSON) to this file");
+  cli.add_flag("--corrupt-calibration", corrupt_calibration,
+               "test: flip a byte of the stored calibration block (the CRC check must catch it)");
+  CLI11_PARSE(cli, argc, argv);
+
+  std::vector<std::pair<std::string, double>> overrides;
+  if (!scenario_path.empty()) {
+    const auto scenario = app::LoadScenarioOrReport(kProgram, scenario_path);
+    if (!scenario) return 2;
+    calibration = scenario->calibration;
+    overrides = scenario->calibration_overrides;
+  }
+  const CalibrationChoice cal = ChooseCalibration(calibration, overrides);
+  if (!cal.ok) {
+    std::fprintf(stderr, "%s: %s%s\n", kProgram,
+                 scenario_path.empty() ? "" : (scenario_path + ": ").c_str(), cal.error.c_str());
+    return 2;
+  }
+  const auto address = app::ResolveBusOrReport(kProgram, bus);
+  if (!address) return 2;
+  hal_host::OpenedTransport t = hal_host::OpenTransport(*address, "tcu");
+  if (!t.transport) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, t.error.c_str());
+    return 3;
+  }
+  FirmwareInit fw = MakeFirmware(arithmetic == "fixed" ? Arithmetic::kFixed : Arithmetic::kFloat,
+                                 cal.block, corrupt_calibration);
+  if (!fw.calibration_ok) {
+    std::fprintf(stderr, "%s: calibration block rejected by the firmware: running in its safe "
+                         "state (diagnostic latched)\n", kProgram);
+  }
+  app::InstallStopHandlers();
+  const auto idle = std::chrono::milliseconds(static_cast<long>(idle_exit_s * 1000.0));
+  const TcuRunResult r = realtime ? RunTcuRealtime(*t.transport, *fw.stepper, app::g_stop, idle)
+                                  : RunTcuLockstep(*t.transport, *fw.stepper, app::g_stop, idle);
+  nlohmann::json m = r.metrics;
+  m["transport"] = t.transport->name();
+  m["calibration_ok"] = fw.calibration_ok;
+  m["ok"] = r.ok;
+  if (!r.ok) m["error"] = r.error;
+  if (!metrics_path.empty()) {
+    std::ofstream out(metrics_path);
+    out << m.dump(2) << '\n';
+    if (!out) {
+      std::fprintf(stderr, "%s: %s: cannot write metrics\n", kProgram, metrics_path.c_str());
+      return 4;
+    }
+  }
+  if (!r.ok) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, r.error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace dct::sil
+
+int main(int argc, char** argv) { return dct::sil::Run(argc, argv); }

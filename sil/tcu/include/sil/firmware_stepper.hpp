@@ -1,0 +1,26 @@
+#pragma once
+// The firmware (tcu::Application) on the SIL board, as a TcuStepper: one build per
+// arithmetic, both compiled into dct-tcu and chosen with --arithmetic.
+
+#include <memory>
+#include <string>
+
+#include "sil/tcu_runner.hpp"
+#include "tcu/calibration.hpp"
+
+namespace dct::sil {
+
+enum class Arithmetic : std::uint8_t { kFloat, kFixed };
+
+struct FirmwareInit {
+  std::unique_ptr<TcuStepper> stepper;
+  bool calibration_ok = false;  // false: Init() reported a bad block (firmware in safe state)
+};
+
+// Writes `calibration` into NV (serialised with its CRC) and runs Init().
+// corrupt_nv flips one byte of the stored block first (tests the firmware's CRC check).
+[[nodiscard]] FirmwareInit MakeFirmware(Arithmetic arithmetic,
+                                        const tcu::CalibrationBlock& calibration,
+                                        bool corrupt_nv = false);
+
+}  // namespace dct::sil

@@ -1,0 +1,141 @@
+// Bad input: parameter and scenario files with missing, negative, non-finite or unknown values
+// are rejected with a message naming the field; no NaN ever leaves the plant.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "plant/plant.hpp"
+
+namespace dct::plant {
+namespace {
+
+std::string TomlError(const std::string& text) {
+  const toml::table t = toml::parse(text);
+  auto r = ParamsFromToml(t, DefaultParams());
+  return r.ok() ? std::string("(accepted)") : r.error();
+}
+
+TEST(BadInput, DefaultParametersAreValid) { EXPECT_EQ(Validate(DefaultParams()), std::nullopt); }
+
+TEST(BadInput, ParameterFileErrorsNameTheField) {
+  EXPECT_EQ(TomlError("[hydraulics]\nline_pressure_Pa = -1\n"),
+            "hydraulics.line_pressure_Pa must be > 0 and <= 4e+06 (got -1)");
+  EXPECT_NE(TomlError("[clutch1]\nmean_radius_m = nan\n").find("clutch1.mean_radius_m must be finite"),
+            std::string::npos);
+  EXPECT_NE(TomlError("[vehicle]\nmass_kg = inf\n").find("vehicle.mass_kg must be finite"),
+            std::string::npos);
+  EXPECT_EQ(TomlError("[engine]\nturbo = true\n"), "unknown parameter 'engine.turbo'");
+  EXPECT_EQ(TomlError("[engine]\nidle_speed_rad_s = \"fast\"\n"),
+            "engine.idle_speed_rad_s must be a number");
+  EXPECT_EQ(TomlError("[clutch2]\nmu = { x = [0, 10] }\n"),
+            "clutch2.mu.y is missing (an array of numbers)");
+  EXPECT_NE(TomlError("[clutch1]\nmu_static = 0.05\n").find("clutch1.mu_static"),
+            std::string::npos);
+  EXPECT_NE(TomlError("[numerics]\nmech_substeps = 0\n").find("numerics.mech_substeps"),
+            std::string::npos);
+  EXPECT_EQ(TomlError("[driveline]\nk1_Nm_rad = 12000\n"), "(accepted)");
+}
+
+TEST(BadInput, InvalidParametersAreRefusedByCreate) {
+  PlantParams p = DefaultParams();
+  p.driveline.k5_Nm_rad = std::numeric_limits<double>::quiet_NaN();
+  auto r = Plant::Create(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error(), "driveline.k5_Nm_rad must be finite (got nan)");
+}
+
+// Every double of the outputs must be finite, whatever the inputs.
+void ExpectFinite(const PlantOutputs& o) {
+  const double values[] = {o.time_s, o.engine_speed_rad_s, o.engine_torque_estimate_Nm,
+                           o.throttle_position, o.drum_speed_rad_s, o.input_shaft1_speed_rad_s,
+                           o.input_shaft2_speed_rad_s, o.output_shaft_speed_rad_s,
+                           o.wheel_speed_rad_s, o.clutch1_pressure_sensor_Pa,
+                           o.clutch2_pressure_sensor_Pa, o.vehicle_speed_m_s,
+                           o.vehicle_accel_m_s2, o.jerk_m_s3, o.clutch1_pressure_Pa,
+                           o.clutch2_pressure_Pa, o.clutch1_torque_Nm, o.clutch2_torque_Nm,
+                           o.clutch1_slip_rad_s, o.clutch2_slip_rad_s, o.engine_torque_Nm,
+                           o.solenoid1_coil_current_A, o.solenoid2_coil_current_A,
+                           o.line_pressure_Pa, o.brake_torque_Nm};
+  for (double v : values) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST(BadInput, NonFiniteAndOutOfRangeInputsNeverProduceNaN) {
+  Plant plant(DefaultParams());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  PlantInputs bad;
+  bad.solenoid1_current_A = nan;
+  bad.solenoid2_current_A = inf;
+  bad.throttle_request = -inf;
+  bad.throttle_request_active = true;
+  bad.pedal_position = nan;
+  bad.brake_torque_Nm = -5.0;
+  bad.road_grade = nan;
+  for (int n = 0; n < 500; ++n) {
+    const auto& o = plant.Advance(bad);
+    EXPECT_TRUE(o.input_clamped);
+    ExpectFinite(o);
+  }
+  // Extreme but finite: full throttle and maximum currents on both clutches (tie-up), steep hill.
+  PlantInputs extreme;
+  extreme.solenoid1_current_A = extreme.solenoid2_current_A = 3.27;
+  extreme.pedal_position = 1.0;
+  extreme.road_grade = 0.6;
+  for (int n = 0; n < 3000; ++n) ExpectFinite(plant.Advance(extreme));
+  EXPECT_FALSE(plant.outputs().input_clamped);
+}
+
+#ifdef DCT_PLANT_SIM
+// The offline tool: a bad scenario file gets a message naming the field and a non-zero exit.
+std::string RunSim(const std::string& scenario, int* status) {
+  const std::string dir = ::testing::TempDir();
+  const std::string file = dir + "bad_scenario.toml", err = dir + "bad_scenario.err";
+  std::ofstream(file) << scenario;
+  const std::string cmd = std::string(DCT_PLANT_SIM) + " --scenario " + file + " --out " + dir +
+                          "bad_out 2> " + err + " > /dev/null";
+  *status = std::system(cmd.c_str());
+  std::string text, line;
+  std::ifstream in(err);
+  while (std::getline(in, line)) text += line + "\n";
+  return text;
+}
+
+TEST(BadInput, ScenarioFileErrorsNameTheField) {
+  int status = 0;
+  const std::string profile = "[profile]\npedal = 0.3\nclutch1_current_A = 0.5\n";
+  EXPECT_NE(RunSim(profile, &status).find("[scenario] table is missing"), std::string::npos);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(RunSim("[scenario]\n" + profile, &status).find("scenario.duration_s is missing"),
+            std::string::npos);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(RunSim("[scenario]\nduration_s = -2\n" + profile, &status)
+                .find("scenario.duration_s must be > 0"),
+            std::string::npos);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = nan\nclutch1_current_A = 0\n",
+                   &status)
+                .find("profile.pedal must be finite"),
+            std::string::npos);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = 0.2\n", &status)
+                .find("profile.clutch1_current_A is missing"),
+            std::string::npos);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n" + profile +
+                       "[plant.hydraulics]\nline_pressure_Pa = -3\n",
+                   &status)
+                .find("plant.hydraulics.line_pressure_Pa must be > 0"),
+            std::string::npos);
+  EXPECT_NE(status, 0);
+  RunSim("[scenario]\nduration_s = 0.1\n" + profile, &status);
+  EXPECT_EQ(status, 0);
+}
+#endif
+
+}  // namespace
+}  // namespace dct::plant

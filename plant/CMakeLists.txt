@@ -5,6 +5,7 @@ target_include_directories(dct_plant_io INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/in
 add_library(dct_plant
   src/engine.cpp
   src/hydraulic_circuit.cpp
+  src/linear_model.cpp
   src/mechanics.cpp
   src/param_table.cpp
   src/params.cpp

@@ -6,6 +6,7 @@ dct_add_gtest(plant_test plant
     convergence_test.cpp
     energy_test.cpp
     hydraulics_test.cpp
+    modal_test.cpp
     stick_slip_test.cpp
   LIBS dct_plant)
 target_include_directories(plant_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

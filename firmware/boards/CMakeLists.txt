@@ -32,7 +32,7 @@ target_compile_options(dct_board_runtime PRIVATE -fcallgraph-info=su)
 dct_set_warnings(dct_board_runtime)
 
 function(dct_board_image name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINES" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINES;CI_DIRS" ${ARGN})
   set(image ${name}-${DCT_BOARD})
   add_executable(${image} ${ARG_SOURCES} $<TARGET_OBJECTS:dct_board_runtime>)
   target_include_directories(${image} PRIVATE ${_common})
@@ -44,11 +44,15 @@ function(dct_board_image name)
                       -Wl,-Map=$<TARGET_FILE_DIR:${image}>/${image}.map)
   set_target_properties(${image} PROPERTIES LINK_DEPENDS "${ld};${_common}/sections.ld")
   dct_set_warnings(${image})
+  set(ci_args "")
+  foreach(dir IN LISTS ARG_CI_DIRS)
+    list(APPEND ci_args --ci-dir ${dir})
+  endforeach()
   add_custom_command(TARGET ${image} POST_BUILD
     COMMAND ${DCT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_budgets.py
             --elf $<TARGET_FILE:${image}> --size-tool ${CMAKE_SIZE}
             --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${image}.dir
-            --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/dct_board_runtime.dir
+            --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/dct_board_runtime.dir ${ci_args}
             --flash-budget ${DCT_FLASH_BUDGET_BYTES} --ram-budget ${DCT_RAM_BUDGET_BYTES}
             --report $<TARGET_FILE_DIR:${image}>/${image}.budget.json
     VERBATIM)

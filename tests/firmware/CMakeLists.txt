@@ -2,3 +2,15 @@
 dct_add_gtest(firmware_application_test firmware
   SOURCES application_test.cpp
   LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
+
+# The closed-loop harness (firmware + plant + the lead's bridge), shared by the launch tests,
+# the development probe and the benchmark.
+add_library(dct_firmware_closed_loop STATIC closed_loop.cpp)
+target_link_libraries(dct_firmware_closed_loop PUBLIC dct_firmware_float dct_firmware_fixed
+                      dct_hal_memory dct_plant dct_sil_bridge)
+target_include_directories(dct_firmware_closed_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+dct_set_warnings(dct_firmware_closed_loop)
+
+add_executable(launch_probe launch_probe.cpp)
+target_link_libraries(launch_probe PRIVATE dct_firmware_closed_loop)
+dct_set_warnings(launch_probe)

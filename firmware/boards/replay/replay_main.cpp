@@ -1,7 +1,7 @@
 // dct-replay: the TCU firmware on the replay Board, fed a recorded run from a host file.
 //
-//   qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
-//     -semihosting-config enable=on,target=native,arg=dct-replay.elf,arg=RECORD \
+//   qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none
+//     -semihosting-config enable=on,target=native,arg=dct-replay.elf,arg=RECORD
 //     -kernel dct-replay-mps2-an386.elf
 //
 // Step 0 of the record is Application::Init(), every further step one Poll(). Each Poll()
@@ -31,7 +31,6 @@ constexpr std::size_t kCmdlineBytes = 256;
 replay::ReplaySession g_session;
 replay::ReplayBoard g_board{g_session};
 replay::Step g_step;
-std::uint8_t g_nv[replay::kMaxNvBytes];
 char g_cmdline[kCmdlineBytes];
 
 // The second word of the semihosting command line ("image record").
@@ -100,7 +99,7 @@ extern "C" int dct_image_main() {
   dct::board::SemihostingSource source;
   if (!source.Open(path)) return BadRecord("cannot open record", path);
   replay::RecordReader<dct::board::SemihostingSource> reader(source);
-  replay::ReadError e = reader.Open(g_nv);
+  replay::ReadError e = reader.Open(g_session.nv_storage());
   if (e == replay::ReadError::kBadHeader) {
     return BadRecord(path, replay::HeaderErrorText(reader.header_error()));
   }
@@ -108,7 +107,7 @@ extern "C" int dct_image_main() {
   if (reader.header().arithmetic != dct::board::kBuildArithmetic) {
     return BadRecord(path, "recorded with the other arithmetic than this image's build");
   }
-  g_session.LoadNv(g_nv, reader.header().nv_bytes);
+  g_session.SetNvSize(reader.header().nv_bytes);
   static dct::board::ReplayApplication app(g_board);
 
   dct_mark_begin();  // window 0: the markers alone

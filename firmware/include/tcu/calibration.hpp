@@ -107,7 +107,8 @@ constexpr void SerialiseCalibration(const CalibrationBlock& block,
 }
 
 // Checks values against the table and the cross-parameter rules (tables increasing,
-// release threshold under launch threshold, sync times ordered).
+// release threshold under launch threshold, sync times ordered, clutch 2 released within the
+// shortest synchronisation).
 [[nodiscard]] constexpr Diagnostic ValidateCalibration(const CalibrationBlock& block) {
   if (block.version != kCalibrationVersion) return Diagnostic::kCalibrationVersion;
   for (std::size_t i = 0; i < kParamCount; ++i) {
@@ -125,7 +126,9 @@ constexpr void SerialiseCalibration(const CalibrationBlock& block,
   };
   const bool ordered = block.Get(Param::kPedalReleaseThreshold) <
                            block.Get(Param::kPedalLaunchThreshold) &&
-                       block.Get(Param::kSyncTimeMin_s) <= block.Get(Param::kSyncTimeMax_s);
+                       block.Get(Param::kSyncTimeMin_s) <= block.Get(Param::kSyncTimeMax_s) &&
+                       // clutch 2 must be released before clutch 1 can lock
+                       block.Get(Param::kClutch2ReleaseTime_s) <= block.Get(Param::kSyncTimeMin_s);
   if (!increasing(Param::kTargetPedal0, 4) || !increasing(Param::kVfsPressure0_Pa, 8) ||
       !increasing(Param::kVfsCurrent0_A, 8) || !ordered) {
     return Diagnostic::kCalibrationTable;

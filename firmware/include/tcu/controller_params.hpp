@@ -38,8 +38,10 @@ struct ControllerParams {
   typename A::Accel target_rate{};          // rad/s^2
   typename A::Speed target_step{};          // rad/s per 1 ms tick
   typename A::Inertia engine_inertia{};
-  typename SpeedPi::Gains speed_pi{};       // out_max = clutch torque ceiling
+  typename SpeedPi::Gains speed_pi{};       // slip phase; out_max = clutch torque ceiling
+  typename SpeedPi::Gains sync_pi{};        // synchronisation
   typename A::Torque torque_rise_step{};    // Nm per 1 ms tick
+  typename A::Torque torque_rise_step_increase{};  // Nm per tick, per tick
   typename A::Ratio two_clutch_share{};
   typename A::Ratio share_release_step{};   // share per 1 ms tick during synchronisation
   // throttle
@@ -52,7 +54,11 @@ struct ControllerParams {
   typename A::Ratio handback_step{};        // per 10 ms tick
   typename A::Ratio handback_tolerance{};
   // synchronisation, lock-up, abort
-  typename A::Speed sync_entry_slip{};
+  typename A::Inertia vehicle_inertia{};       // kg m^2 at input shaft 1
+  typename A::Ratio engine_over_vehicle_inertia{};
+  typename A::Ratio gear2_to_1{};               // i2 / i1
+  typename A::Time sync_time{};
+  typename A::Speed sync_entry_slip_max{};
   typename A::Time sync_time_min{};
   typename A::Time sync_time_max{};
   typename A::Speed lock_slip{};
@@ -102,8 +108,15 @@ template <class A>
       FromFloat<typename T::SpeedGain>(get(Param::kSpeedKi_Nm_per_rad) * kClutchTaskPeriod_s);
   r.speed_pi.out_min = typename T::Torque{};
   r.speed_pi.out_max = FromFloat<typename T::Torque>(get(Param::kClutchTorqueMax_Nm));
+  r.sync_pi = r.speed_pi;
+  r.sync_pi.kp = FromFloat<typename T::SpeedGain>(get(Param::kSyncKp_Nm_per_rad_s));
+  r.sync_pi.ki_per_step =
+      FromFloat<typename T::SpeedGain>(get(Param::kSyncKi_Nm_per_rad) * kClutchTaskPeriod_s);
   r.torque_rise_step =
       FromFloat<typename T::Torque>(get(Param::kTorqueRiseRate_Nm_s) * kClutchTaskPeriod_s);
+  r.torque_rise_step_increase = FromFloat<typename T::Torque>(
+      get(Param::kTorqueRiseRate_Nm_s) * kClutchTaskPeriod_s * kClutchTaskPeriod_s /
+      get(Param::kTorqueRiseBuildTime_s));
   r.two_clutch_share = FromFloat<typename T::Ratio>(get(Param::kTwoClutchShare));
   r.share_release_step = FromFloat<typename T::Ratio>(
       get(Param::kTwoClutchShare) * kClutchTaskPeriod_s / get(Param::kClutch2ReleaseTime_s));
@@ -116,7 +129,12 @@ template <class A>
   r.handback_step =
       FromFloat<typename T::Ratio>(get(Param::kHandbackRate_per_s) * kStrategyTaskPeriod_s);
   r.handback_tolerance = FromFloat<typename T::Ratio>(get(Param::kHandbackTolerance));
-  r.sync_entry_slip = FromFloat<typename T::Speed>(get(Param::kSyncEntrySlip_rad_s));
+  r.vehicle_inertia = FromFloat<typename T::Inertia>(get(Param::kVehicleInertia_kg_m2));
+  r.engine_over_vehicle_inertia = FromFloat<typename T::Ratio>(
+      get(Param::kEngineInertia_kg_m2) / get(Param::kVehicleInertia_kg_m2));
+  r.gear2_to_1 = FromFloat<typename T::Ratio>(get(Param::kGear2To1Ratio));
+  r.sync_time = FromFloat<typename T::Time>(get(Param::kSyncTime_s));
+  r.sync_entry_slip_max = FromFloat<typename T::Speed>(get(Param::kSyncEntrySlipMax_rad_s));
   r.sync_time_min = FromFloat<typename T::Time>(get(Param::kSyncTimeMin_s));
   r.sync_time_max = FromFloat<typename T::Time>(get(Param::kSyncTimeMax_s));
   r.lock_slip = FromFloat<typename T::Speed>(get(Param::kLockSlip_rad_s));

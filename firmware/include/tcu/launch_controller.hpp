@@ -29,7 +29,7 @@ enum class Phase : std::uint8_t {
   kSafe = 6,    // fault: both clutches open, throttle to idle, diagnostic latched
 };
 
-inline constexpr int kRateWindowTicks = 10;  // slip/hub acceleration over 10 ms
+inline constexpr int kRateWindowTicks = 40;  // slip and hub speeds averaged over 10 ms
 
 template <class A>
 struct ControllerState {
@@ -45,6 +45,7 @@ struct ControllerState {
   Speed target{};                  // rad/s, rate-limited engine speed target
   typename A::Accel target_rate{}; // rad/s^2, its derivative (feed-forward)
   Torque total_torque{};           // Nm, both clutches at the drum
+  Torque rise_step{};              // Nm per tick, present rise-rate limit (S-shaped rise)
   Torque clutch_torque[2]{};       // Nm, targets
   bool engaged[2] = {false, false};
   typename A::Ratio share{};       // clutch 2 fraction of the total
@@ -82,8 +83,11 @@ class LaunchController {
  private:
   void Enter(Phase phase);
   void UpdateRings(const SensorInputs<A>& in);
-  [[nodiscard]] typename A::Accel RingRate(const Speed (&ring)[kRateWindowTicks]) const;
-  void SpeedControl(const SensorInputs<A>& in, const ControllerParams<A>& p);
+  void SpeedControl(const SensorInputs<A>& in, const ControllerParams<A>& p, Speed error,
+                    Torque feedforward);
+  [[nodiscard]] Speed RingMean(const Speed (&ring)[kRateWindowTicks]) const;
+  [[nodiscard]] typename A::Ratio HubTorqueFactor(const ControllerParams<A>& p) const;
+  [[nodiscard]] typename A::Accel ModelSlipRate(const ControllerParams<A>& p) const;
   void StepFill(const SensorInputs<A>& in, const ControllerParams<A>& p);
   void StepSlip(const SensorInputs<A>& in, const ControllerParams<A>& p);
   void StepSync(const SensorInputs<A>& in, const ControllerParams<A>& p);

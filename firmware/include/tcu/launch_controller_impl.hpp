@@ -11,7 +11,6 @@ namespace dct::tcu {
 namespace lc_detail {
 inline constexpr std::uint32_t kMinSlipTicks = 50;  // slip phase lasts at least 50 ms
 inline constexpr double kClutchTaskPeriod_s = 0.001;
-inline constexpr double kRateWindow_s = (kRateWindowTicks - 1) * kClutchTaskPeriod_s;
 inline constexpr double kMinSlipDecel_rad_s2 = 1.0;  // floor of the sync-duration estimate
 
 inline constexpr LaunchMode EffectiveMode(std::uint8_t request, LaunchMode calibration) {
@@ -156,17 +155,6 @@ void LaunchController<A>::UpdateRings(const SensorInputs<A>& in) {
   if (s_.ring_fill < kRateWindowTicks) ++s_.ring_fill;
 }
 
-// d/dt over the ring: (newest - oldest) / 9 ms; 0 until the ring is full.
-template <class A>
-typename A::Accel LaunchController<A>::RingRate(const Speed (&ring)[kRateWindowTicks]) const {
-  using Time = typename A::Time;
-  constexpr Time kWindow = Lit<Time>(lc_detail::kRateWindow_s);
-  if (s_.ring_fill < kRateWindowTicks) return typename A::Accel{};
-  const Speed oldest = ring[s_.ring_index];
-  const Speed newest = ring[(s_.ring_index + kRateWindowTicks - 1) % kRateWindowTicks];
-  return Div<typename A::Accel>(newest - oldest, kWindow);
-}
-
 template <class A>
 void LaunchController<A>::StepFill(const SensorInputs<A>& in, const ControllerParams<A>& p) {
   if (s_.phase_ticks < p.fill_ticks + p.kiss_hold_ticks) return;
@@ -177,15 +165,51 @@ void LaunchController<A>::StepFill(const SensorInputs<A>& in, const ControllerPa
   s_.share = s_.mode == LaunchMode::kTwoClutch ? p.two_clutch_share : typename A::Ratio{};
 }
 
-// Engine (drum) speed control through the total clutch torque:
-//   T = clamp(T_e - J_e * d(target)/dt + Kp e + Ki int e, 0, min(T_max, T_prev + rise))
-//   e = drum speed - target (engine above target -> more clutch torque).
+// The mean of a ring: the hub-1 speed carries the hub's torsional ringing (Kc1 with a
+// 0.0072 kg m^2 hub, aliased by the 1 ms sampling); a 10 ms mean removes most of it.
 template <class A>
-void LaunchController<A>::SpeedControl(const SensorInputs<A>& in, const ControllerParams<A>& p) {
-  const Torque feedforward = s_.engine_torque - Cast<Torque>(p.engine_inertia * s_.target_rate);
-  typename ControllerParams<A>::SpeedPi::Gains gains = p.speed_pi;
-  gains.out_max = Min(p.speed_pi.out_max, s_.total_torque + p.torque_rise_step);
-  s_.total_torque = s_.speed_pi.Step(in.drum_speed - s_.target, feedforward, gains);
+typename A::Speed LaunchController<A>::RingMean(const Speed (&ring)[kRateWindowTicks]) const {
+  using Ratio = typename A::Ratio;
+  constexpr Ratio kInverseCount = Lit<Ratio>(1.0 / kRateWindowTicks);
+  Speed mean{};
+  for (int i = 0; i < kRateWindowTicks; ++i) mean += Cast<Speed>(kInverseCount * ring[i]);
+  return mean;
+}
+
+// Launch model (docs/controller.md, "Synchronisation"): total clutch torque T at the drum,
+// clutch 2 share sigma; the hub-1 side sees k T with k = 1 - sigma (1 - i2/i1).
+template <class A>
+typename A::Ratio LaunchController<A>::HubTorqueFactor(const ControllerParams<A>& p) const {
+  using Ratio = typename A::Ratio;
+  constexpr Ratio kOne = Lit<Ratio>(1.0);
+  return kOne - Cast<Ratio>(s_.share * (kOne - p.gear2_to_1));
+}
+
+//   ds/dt = (T_e - T) / J_e - k T / J_v
+template <class A>
+typename A::Accel LaunchController<A>::ModelSlipRate(const ControllerParams<A>& p) const {
+  using Accel = typename A::Accel;
+  const Torque hub_torque = Cast<Torque>(HubTorqueFactor(p) * s_.total_torque);
+  return Div<Accel>(s_.engine_torque - s_.total_torque, p.engine_inertia) -
+         Div<Accel>(hub_torque, p.vehicle_inertia);
+}
+
+// Total clutch torque from a speed error (positive: the drum side is too fast, so more clutch
+// torque) and a feed-forward, with the rise-rate limit as a moving upper clamp of the PI (so
+// its anti-windup sees it), then the split between the clutches.
+template <class A>
+void LaunchController<A>::SpeedControl(const SensorInputs<A>& in, const ControllerParams<A>& p,
+                                       Speed error, Torque feedforward) {
+  typename ControllerParams<A>::SpeedPi::Gains gains =
+      s_.phase == Phase::kSync ? p.sync_pi : p.speed_pi;
+  // The rise-rate limit grows by torque_rise_step_increase per tick from the last increase,
+  // up to torque_rise_step: jerk-limited (S-shaped) torque build-up.
+  const Torque limit = Min(p.torque_rise_step,
+                           Max(s_.rise_step, Torque{}) + p.torque_rise_step_increase);
+  gains.out_max = Min(gains.out_max, s_.total_torque + limit);
+  const Torque previous = s_.total_torque;
+  s_.total_torque = s_.speed_pi.Step(error, feedforward, gains);
+  s_.rise_step = s_.total_torque - previous;
   // Clutch 2 carries its share only while its drum side runs faster than its hub, so it can
   // never transmit torque backwards through 2nd gear.
   Torque t2 = Cast<Torque>(s_.share * s_.total_torque);
@@ -194,8 +218,12 @@ void LaunchController<A>::SpeedControl(const SensorInputs<A>& in, const Controll
   s_.clutch_torque[0] = s_.total_torque - t2;
 }
 
+// Slip: the engine (drum) speed follows a rate-limited target from the pedal;
+//   T = T_e - J_e d(target)/dt + PI(drum - target).
 template <class A>
 void LaunchController<A>::StepSlip(const SensorInputs<A>& in, const ControllerParams<A>& p) {
+  using Accel = typename A::Accel;
+  using Ratio = typename A::Ratio;
   const Speed gap = s_.target_final - s_.target;
   if (gap > p.target_step) {
     s_.target += p.target_step;
@@ -205,24 +233,35 @@ void LaunchController<A>::StepSlip(const SensorInputs<A>& in, const ControllerPa
     s_.target_rate = -p.target_rate;
   } else {
     s_.target = s_.target_final;
-    s_.target_rate = typename A::Accel{};
+    s_.target_rate = Accel{};
   }
-  SpeedControl(in, p);
-  const Speed slip = in.drum_speed - in.shaft1_speed;
-  if (s_.phase_ticks < lc_detail::kMinSlipTicks || slip >= p.sync_entry_slip) return;
-  // Slip-to-zero trajectory s*(tau) = s0 (1 - tau/T)^2: its initial slope -2 s0 / T matches
-  // the slip's present rate, so the slip acceleration has no step at the start either.
-  using Accel = typename A::Accel;
+  const Torque feedforward = s_.engine_torque - Cast<Torque>(p.engine_inertia * s_.target_rate);
+  SpeedControl(in, p, in.drum_speed - s_.target, feedforward);
+  if (s_.phase_ticks < lc_detail::kMinSlipTicks) return;
+  // Enter synchronisation when the slip left is what the present slip rate removes in
+  // about kSyncTime along s*(tau) = s0 (1 - tau/T)^2 (initial slope -2 s0 / T).
   constexpr Accel kMinDecel = Lit<Accel>(lc_detail::kMinSlipDecel_rad_s2);
-  const Accel decel = Max(-RingRate(s_.slip_ring), kMinDecel);
+  constexpr Ratio kHalf = Lit<Ratio>(0.5);
+  const Accel decel = Max(-ModelSlipRate(p), kMinDecel);
+  const Speed entry =
+      Min(p.sync_entry_slip_max, Cast<Speed>(kHalf * Cast<Speed>(decel * p.sync_time)));
+  const Speed slip = RingMean(s_.slip_ring);
+  if (slip >= entry) return;
   const Speed slip0 = Max(slip, Speed{});
   s_.sync_slip0 = slip0;
   s_.sync_duration =
       Clamp(Div<typename A::Time>(slip0 + slip0, decel), p.sync_time_min, p.sync_time_max);
   s_.sync_elapsed = typename A::Time{};
+  // The model feed-forward reproduces the present torque at tau = 0 by construction, so the
+  // slip-phase integrator (a bias in engine-speed terms) starts again from zero.
+  s_.speed_pi.Reset();
   Enter(Phase::kSync);
 }
 
+// Synchronisation (no lurch): the slip follows s*(tau) = s0 (1 - tau/T)^2, so slip and slip
+// acceleration reach zero together at tau = T. Feed-forward from the launch model:
+//   T_ff = (T_e - J_e ds*/dt) / (1 + k J_e / J_v),   then PI(slip - s*).
+// Clutch 2's share ramps to zero meanwhile (released before clutch 1 can lock).
 template <class A>
 void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerParams<A>& p) {
   using Ratio = typename A::Ratio;
@@ -233,15 +272,18 @@ void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerPa
   const Ratio r = Max(kOne - Div<Ratio>(s_.sync_elapsed, s_.sync_duration), Ratio{});
   const Speed slip_target = Cast<Speed>(Cast<Ratio>(r * r) * s_.sync_slip0);
   const Speed r_slip0 = Cast<Speed>(r * s_.sync_slip0);
-  const typename A::Accel slip_target_rate = -Div<typename A::Accel>(r_slip0 + r_slip0,
-                                                                     s_.sync_duration);
-  s_.target = in.shaft1_speed + slip_target;
-  s_.target_rate = RingRate(s_.hub_ring) + slip_target_rate;
+  const typename A::Accel slip_target_rate =
+      -Div<typename A::Accel>(r_slip0 + r_slip0, s_.sync_duration);
   s_.share = Max(s_.share - p.share_release_step, Ratio{});
-  SpeedControl(in, p);
+  const Speed slip = RingMean(s_.slip_ring);
+  s_.target = RingMean(s_.hub_ring) + slip_target;
+  s_.target_rate = slip_target_rate;
+  const Ratio denominator = kOne + Cast<Ratio>(HubTorqueFactor(p) * p.engine_over_vehicle_inertia);
+  const Torque feedforward = Div<Torque>(
+      s_.engine_torque - Cast<Torque>(p.engine_inertia * slip_target_rate), denominator);
+  SpeedControl(in, p, slip - slip_target, feedforward);
   const bool clutch2_released = s_.share == Ratio{};
   if (clutch2_released) s_.engaged[1] = false;
-  const Speed slip = in.drum_speed - in.shaft1_speed;
   s_.lock_ticks = (clutch2_released && Abs(slip) < p.lock_slip) ? s_.lock_ticks + 1 : 0U;
   if (s_.lock_ticks < p.lock_confirm_ticks) return;
   Enter(Phase::kLocked);

@@ -1,0 +1,31 @@
+#pragma once
+// Which firmware the replay image runs: tcu::Application on the replay Board, in the
+// arithmetic of this build (the cortex-m4f image links dct_firmware_float, the cortex-m3
+// image dct_firmware_fixed, which defines DCT_TCU_ARITH_FIXED).
+
+#include "hal/status.hpp"
+#include "replay/format.hpp"
+#include "replay/replay_board.hpp"
+#include "tcu/application.hpp"
+
+namespace dct::board {
+
+#if defined(DCT_TCU_ARITH_FIXED)
+using BuildArith = tcu::FixedArith;
+inline constexpr replay::Arithmetic kBuildArithmetic = replay::Arithmetic::kFixed;
+#else
+using BuildArith = tcu::FloatArith;
+inline constexpr replay::Arithmetic kBuildArithmetic = replay::Arithmetic::kFloat;
+#endif
+inline constexpr const char* kBuildArithmeticName = BuildArith::kName;
+
+static_assert(tcu::kCalibrationBlockBytes <= replay::kMaxNvBytes,
+              "the replay's NV image must hold the calibration block");
+
+using ReplayApplication = tcu::Application<replay::ReplayBoard, BuildArith>;
+
+// Init() may legitimately fail (a bad calibration block puts the firmware in its safe state);
+// the replay compares what it does either way and reports the status.
+inline bool InitApplication(ReplayApplication& app) { return hal::IsOk(app.Init()); }
+
+}  // namespace dct::board

@@ -42,6 +42,22 @@ if(NOT TARGET dct_replay)  # until hal/CMakeLists.txt adds hal/replay itself
   add_subdirectory(${PROJECT_SOURCE_DIR}/hal/replay ${CMAKE_BINARY_DIR}/hal/replay)
 endif()
 
+# The closed-loop recorder (plant + bridge + firmware on the SIL board, one process).
+set(_mcu_can_record FALSE)
+if(TARGET dct_plant AND TARGET dct_sil_bridge AND TARGET dct_sil_board AND TARGET dct_sil_core
+   AND TARGET dct_firmware_float AND TARGET dct_firmware_fixed)
+  set(_mcu_can_record TRUE)
+  add_library(dct_mcu_recorder STATIC record/closed_loop_recorder.cpp)
+  target_include_directories(dct_mcu_recorder PUBLIC record)
+  target_link_libraries(dct_mcu_recorder PUBLIC dct_replay_host
+                        PRIVATE dct_plant dct_sil_bridge dct_sil_board dct_sil_core
+                                dct_firmware_float dct_firmware_fixed)
+  dct_set_warnings(dct_mcu_recorder)
+  add_executable(dct-mcu-record record/record_main.cpp)
+  target_link_libraries(dct-mcu-record PRIVATE dct_mcu_recorder CLI11::CLI11)
+  dct_set_warnings(dct-mcu-record)
+endif()
+
 set(_mcu_sources mcu_selftest_test.cpp qemu_run.cpp budget_test.cpp replay_format_test.cpp)
 dct_add_gtest(mcu_test mcu TIMEOUT 180
   SOURCES ${_mcu_sources}
@@ -55,3 +71,24 @@ target_compile_definitions(mcu_test PRIVATE
   DCT_INSN_PLUGIN="$<TARGET_FILE:dct_insn_window>"
   DCT_MCU_HAVE_TOOLCHAIN=$<BOOL:${DCT_ARM_GCC}>)
 add_dependencies(mcu_test dct_insn_window ${_mcu_images})
+if(_mcu_can_record)
+  target_sources(mcu_test PRIVATE mcu_replay_test.cpp)
+  target_link_libraries(mcu_test PRIVATE dct_mcu_recorder dct_firmware_float)
+  target_compile_definitions(mcu_test PRIVATE
+    DCT_MCU_SCENARIO="${PROJECT_SOURCE_DIR}/sil/scenarios/launch_50_flat_two.toml")
+  # Instruction budget as a build step: the flash/RAM/stack budgets already fail the cross
+  # link; this runs the measured replay (QEMU + plugin) after mcu_test is built and fails the
+  # build when a step exceeds 5000 instructions. Opt-in until the firmware meets it.
+  option(DCT_MCU_INSTRUCTION_BUDGET_CHECK "Fail the build when a firmware step exceeds 5000 instructions on the M4" OFF)
+  set(_all "")
+  if(DCT_MCU_INSTRUCTION_BUDGET_CHECK)
+    set(_all ALL)
+  endif()
+  add_custom_target(dct_mcu_instruction_budget ${_all}
+    COMMAND $<TARGET_FILE:mcu_test> --gtest_filter=McuReplay.*WithinBudget --gtest_brief=1
+    DEPENDS mcu_test
+    COMMENT "Firmware instructions per 1 ms step on the emulated Cortex-M4 (budget 5000)"
+    USES_TERMINAL)
+else()
+  message(STATUS "tests/mcu: plant, SIL board or firmware targets missing; replay tests not built")
+endif()

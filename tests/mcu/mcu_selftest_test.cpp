@@ -3,6 +3,7 @@
 // digests the host computes; the instruction-count plugin must see both marker windows.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <string>
@@ -52,7 +53,8 @@ TEST(McuSelftest, PluginCountsTheMarkedWindows) {
   const std::string elf = M4fImage("dct-selftest");
   const std::string missing = MissingForRun(elf);
   if (!missing.empty()) GTEST_SKIP() << missing;
-  const std::string counts = ::testing::TempDir() + "selftest_counts.txt";
+  const std::string counts =
+      ::testing::TempDir() + "mcu_" + std::to_string(getpid()) + "_selftest_counts.txt";
   const CountedRun r = RunCounted({"mps2-an386", elf, {}, ""}, counts);
   ASSERT_TRUE(r.error.empty()) << r.error;
   ASSERT_EQ(r.run.exit_code, 0) << r.run.output;

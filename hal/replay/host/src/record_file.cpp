@@ -68,6 +68,43 @@ bool ParseRecord(const std::vector<std::uint8_t>& bytes, Record& out, std::strin
   return true;
 }
 
+std::vector<std::uint8_t> EncodeRecord(const Record& record) {
+  Header h = record.header;
+  h.step_count = static_cast<std::uint32_t>(record.steps.size());
+  h.nv_bytes = static_cast<std::uint32_t>(record.nv.size());
+  std::uint8_t raw[kHeaderBytes] = {};
+  EncodeHeader(h, raw);
+  std::vector<std::uint8_t> bytes;
+  // Byte-wise appends: GCC 12 -Warray-bounds misfires on range inserts from small arrays.
+  const auto append = [&bytes](const std::uint8_t* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) bytes.push_back(p[i]);
+  };
+  append(raw, kHeaderBytes);
+  append(record.nv.data(), record.nv.size());
+  for (const Step& step : record.steps) {
+    std::uint8_t encoded[kMaxStepBytes] = {};
+    append(encoded, EncodeStep(step, encoded));
+  }
+  bytes.push_back(static_cast<std::uint8_t>(Tag::kEnd));
+  std::uint8_t crc[4] = {};
+  PutU32(crc, Crc32Of(bytes.data(), bytes.size()));
+  append(crc, sizeof(crc));
+  return bytes;
+}
+
+bool WriteRecordFile(const Record& record, const std::string& path, std::string& error) {
+  const std::vector<std::uint8_t> bytes = EncodeRecord(record);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) {
+    error = "replay record: cannot write '" + path + "'";
+    return false;
+  }
+  return true;
+}
+
 bool ReadRecordFile(const std::string& path, Record& out, std::string& error) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -52,6 +52,7 @@ inline constexpr std::size_t kMaxNvBytes = 2048;
 enum class Arithmetic : std::uint8_t { kUnknown = 0, kFloat = 1, kFixed = 2 };
 
 enum class Tag : std::uint8_t {
+  kNone = 0x00,  // never written; the zero value so step buffers live in .bss
   kStepBegin = 0x10,
   kStepEnd = 0x11,
   kReceived = 0x20,

@@ -45,6 +45,9 @@ class ReplaySession {
     nv_size_ = size <= kMaxNvBytes ? size : kMaxNvBytes;
     for (std::size_t i = 0; i < nv_size_; ++i) nv_[i] = bytes[i];
   }
+  // For a reader that fills the image in place (no second buffer on the target).
+  [[nodiscard]] std::uint8_t (&nv_storage())[kMaxNvBytes] { return nv_; }
+  void SetNvSize(std::size_t size) { nv_size_ = size <= kMaxNvBytes ? size : kMaxNvBytes; }
 
   void Begin(const Step& step) {
     step_ = &step;

@@ -12,7 +12,7 @@ namespace dct::replay {
 
 // One thing the firmware did to its Board in a step, in call order.
 struct Output {
-  Tag tag = Tag::kSent;     // kSent, kSolenoid, kWatchdogKick or kNvWrite
+  Tag tag = Tag::kNone;     // kSent, kSolenoid, kWatchdogKick or kNvWrite
   hal::CanFrame frame{};    // kSent
   std::uint8_t channel = 0;       // kSolenoid
   std::uint32_t value = 0;        // kSolenoid: current_uA; kNvWrite: offset

@@ -22,6 +22,12 @@ struct Record {
                                std::string& error);
 [[nodiscard]] bool ReadRecordFile(const std::string& path, Record& out, std::string& error);
 
+// The file bytes for a Record (header step count and trailer CRC computed): for tools and
+// tests that edit a record.
+[[nodiscard]] std::vector<std::uint8_t> EncodeRecord(const Record& record);
+[[nodiscard]] bool WriteRecordFile(const Record& record, const std::string& path,
+                                   std::string& error);
+
 [[nodiscard]] const char* ArithmeticName(Arithmetic a);
 
 }  // namespace dct::replay

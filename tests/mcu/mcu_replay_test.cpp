@@ -1,0 +1,223 @@
+// The firmware itself on the emulated cores: a closed-loop launch (plant + bridge + firmware,
+// one process, tests/mcu/record) is recorded on the host in each arithmetic, then replayed on
+// the target images, which compare every output with the recording:
+//   float build on the Cortex-M4F (mps2-an386): bit-identical (both sides -ffp-contract=off)
+//   fixed build on the Cortex-M3 (lm3s6965evb): bit-identical
+//   the fixed build's image also on the M4 (mps2-an386), for its instruction counts
+// and the instructions per Poll() step (QEMU TCG plugin) stay within the budget of 5000.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "closed_loop_recorder.hpp"
+#include "qemu_run.hpp"
+#include "replay/replay_board.hpp"
+#include "replay_host/record_file.hpp"
+#include "tcu/application.hpp"
+
+namespace dct::mcu_test {
+namespace {
+
+constexpr std::uint64_t kInstructionBudgetPerStep = 5000;  // issue 6
+constexpr const char* kScenario = DCT_MCU_SCENARIO;        // the standard 50 % two-clutch launch
+
+struct Stats {
+  std::uint64_t min = 0, median = 0, max = 0;
+  std::size_t steps = 0, over_budget = 0;
+};
+
+// Window 0 is the empty marker pair; the others are one Poll() each, markers included.
+Stats StepStats(const std::vector<std::uint64_t>& windows) {
+  Stats s;
+  if (windows.size() < 2) return s;
+  const std::uint64_t overhead = windows[0];
+  std::vector<std::uint64_t> v;
+  for (std::size_t i = 1; i < windows.size(); ++i) v.push_back(windows[i] - overhead);
+  std::sort(v.begin(), v.end());
+  s.steps = v.size();
+  s.min = v.front();
+  s.median = v[v.size() / 2];
+  s.max = v.back();
+  s.over_budget = static_cast<std::size_t>(
+      v.end() - std::upper_bound(v.begin(), v.end(), kInstructionBudgetPerStep));
+  return s;
+}
+
+class McuReplay : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    for (auto a : {replay::Arithmetic::kFloat, replay::Arithmetic::kFixed}) {
+      mcu::RecordOptions o;
+      o.scenario_path = kScenario;
+      o.arithmetic = a;
+      o.out_path = RecordPath(a);
+      const mcu::RecordResult r = mcu::RecordLaunch(o);
+      (a == replay::Arithmetic::kFloat ? float_error_ : fixed_error_) = r.ok ? "" : r.error;
+      if (r.ok) {
+        std::printf("recorded %s: %u steps, clutch 1 locked at %.3f s, final phase %u\n",
+                    o.out_path.c_str(), r.steps, r.clutch1_lock_time_s, r.final_phase);
+      }
+    }
+  }
+
+  // Per process: ctest -j runs the tests of this suite as parallel processes.
+  static std::string Scratch(const std::string& name) {
+    return ::testing::TempDir() + "mcu_" + std::to_string(getpid()) + "_" + name;
+  }
+  static std::string RecordPath(replay::Arithmetic a) {
+    return Scratch(std::string("launch_") + mcu::ArithmeticOption(a) + ".rec");
+  }
+
+  // Replays `record` on `machine`; checks bit-exactness and returns per-step instructions.
+  static Stats ReplayBitExact(const std::string& machine, const std::string& elf,
+                              replay::Arithmetic a, const char* label) {
+    Stats stats;
+    const std::string& error = a == replay::Arithmetic::kFloat ? float_error_ : fixed_error_;
+    EXPECT_TRUE(error.empty()) << "recording failed: " << error;
+    if (!error.empty()) return stats;
+    replay::Record record;
+    std::string read_error;
+    EXPECT_TRUE(replay::ReadRecordFile(RecordPath(a), record, read_error)) << read_error;
+    const std::string counts = Scratch(std::string("counts_") + label + ".txt");
+    const CountedRun r = RunCounted({machine, elf, {RecordPath(a)}, ""}, counts);
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(r.run.exit_code, 0) << r.run.output;
+    const std::string expect = "replay steps " + std::to_string(record.steps.size()) +
+                               " outputs ";
+    EXPECT_NE(r.run.output.find(expect), std::string::npos) << r.run.output;
+    EXPECT_NE(r.run.output.find("mismatches 0 init ok"), std::string::npos) << r.run.output;
+    EXPECT_EQ(r.windows.size(), record.steps.size()) << "one window per Poll() plus the empty one";
+    stats = StepStats(r.windows);
+    std::printf("mcu figure: %s: %zu steps, instructions per step min %llu median %llu max %llu "
+                "(%zu steps over %llu)\n",
+                label, stats.steps, static_cast<unsigned long long>(stats.min),
+                static_cast<unsigned long long>(stats.median),
+                static_cast<unsigned long long>(stats.max), stats.over_budget,
+                static_cast<unsigned long long>(kInstructionBudgetPerStep));
+    return stats;
+  }
+
+  static inline std::string float_error_ = "not recorded";
+  static inline std::string fixed_error_ = "not recorded";
+};
+
+TEST_F(McuReplay, RecordingIsALaunchThatTheHostReplaysExactly) {
+  ASSERT_TRUE(float_error_.empty()) << float_error_;
+  replay::Record record;
+  std::string error;
+  ASSERT_TRUE(replay::ReadRecordFile(RecordPath(replay::Arithmetic::kFloat), record, error))
+      << error;
+  EXPECT_EQ(record.header.arithmetic, replay::Arithmetic::kFloat);
+  EXPECT_GE(record.steps.size(), 1000U);
+  // The same firmware on the host, through the replay Board: the determinism the target
+  // comparison rests on.
+  replay::ReplaySession session;
+  session.LoadNv(record.nv.data(), record.nv.size());
+  replay::ReplayBoard board(session);
+  tcu::Application<replay::ReplayBoard, tcu::FloatArith> app(board);
+  session.Begin(record.steps[0]);
+  EXPECT_TRUE(hal::IsOk(app.Init()));
+  session.End();
+  for (std::size_t k = 1; k < record.steps.size(); ++k) {
+    session.Begin(record.steps[k]);
+    app.Poll();
+    session.End();
+  }
+  EXPECT_EQ(session.mismatch_count(), 0U);
+  EXPECT_GT(session.outputs_compared(), record.steps.size());
+}
+
+TEST_F(McuReplay, FloatBuildOnCortexM4fIsBitIdenticalAndWithinBudget) {
+  const std::string elf = M4fImage("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  const Stats s = ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFloat, "float-m4f");
+  EXPECT_GT(s.min, 0U);
+  EXPECT_LE(s.max, kInstructionBudgetPerStep);
+}
+
+TEST_F(McuReplay, FixedBuildOnCortexM3IsBitIdentical) {
+  const std::string elf = M3Image("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  (void)ReplayBitExact("lm3s6965evb", elf, replay::Arithmetic::kFixed, "fixed-m3");
+}
+
+TEST_F(McuReplay, FixedBuildOnCortexM4IsBitIdenticalAndWithinBudget) {
+  const std::string elf = M3Image("dct-replay");  // ARMv7-M code, runs on the M4 unchanged
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  const Stats s = ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFixed, "fixed-m4");
+  EXPECT_GT(s.min, 0U);
+  EXPECT_LE(s.max, kInstructionBudgetPerStep);
+}
+
+TEST_F(McuReplay, TargetReportsAChangedOutputWithItsStep) {
+  const std::string elf = M4fImage("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  ASSERT_TRUE(float_error_.empty()) << float_error_;
+  replay::Record record;
+  std::string error;
+  ASSERT_TRUE(replay::ReadRecordFile(RecordPath(replay::Arithmetic::kFloat), record, error));
+  constexpr std::size_t kStep = 700;  // an arbitrary step in the launch
+  ASSERT_GT(record.steps.size(), kStep);
+  replay::Step& step = record.steps[kStep];
+  std::size_t changed = step.output_count;
+  for (std::size_t i = 0; i < step.output_count; ++i) {
+    if (step.outputs[i].tag == replay::Tag::kSolenoid) {
+      step.outputs[i].value += 1;  // one microamp off
+      changed = i;
+      break;
+    }
+  }
+  ASSERT_LT(changed, step.output_count) << "no solenoid command in step " << kStep;
+  const std::string path = Scratch("changed.rec");
+  ASSERT_TRUE(replay::WriteRecordFile(record, path, error)) << error;
+  const QemuRun run = RunQemu({"mps2-an386", elf, {path}, ""});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("first at step " + std::to_string(kStep) + " output " +
+                            std::to_string(changed) + ": different output"),
+            std::string::npos)
+      << run.output;
+}
+
+TEST_F(McuReplay, TargetRejectsARecordOfTheOtherArithmeticOrADamagedOne) {
+  const std::string elf = M4fImage("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  ASSERT_TRUE(fixed_error_.empty()) << fixed_error_;
+  const QemuRun other = RunQemu({"mps2-an386", elf, {RecordPath(replay::Arithmetic::kFixed)}, ""});
+  EXPECT_EQ(other.exit_code, 2) << other.output;
+  EXPECT_NE(other.output.find("other arithmetic"), std::string::npos) << other.output;
+
+  const QemuRun absent = RunQemu({"mps2-an386", elf, {Scratch("none.rec")}, ""});
+  EXPECT_EQ(absent.exit_code, 2) << absent.output;
+  EXPECT_NE(absent.output.find("cannot open record"), std::string::npos) << absent.output;
+
+  replay::Record record;
+  std::string error;
+  ASSERT_TRUE(replay::ReadRecordFile(RecordPath(replay::Arithmetic::kFloat), record, error));
+  std::vector<std::uint8_t> bytes = replay::EncodeRecord(record);
+  bytes[bytes.size() / 2] ^= 0x40U;  // one bit flipped in the middle of the run
+  const std::string path = Scratch("damaged.rec");
+  {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(std::fwrite(bytes.data(), 1, bytes.size(), f), bytes.size());
+    std::fclose(f);
+  }
+  const QemuRun damaged = RunQemu({"mps2-an386", elf, {path}, ""});
+  EXPECT_NE(damaged.exit_code, 0) << damaged.output;
+  EXPECT_TRUE(damaged.output.find("CRC-32 mismatch") != std::string::npos ||
+              damaged.output.find("MISMATCH") != std::string::npos)
+      << damaged.output;
+}
+
+}  // namespace
+}  // namespace dct::mcu_test

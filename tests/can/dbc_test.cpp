@@ -3,7 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
+#include <algorithm>
+#include <cstdio>
 #include <sstream>
 #include <string>
 
@@ -33,8 +34,6 @@ TEST(Dbc, CommittedFileEqualsTheGeneratedOne) {
 
 TEST(Dbc, IsDeterministic) { EXPECT_EQ(GenerateDbc(), GenerateDbc()); }
 
-double Num(const std::string& s) { return std::stod(s); }
-
 TEST(Dbc, EveryMessageAndSignalLineMatchesTheCatalogue) {
   const std::string dbc = GenerateDbc();
   for (const can::MessageSpec* m : can::kAllMessages) {
@@ -48,19 +47,31 @@ TEST(Dbc, EveryMessageAndSignalLineMatchesTheCatalogue) {
     std::size_t lines = 0;
     for (std::size_t i = 0; i < m->signal_count; ++i) {
       const can::SignalSpec& s = *m->signals[i];
-      const std::regex re(std::string(" SG_ ") + s.name +
-                          R"re( : (\d+)\|(\d+)@1([+-]) \(([-0-9.]+),([-0-9.]+)\) \[([-0-9.]+)\|([-0-9.]+)\] "([^"]*)" (\w+))re");
-      std::smatch g;
-      ASSERT_TRUE(std::regex_search(block, g, re)) << m->name << "." << s.name << " in\n" << block;
-      EXPECT_EQ(std::stoi(g[1]), s.start_bit) << s.name;
-      EXPECT_EQ(std::stoi(g[2]), s.length_bits) << s.name;
-      EXPECT_EQ(g[3] == "-", s.is_signed) << s.name;
-      EXPECT_DOUBLE_EQ(Num(g[4]), s.scale) << s.name;
-      EXPECT_DOUBLE_EQ(Num(g[5]), s.offset) << s.name;
-      EXPECT_DOUBLE_EQ(Num(g[6]), s.minimum) << s.name;
-      EXPECT_DOUBLE_EQ(Num(g[7]), s.maximum) << s.name;
-      EXPECT_EQ(g[8], s.unit) << s.name;
-      EXPECT_EQ(g[9], m->sender == can::Node::kTcu ? "Plant" : "TCU") << s.name;
+      const std::string prefix = std::string(" SG_ ") + s.name + " : ";
+      const std::size_t line_at = block.find(prefix);
+      ASSERT_NE(line_at, std::string::npos) << m->name << "." << s.name << " in\n" << block;
+      const std::string line = block.substr(line_at, block.find('\n', line_at) - line_at);
+      // " SG_ name : start|length@1+ (factor,offset) [min|max] "unit" receiver"
+      int start = -1, length = -1;
+      char sign = '?';
+      double factor = 0, offset = 0, lo = 0, hi = 0;
+      ASSERT_EQ(std::sscanf(line.c_str() + prefix.size(), "%d|%d@1%c (%lf,%lf) [%lf|%lf]", &start,
+                            &length, &sign, &factor, &offset, &lo, &hi),
+                7)
+          << line;
+      const std::size_t q1 = line.find('"');
+      const std::size_t q2 = line.find('"', q1 + 1);
+      ASSERT_TRUE(q1 != std::string::npos && q2 != std::string::npos) << line;
+      EXPECT_EQ(start, s.start_bit) << s.name;
+      EXPECT_EQ(length, s.length_bits) << s.name;
+      EXPECT_EQ(sign == '-', s.is_signed) << s.name;
+      EXPECT_TRUE(sign == '-' || sign == '+') << line;
+      EXPECT_DOUBLE_EQ(factor, s.scale) << s.name;
+      EXPECT_DOUBLE_EQ(offset, s.offset) << s.name;
+      EXPECT_DOUBLE_EQ(lo, s.minimum) << s.name;
+      EXPECT_DOUBLE_EQ(hi, s.maximum) << s.name;
+      EXPECT_EQ(line.substr(q1 + 1, q2 - q1 - 1), s.unit) << s.name;
+      EXPECT_EQ(line.substr(q2 + 2), m->sender == can::Node::kTcu ? "Plant" : "TCU") << s.name;
       ++lines;
     }
     EXPECT_EQ(static_cast<std::size_t>(std::count(block.begin(), block.end(), '\n') + 1), lines)

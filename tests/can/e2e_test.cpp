@@ -45,7 +45,8 @@ std::uint8_t CalculateCrc8Chained(const std::uint8_t* bytes, std::size_t n, std:
   for (std::size_t i = 0; i < n; ++i) {
     crc ^= bytes[i];
     for (int b = 0; b < 8; ++b) {
-      crc = static_cast<std::uint8_t>((crc & 0x80U) ? (crc << 1) ^ 0x1DU : crc << 1);
+      const unsigned shifted = static_cast<unsigned>(crc) << 1U;
+      crc = static_cast<std::uint8_t>((crc & 0x80U) != 0U ? shifted ^ 0x1DU : shifted);
     }
   }
   return static_cast<std::uint8_t>(crc ^ 0xFFU);

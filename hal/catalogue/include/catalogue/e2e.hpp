@@ -28,8 +28,8 @@ inline constexpr std::uint8_t kE2eCounterModulo = 15;  // counter runs 0..14
   for (std::size_t i = 0; i < length; ++i) {
     crc = static_cast<std::uint8_t>(crc ^ bytes[i]);
     for (int bit = 0; bit < 8; ++bit) {
-      crc = (crc & 0x80U) ? static_cast<std::uint8_t>((crc << 1) ^ 0x1DU)
-                          : static_cast<std::uint8_t>(crc << 1);
+      const unsigned shifted = static_cast<unsigned>(crc) << 1U;
+      crc = static_cast<std::uint8_t>((crc & 0x80U) != 0U ? shifted ^ 0x1DU : shifted);
     }
   }
   return crc;

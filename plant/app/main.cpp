@@ -48,7 +48,7 @@ int PrintVfsCurve(const std::string& params_file) {
     p = r.value();
   }
   std::printf("| current (A) | steady clutch pressure (Pa) |\n|---|---|\n");
-  constexpr int kPoints = 24;        // 0 .. 1.15 A in 0.05 A steps
+  constexpr int kPoints = 24;  // 0 .. 1.15 A in 0.05 A steps
   constexpr double kStep_A = 0.05;
   for (int i = 0; i < kPoints; ++i) {
     const double current = i * kStep_A;

@@ -19,9 +19,9 @@ double IndicatedWot_Nm(const EngineParams& e, double w) {
 
 // Cylinder filling 0..1 from throttle: small openings fill at low speed.
 double Filling(const EngineParams& e, double throttle, double w) {
-  const double full = e.fill_throttle_at_zero_speed +
-                      (1.0 - e.fill_throttle_at_zero_speed) *
-                          std::clamp(w / e.fill_speed_rad_s, 0.0, 1.0);
+  const double full =
+      e.fill_throttle_at_zero_speed +
+      (1.0 - e.fill_throttle_at_zero_speed) * std::clamp(w / e.fill_speed_rad_s, 0.0, 1.0);
   return std::clamp(throttle / full, 0.0, 1.0);
 }
 

@@ -6,8 +6,7 @@
 
 namespace dct::plant {
 
-HydraulicCircuit::HydraulicCircuit(const HydraulicParams& h, const ClutchParams& c,
-                                   double step_s)
+HydraulicCircuit::HydraulicCircuit(const HydraulicParams& h, const ClutchParams& c, double step_s)
     : h_(h),
       area_(c.piston_area_m2),
       kiss_force_N_(c.return_spring_preload_N + c.return_spring_rate_N_m * c.clearance_m),
@@ -51,12 +50,13 @@ double HydraulicCircuit::Compliance_m3_Pa(double p) const {
   // Piston: between preload and kiss on the return spring, then on spring + pack.
   const double force = area_ * p;
   if (force > preload_N_) {
-    c += area_ * area_ / (force < kiss_force_N_ ? std::max(spring_rate_, 1e-9) : spring_rate_ + pack_rate_);
+    c += area_ * area_ /
+         (force < kiss_force_N_ ? std::max(spring_rate_, 1e-9) : spring_rate_ + pack_rate_);
   }
   // Damper piston between its preload and its stop.
   if (h_.damper_enabled) {
-    const double full = h_.damper_preload_Pa +
-                        h_.damper_spring_rate_N_m * h_.damper_travel_m / h_.damper_area_m2;
+    const double full =
+        h_.damper_preload_Pa + h_.damper_spring_rate_N_m * h_.damper_travel_m / h_.damper_area_m2;
     if (p > h_.damper_preload_Pa && p < full) {
       c += h_.damper_area_m2 * h_.damper_area_m2 / h_.damper_spring_rate_N_m;
     }

@@ -46,8 +46,8 @@ Plant::Ctx Plant::MakeCtx(const PlantInputs& in) const {
   return c;
 }
 
-void Plant::Derivative(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Vec>& w,
-                       const Ctx& c, Vec& a, std::array<double, kNumPowers>& power,
+void Plant::Derivative(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Vec>& w, const Ctx& c,
+                       Vec& a, std::array<double, kNumPowers>& power,
                        std::array<double, kNumContacts>& torque) const {
   Vec f = Vec::Zero();
   // Engine
@@ -71,12 +71,12 @@ void Plant::Derivative(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Ve
   double p_road = 0.0;
   for (int b : {kVehicleLeft, kVehicleRight}) {
     const double speed = w[b] * v.tyre_radius_m;
-    const double force = 0.5 * (v.mass_kg * v.gravity_m_s2 *
-                                    (v.rolling_resistance * c.grade_cos *
-                                         std::tanh(speed / v.rolling_smoothing_m_s) +
-                                     c.grade_sin) +
-                                0.5 * v.air_density_kg_m3 * v.drag_area_m2 * speed *
-                                    std::abs(speed));
+    const double force =
+        0.5 *
+        (v.mass_kg * v.gravity_m_s2 *
+             (v.rolling_resistance * c.grade_cos * std::tanh(speed / v.rolling_smoothing_m_s) +
+              c.grade_sin) +
+         0.5 * v.air_density_kg_m3 * v.drag_area_m2 * speed * std::abs(speed));
     f[b] -= force * v.tyre_radius_m;
     p_road += force * speed;
   }
@@ -143,8 +143,8 @@ void Plant::DecideModes(Ctx& c) {
     for (int k = 0; k < kNumContacts; ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (!(c.mask >> k & 1U)) continue;
-      const double ratio = c.static_capacity[i] > 0.0 ? std::abs(t[i]) / c.static_capacity[i]
-                                                      : HUGE_VAL;
+      const double ratio =
+          c.static_capacity[i] > 0.0 ? std::abs(t[i]) / c.static_capacity[i] : HUGE_VAL;
       if (ratio > worst_ratio) worst = k, worst_ratio = ratio;
     }
     if (worst < 0) break;

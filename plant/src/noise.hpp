@@ -16,7 +16,7 @@ inline std::uint64_t SplitMix64(std::uint64_t& state) {
 // Standard normal sample.
 inline double Gaussian(std::uint64_t& state) {
   constexpr double kTwoPi = 6.283185307179586;
-  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
+  constexpr double kScale = 1.0 / 9007199254740992.0;                               // 2^-53
   const double u1 = (static_cast<double>(SplitMix64(state) >> 11) + 1.0) * kScale;  // (0, 1]
   const double u2 = static_cast<double>(SplitMix64(state) >> 11) * kScale;
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);

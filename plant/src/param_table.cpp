@@ -12,30 +12,38 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRpm = 2.0 * 3.14159265358979323846 / 60.0;  // rad/s per rpm
-constexpr double kHalfVehicleInertia_kg_m2 = 67.5585;          // [paper] Table 1
-constexpr double kTyreRadius_m = 0.312;                        // [src: Simscape-Dual-Clutch]
+constexpr double kHalfVehicleInertia_kg_m2 = 67.5585;         // [paper] Table 1
+constexpr double kTyreRadius_m = 0.312;                       // [src: Simscape-Dual-Clutch]
 
 // 2 L class naturally aspirated petrol engine, net torque at wide-open throttle [typical]:
 // 200 Nm plateau at 3000-4000 rpm, 104 kW at 5500 rpm, fuel cut at 6500 rpm.
-const Curve kWotTorque{{0.0, 500 * kRpm, 1000 * kRpm, 2000 * kRpm, 3000 * kRpm, 4000 * kRpm,
-                        5500 * kRpm, 6500 * kRpm},
-                       {0.0, 100.0, 150.0, 185.0, 200.0, 200.0, 180.0, 0.0},
-                       8};
+const Curve kWotTorque{
+    {0.0, 500 * kRpm, 1000 * kRpm, 2000 * kRpm, 3000 * kRpm, 4000 * kRpm, 5500 * kRpm, 6500 * kRpm},
+    {0.0, 100.0, 150.0, 185.0, 200.0, 200.0, 180.0, 0.0},
+    8};
 // Wet-clutch kinetic friction with the positive mu-v slope that keeps engagement stable
 // [typical: wet mu 0.10-0.15; src: ASME IMECE 2015 positive slope needed for stability].
 const Curve kMuPositive{{0.0, 10.0, 50.0, 200.0}, {0.120, 0.124, 0.130, 0.140}, 4};
 
 #define DCT_FIELD(path) [](PlantParams& p) -> void* { return &p.path; }
-#define REAL(path, v, unit, lo, lo_ex, hi, src) \
-  ParamInfo{#path, ParamKind::kReal, v, nullptr, unit, lo, lo_ex, hi, src, DCT_FIELD(path)}
-#define INT(path, v, unit, lo, hi, src) \
-  ParamInfo{#path, ParamKind::kInt, v, nullptr, unit, lo, false, hi, src, DCT_FIELD(path)}
-#define BOOL(path, v, src) \
-  ParamInfo{#path, ParamKind::kBool, v, nullptr, "-", 0, false, 1, src, DCT_FIELD(path)}
-#define CURVE(path, c, unit, lo, lo_ex, hi, src) \
-  ParamInfo{#path, ParamKind::kCurve, 0, &c, unit, lo, lo_ex, hi, src, DCT_FIELD(path)}
-#define POS true   // value must be > min
-#define NNEG false // value must be >= min
+#define REAL(path, v, unit, lo, lo_ex, hi, src)                                    \
+  ParamInfo {                                                                      \
+#path, ParamKind::kReal, v, nullptr, unit, lo, lo_ex, hi, src, DCT_FIELD(path) \
+  }
+#define INT(path, v, unit, lo, hi, src)                                           \
+  ParamInfo {                                                                     \
+#path, ParamKind::kInt, v, nullptr, unit, lo, false, hi, src, DCT_FIELD(path) \
+  }
+#define BOOL(path, v, src)                                                      \
+  ParamInfo {                                                                   \
+#path, ParamKind::kBool, v, nullptr, "-", 0, false, 1, src, DCT_FIELD(path) \
+  }
+#define CURVE(path, c, unit, lo, lo_ex, hi, src)                               \
+  ParamInfo {                                                                  \
+#path, ParamKind::kCurve, 0, &c, unit, lo, lo_ex, hi, src, DCT_FIELD(path) \
+  }
+#define POS true    // value must be > min
+#define NNEG false  // value must be >= min
 
 #define CLUTCH(n, radius, src_radius)                                                        \
   INT(clutch##n.friction_surfaces, 8, "-", 1, 32, "[typical] 8-12 surfaces in a wet DCT"),   \
@@ -196,7 +204,9 @@ const ParamInfo kTable[] = {
 
 }  // namespace
 
-std::span<const ParamInfo> ParameterTable() { return kTable; }
+std::span<const ParamInfo> ParameterTable() {
+  return kTable;
+}
 
 std::string ParameterTableMarkdown() {
   std::string out = "| name | default | unit | allowed | source |\n|---|---|---|---|---|\n";

@@ -24,10 +24,18 @@ PlantParams DefaultParams() {
   for (const ParamInfo& info : ParameterTable()) {
     void* f = info.field(p);
     switch (info.kind) {
-      case ParamKind::kReal: *static_cast<double*>(f) = info.value; break;
-      case ParamKind::kInt: *static_cast<int*>(f) = static_cast<int>(info.value); break;
-      case ParamKind::kBool: *static_cast<bool*>(f) = info.value != 0.0; break;
-      case ParamKind::kCurve: *static_cast<Curve*>(f) = *info.curve; break;
+      case ParamKind::kReal:
+        *static_cast<double*>(f) = info.value;
+        break;
+      case ParamKind::kInt:
+        *static_cast<int*>(f) = static_cast<int>(info.value);
+        break;
+      case ParamKind::kBool:
+        *static_cast<bool*>(f) = info.value != 0.0;
+        break;
+      case ParamKind::kCurve:
+        *static_cast<Curve*>(f) = *info.curve;
+        break;
     }
   }
   return p;
@@ -46,8 +54,8 @@ std::optional<std::string> CheckValue(const ParamInfo& info, const std::string& 
   const bool low = info.min_exclusive ? !(v > info.min) : !(v >= info.min);
   if (low || v > info.max) {
     if (info.max == HUGE_VAL || info.max >= 1e300) {
-      return name + " must be " + (info.min_exclusive ? "> " : ">= ") + Fmt(info.min) +
-             " (got " + Fmt(v) + ")";
+      return name + " must be " + (info.min_exclusive ? "> " : ">= ") + Fmt(info.min) + " (got " +
+             Fmt(v) + ")";
     }
     return name + " must be " + (info.min_exclusive ? "> " : ">= ") + Fmt(info.min) +
            " and <= " + Fmt(info.max) + " (got " + Fmt(v) + ")";
@@ -107,7 +115,8 @@ std::optional<std::string> Validate(const PlantParams& p) {
       case ParamKind::kInt:
         if (auto e = CheckValue(info, info.name, *static_cast<const int*>(f))) return e;
         break;
-      case ParamKind::kBool: break;
+      case ParamKind::kBool:
+        break;
       case ParamKind::kCurve:
         if (auto e = CheckCurve(info, *static_cast<const Curve*>(f))) return e;
         break;

@@ -93,7 +93,8 @@ Result<PlantParams> ParamsFromToml(const toml::table& t, const PlantParams& base
   for (auto&& [section, node] : t) {
     const toml::table* s = node.as_table();
     const std::string sname(section.str());
-    if (s == nullptr) return Result<PlantParams>::Error("'" + sname + "' must be a table [" + sname + "]");
+    if (s == nullptr)
+      return Result<PlantParams>::Error("'" + sname + "' must be a table [" + sname + "]");
     for (auto&& [key, value] : *s) {
       const std::string name = sname + "." + std::string(key.str());
       const ParamInfo* info = Find(name);

@@ -14,9 +14,9 @@
 namespace dct::plant {
 namespace {
 
-constexpr double kMaxCurrentInput_A = 3.27;   // CAN range of the current command
-constexpr double kMaxBrakeTorque_Nm = 2.0e4;  // beyond any service brake
-constexpr double kMaxGrade = 0.6;             // 60 % is beyond any road
+constexpr double kMaxCurrentInput_A = 3.27;        // CAN range of the current command
+constexpr double kMaxBrakeTorque_Nm = 2.0e4;       // beyond any service brake
+constexpr double kMaxGrade = 0.6;                  // 60 % is beyond any road
 constexpr double kMaxPressureSignal_Pa = 4.095e6;  // CAN range of the pressure signals
 
 double Clamp(double v, double lo, double hi, bool& clamped) {
@@ -53,8 +53,8 @@ void Plant::BuildStructure() {
   inertia_[kHub1] = d.hub1_inertia_kg_m2;
   inertia_[kHub2] = d.hub2_inertia_kg_m2;
   // Gears mesh rigidly with the output shaft: their inertia reflected by ratio squared.
-  inertia_[kOutput] =
-      d.final_drive_inertia_kg_m2 + i1 * i1 * d.gear1_inertia_kg_m2 + i2 * i2 * d.gear2_inertia_kg_m2;
+  inertia_[kOutput] = d.final_drive_inertia_kg_m2 + i1 * i1 * d.gear1_inertia_kg_m2 +
+                      i2 * i2 * d.gear2_inertia_kg_m2;
   inertia_[kDifferential] = d.differential_inertia_kg_m2;
   inertia_[kWheelHubLeft] = inertia_[kWheelHubRight] = d.wheel_hub_inertia_kg_m2;
   const double r = p_.vehicle.tyre_radius_m;
@@ -118,7 +118,9 @@ void Plant::Reset() {
   UpdateOutputs(idle_inputs, false, 0.0);
 }
 
-void Plant::set_state(const PlantState& s) { s_ = s; }
+void Plant::set_state(const PlantState& s) {
+  s_ = s;
+}
 
 double Plant::KineticEnergy() const {
   const Eigen::Map<const Vec> w(s_.speed_rad_s.data());
@@ -153,9 +155,9 @@ EnergyAccounts Plant::energy() const {
 void Plant::GovernorAndSupply(const PlantInputs& in) {
   const EngineParams& e = p_.engine;
   const double err = e.idle_speed_rad_s - s_.speed_rad_s[kEngine];
-  s_.governor_integral = std::clamp(
-      s_.governor_integral + e.governor_ki_per_rad * err * kExchangePeriod_s, 0.0,
-      e.governor_max_throttle);
+  s_.governor_integral =
+      std::clamp(s_.governor_integral + e.governor_ki_per_rad * err * kExchangePeriod_s, 0.0,
+                 e.governor_max_throttle);
   governor_ = std::clamp(e.governor_kp_per_rad_s * err + s_.governor_integral, 0.0,
                          e.governor_max_throttle);
   const double request = in.throttle_request_active ? in.throttle_request : in.pedal_position;

@@ -20,13 +20,16 @@ std::string TomlError(const std::string& text) {
   return r.ok() ? std::string("(accepted)") : r.error();
 }
 
-TEST(BadInput, DefaultParametersAreValid) { EXPECT_EQ(Validate(DefaultParams()), std::nullopt); }
+TEST(BadInput, DefaultParametersAreValid) {
+  EXPECT_EQ(Validate(DefaultParams()), std::nullopt);
+}
 
 TEST(BadInput, ParameterFileErrorsNameTheField) {
   EXPECT_EQ(TomlError("[hydraulics]\nline_pressure_Pa = -1\n"),
             "hydraulics.line_pressure_Pa must be > 0 and <= 4e+06 (got -1)");
-  EXPECT_NE(TomlError("[clutch1]\nmean_radius_m = nan\n").find("clutch1.mean_radius_m must be finite"),
-            std::string::npos);
+  EXPECT_NE(
+      TomlError("[clutch1]\nmean_radius_m = nan\n").find("clutch1.mean_radius_m must be finite"),
+      std::string::npos);
   EXPECT_NE(TomlError("[vehicle]\nmass_kg = inf\n").find("vehicle.mass_kg must be finite"),
             std::string::npos);
   EXPECT_EQ(TomlError("[engine]\nturbo = true\n"), "unknown parameter 'engine.turbo'");
@@ -51,16 +54,31 @@ TEST(BadInput, InvalidParametersAreRefusedByCreate) {
 
 // Every double of the outputs must be finite, whatever the inputs.
 void ExpectFinite(const PlantOutputs& o) {
-  const double values[] = {o.time_s, o.engine_speed_rad_s, o.engine_torque_estimate_Nm,
-                           o.throttle_position, o.drum_speed_rad_s, o.input_shaft1_speed_rad_s,
-                           o.input_shaft2_speed_rad_s, o.output_shaft_speed_rad_s,
-                           o.wheel_speed_rad_s, o.clutch1_pressure_sensor_Pa,
-                           o.clutch2_pressure_sensor_Pa, o.vehicle_speed_m_s,
-                           o.vehicle_accel_m_s2, o.jerk_m_s3, o.clutch1_pressure_Pa,
-                           o.clutch2_pressure_Pa, o.clutch1_torque_Nm, o.clutch2_torque_Nm,
-                           o.clutch1_slip_rad_s, o.clutch2_slip_rad_s, o.engine_torque_Nm,
-                           o.solenoid1_coil_current_A, o.solenoid2_coil_current_A,
-                           o.line_pressure_Pa, o.brake_torque_Nm};
+  const double values[] = {o.time_s,
+                           o.engine_speed_rad_s,
+                           o.engine_torque_estimate_Nm,
+                           o.throttle_position,
+                           o.drum_speed_rad_s,
+                           o.input_shaft1_speed_rad_s,
+                           o.input_shaft2_speed_rad_s,
+                           o.output_shaft_speed_rad_s,
+                           o.wheel_speed_rad_s,
+                           o.clutch1_pressure_sensor_Pa,
+                           o.clutch2_pressure_sensor_Pa,
+                           o.vehicle_speed_m_s,
+                           o.vehicle_accel_m_s2,
+                           o.jerk_m_s3,
+                           o.clutch1_pressure_Pa,
+                           o.clutch2_pressure_Pa,
+                           o.clutch1_torque_Nm,
+                           o.clutch2_torque_Nm,
+                           o.clutch1_slip_rad_s,
+                           o.clutch2_slip_rad_s,
+                           o.engine_torque_Nm,
+                           o.solenoid1_coil_current_A,
+                           o.solenoid2_coil_current_A,
+                           o.line_pressure_Pa,
+                           o.brake_torque_Nm};
   for (double v : values) ASSERT_TRUE(std::isfinite(v));
 }
 
@@ -117,10 +135,10 @@ TEST(BadInput, ScenarioFileErrorsNameTheField) {
                 .find("scenario.duration_s must be > 0"),
             std::string::npos);
   EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = nan\nclutch1_current_A = 0\n",
-                   &status)
-                .find("profile.pedal must be finite"),
-            std::string::npos);
+  EXPECT_NE(
+      RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = nan\nclutch1_current_A = 0\n", &status)
+          .find("profile.pedal must be finite"),
+      std::string::npos);
   EXPECT_NE(status, 0);
   EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = 0.2\n", &status)
                 .find("profile.clutch1_current_A is missing"),

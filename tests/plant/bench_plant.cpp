@@ -24,8 +24,9 @@ void BM_Launch(benchmark::State& state, bool two_clutch) {
     benchmark::DoNotOptimize(sink);
   }
   // Simulated seconds per wall second: the real-time factor.
-  state.counters["real_time_factor"] = benchmark::Counter(
-      test::kLaunchDuration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(test::kLaunchDuration_s * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
 }
 
 BENCHMARK_CAPTURE(BM_Launch, one_clutch, false)->Unit(benchmark::kMillisecond);

@@ -34,8 +34,8 @@ TEST(CoastDown, BothClutchesOpenFollowsRoadLoadFormula) {
                        d.gear2_ratio * d.gear2_ratio * d.gear2_inertia_kg_m2 +
                        d.gear1_ratio * d.gear1_ratio * d.hub1_inertia_kg_m2 +
                        d.gear2_ratio * d.gear2_ratio * d.hub2_inertia_kg_m2;
-  const double j_rot = 2.0 * d.wheel_hub_inertia_kg_m2 + d.differential_inertia_kg_m2 +
-                       j_out * i_fd * i_fd;
+  const double j_rot =
+      2.0 * d.wheel_hub_inertia_kg_m2 + d.differential_inertia_kg_m2 + j_out * i_fd * i_fd;
   const double m_eff = v.mass_kg + j_rot / (v.tyre_radius_m * v.tyre_radius_m);
   const double a = v.mass_kg * v.gravity_m_s2 * v.rolling_resistance;
   const double b = 0.5 * v.air_density_kg_m3 * v.drag_area_m2;
@@ -49,8 +49,7 @@ TEST(CoastDown, BothClutchesOpenFollowsRoadLoadFormula) {
     if (n % 5000 == 0) {
       const double t = o.time_s;
       const double expected = std::sqrt(a / b) * std::tan(phase0 - std::sqrt(a * b) * t / m_eff);
-      std::printf("t %.0f s: plant %.4f m/s, formula %.4f m/s\n", t, o.vehicle_speed_m_s,
-                  expected);
+      std::printf("t %.0f s: plant %.4f m/s, formula %.4f m/s\n", t, o.vehicle_speed_m_s, expected);
       EXPECT_NEAR(o.vehicle_speed_m_s, expected, 0.002 * expected) << "at " << t << " s";
     }
   }

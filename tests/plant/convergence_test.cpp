@@ -10,7 +10,7 @@ namespace dct::plant {
 namespace {
 
 struct LaunchMetrics {
-  double lock_time_s = 0.0;          // first lock-up of clutch 1
+  double lock_time_s = 0.0;  // first lock-up of clutch 1
   double time_to_4_m_s = 0.0;
   double peak_engine_speed_rad_s = 0.0;
   double clutch1_friction_J = 0.0;
@@ -26,7 +26,8 @@ LaunchMetrics Run(int mech_substeps, int hyd_substeps, bool two_clutch) {
   LaunchMetrics m;
   const long periods = static_cast<long>(test::kLaunchDuration_s / kExchangePeriod_s);
   for (long n = 0; n < periods; ++n) {
-    const auto& o = plant.Advance(test::LaunchInputs(static_cast<double>(n) * kExchangePeriod_s, two_clutch));
+    const auto& o =
+        plant.Advance(test::LaunchInputs(static_cast<double>(n) * kExchangePeriod_s, two_clutch));
     if (m.lock_time_s == 0.0 && o.clutch1_lock_events > 0) m.lock_time_s = o.time_s;
     if (m.time_to_4_m_s == 0.0 && o.vehicle_speed_m_s >= 4.0) m.time_to_4_m_s = o.time_s;
     m.peak_engine_speed_rad_s = std::max(m.peak_engine_speed_rad_s, o.engine_speed_rad_s);
@@ -55,8 +56,12 @@ void Check(bool two_clutch) {
   ExpectClose(a.peak_clutch1_pressure_Pa, b.peak_clutch1_pressure_Pa, "peak clutch 1 pressure");
 }
 
-TEST(Convergence, HalvingTheStepChangesOneClutchLaunchMetricsBelowHalfPercent) { Check(false); }
-TEST(Convergence, HalvingTheStepChangesTwoClutchLaunchMetricsBelowHalfPercent) { Check(true); }
+TEST(Convergence, HalvingTheStepChangesOneClutchLaunchMetricsBelowHalfPercent) {
+  Check(false);
+}
+TEST(Convergence, HalvingTheStepChangesTwoClutchLaunchMetricsBelowHalfPercent) {
+  Check(true);
+}
 
 }  // namespace
 }  // namespace dct::plant

@@ -31,7 +31,9 @@ void ExpectBalanced(const EnergyAccounts& e) {
       << "engine " << e.engine_work_J << " J, residual " << e.Residual_J() << " J";
 }
 
-TEST(EnergyBalance, OneClutchLaunchClosesWithinHalfPercent) { ExpectBalanced(RunLaunch(false, false)); }
+TEST(EnergyBalance, OneClutchLaunchClosesWithinHalfPercent) {
+  ExpectBalanced(RunLaunch(false, false));
+}
 
 TEST(EnergyBalance, TwoClutchLaunchWithPulsationClosesAndBothClutchesWork) {
   const EnergyAccounts e = RunLaunch(true, true);

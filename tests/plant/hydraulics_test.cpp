@@ -59,8 +59,8 @@ TEST(Hydraulics, SteadyPressureRisesMonotonicallyWithCurrentUpToLinePressure) {
 }
 
 struct StepResponse {
-  double rise_time_s;   // 10 % -> 90 % of the step
-  double overshoot;     // fraction of the step
+  double rise_time_s;  // 10 % -> 90 % of the step
+  double overshoot;    // fraction of the step
 };
 
 StepResponse MeasureStep(const PlantParams& p, double from_A, double to_A) {
@@ -89,7 +89,7 @@ StepResponse MeasureStep(const PlantParams& p, double from_A, double to_A) {
 }
 
 constexpr double kDocumentedRise_s = 0.0176;    // docs/plant-model.md
-constexpr double kDocumentedOvershoot = 0.017; // docs/plant-model.md
+constexpr double kDocumentedOvershoot = 0.017;  // docs/plant-model.md
 
 TEST(Hydraulics, StepResponseMatchesDocumentedRiseTimeAndOvershoot) {
   // 0.4 A -> 0.7 A (0.61 -> 1.28 MPa), piston on the plates: docs/plant-model.md.

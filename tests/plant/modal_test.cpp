@@ -83,8 +83,8 @@ TEST(Modes, EigenFrequenciesMatchFftOfFreeVibrationWithinOnePercent) {
   }
   s.speed_rad_s[kHub1] = s.speed_rad_s[kDrum];
   s.locked[kClutch1] = true;
-  s.hydraulics[0] = HydraulicState{1.2, p.hydraulics.spool_travel_m, 0.0,
-                                   p.hydraulics.line_pressure_Pa};
+  s.hydraulics[0] =
+      HydraulicState{1.2, p.hydraulics.spool_travel_m, 0.0, p.hydraulics.line_pressure_Pa};
   plant.set_state(s);
   PlantInputs in;
   in.solenoid1_current_A = 1.2;

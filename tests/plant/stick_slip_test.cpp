@@ -36,7 +36,7 @@ TEST(StickSlip, LaunchLocksOnceAtZeroSlipWithinStaticCapacity) {
     slip_before = o.clutch1_slip_rad_s;
   }
   EXPECT_TRUE(seen);
-  EXPECT_EQ(plant.outputs().clutch1_lock_events, 1U);      // no chatter
+  EXPECT_EQ(plant.outputs().clutch1_lock_events, 1U);  // no chatter
   EXPECT_EQ(plant.outputs().clutch1_breakaway_events, 0U);
   EXPECT_EQ(plant.outputs().clutch1_state, ClutchState::kLocked);
 }
@@ -102,7 +102,7 @@ TEST(StickSlip, NegativeMuSlopeAtConstantPressureSustainsStickSlip) {
               r.slip_pp_early, r.slip_pp_late, r.locks, r.breakaways);
   EXPECT_GT(r.slip_pp_late, 100.0);
   EXPECT_GT(r.slip_pp_late, 0.9 * r.slip_pp_early);  // sustained, not decaying
-  EXPECT_GE(r.locks, 10U);                            // real sticking, repeatedly
+  EXPECT_GE(r.locks, 10U);                           // real sticking, repeatedly
   EXPECT_GE(r.breakaways, 10U);
 }
 

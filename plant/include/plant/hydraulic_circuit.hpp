@@ -41,14 +41,14 @@ class HydraulicCircuit {
   double FluidCompliance_m3_Pa(double p) const;
   std::array<double, kTablePoints> fluid_table_{};
   HydraulicParams h_{};
-  double area_ = 1.0;            // piston area
-  double kiss_force_N_ = 0.0;    // return spring force at the kiss point
+  double area_ = 1.0;          // piston area
+  double kiss_force_N_ = 0.0;  // return spring force at the kiss point
   double preload_N_ = 0.0;
   double spring_rate_ = 0.0;
   double pack_rate_ = 1.0;
   double step_s_ = 1e-4;
-  double driver_factor_ = 0.0;   // 1 - exp(-h / tau)
-  double orifice_k_ = 0.0;       // Cd sqrt(2 / rho)
+  double driver_factor_ = 0.0;  // 1 - exp(-h / tau)
+  double orifice_k_ = 0.0;      // Cd sqrt(2 / rho)
 };
 
 // Steady-state clutch pressure at a constant current, by simulating one circuit from empty

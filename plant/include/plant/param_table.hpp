@@ -12,15 +12,15 @@ namespace dct::plant {
 enum class ParamKind { kReal, kInt, kBool, kCurve };
 
 struct ParamInfo {
-  const char* name;         // e.g. "hydraulics.line_pressure_Pa"
+  const char* name;  // e.g. "hydraulics.line_pressure_Pa"
   ParamKind kind;
-  double value;             // default for kReal/kInt/kBool (bool: 0 or 1)
-  const Curve* curve;       // default for kCurve
+  double value;        // default for kReal/kInt/kBool (bool: 0 or 1)
+  const Curve* curve;  // default for kCurve
   const char* unit;
-  double min;               // allowed range; for kCurve it bounds the y values
-  bool min_exclusive;       // true: value must be > min, else >= min
-  double max;               // inclusive
-  const char* source;       // REFERENCE.md tag or "assumed, because ..."
+  double min;          // allowed range; for kCurve it bounds the y values
+  bool min_exclusive;  // true: value must be > min, else >= min
+  double max;          // inclusive
+  const char* source;  // REFERENCE.md tag or "assumed, because ..."
   void* (*field)(PlantParams&);
   const void* Field(const PlantParams& p) const { return field(const_cast<PlantParams&>(p)); }
 };

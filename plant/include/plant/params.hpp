@@ -21,21 +21,21 @@ struct Curve {
 };
 
 struct EngineParams {
-  double idle_speed_rad_s;            // idle governor target
-  Curve wot_torque_Nm;                // x: speed rad/s, y: net torque at wide-open throttle
-  double drag_torque_Nm;              // closed-throttle friction + pumping, constant part
-  double drag_coefficient_Nm_s_rad;   // closed-throttle drag, speed-proportional part
-  double drag_smoothing_rad_s;        // tanh width of the drag sign at standstill
-  double fill_throttle_at_zero_speed; // throttle that fills the cylinders at 0 rad/s
-  double fill_speed_rad_s;            // speed at which only full throttle fills them
-  double throttle_time_constant_s;    // actuator + manifold lag
-  double governor_kp_per_rad_s;       // idle governor proportional gain (throttle per rad/s)
-  double governor_ki_per_rad;         // idle governor integral gain (throttle per rad)
-  double governor_max_throttle;       // idle governor authority
-  bool pulsation_enabled;             // 4-cylinder firing pulsation
-  double pulsation_fraction;          // pulsation amplitude / (indicated torque + offset)
-  double pulsation_offset_Nm;         // pulsation present even at zero mean torque
-  double pulsation_pulses_per_rev;    // 2 for a 4-stroke four-cylinder
+  double idle_speed_rad_s;             // idle governor target
+  Curve wot_torque_Nm;                 // x: speed rad/s, y: net torque at wide-open throttle
+  double drag_torque_Nm;               // closed-throttle friction + pumping, constant part
+  double drag_coefficient_Nm_s_rad;    // closed-throttle drag, speed-proportional part
+  double drag_smoothing_rad_s;         // tanh width of the drag sign at standstill
+  double fill_throttle_at_zero_speed;  // throttle that fills the cylinders at 0 rad/s
+  double fill_speed_rad_s;             // speed at which only full throttle fills them
+  double throttle_time_constant_s;     // actuator + manifold lag
+  double governor_kp_per_rad_s;        // idle governor proportional gain (throttle per rad/s)
+  double governor_ki_per_rad;          // idle governor integral gain (throttle per rad)
+  double governor_max_throttle;        // idle governor authority
+  bool pulsation_enabled;              // 4-cylinder firing pulsation
+  double pulsation_fraction;           // pulsation amplitude / (indicated torque + offset)
+  double pulsation_offset_Nm;          // pulsation present even at zero mean torque
+  double pulsation_pulses_per_rev;     // 2 for a 4-stroke four-cylinder
 };
 
 struct DrivelineParams {
@@ -52,79 +52,79 @@ struct DrivelineParams {
   double wheel_hub_inertia_kg_m2;  // J8 = J9
   // Stiffnesses (Nm/rad) K1, K2, Kc1, Kc2, K5, K6 = K7, K8 = K9 and their dampers (Nm s/rad).
   double k1_Nm_rad, k2_Nm_rad, kc1_Nm_rad, kc2_Nm_rad, k5_Nm_rad, k6_Nm_rad, k8_Nm_rad;
-  double c_k1_Nm_s_rad, c_k2_Nm_s_rad, c_kc1_Nm_s_rad, c_kc2_Nm_s_rad, c_k5_Nm_s_rad,
-      c_k6_Nm_s_rad, c_k8_Nm_s_rad;
+  double c_k1_Nm_s_rad, c_k2_Nm_s_rad, c_kc1_Nm_s_rad, c_kc2_Nm_s_rad, c_k5_Nm_s_rad, c_k6_Nm_s_rad,
+      c_k8_Nm_s_rad;
   double gear1_ratio;  // input shaft 1 speed / output shaft speed (1st gear)
   double gear2_ratio;  // input shaft 2 speed / output shaft speed (2nd gear, pre-selected)
   double final_drive_ratio;
 };
 
 struct ClutchParams {
-  int friction_surfaces;                // N_s
-  double mean_radius_m;                 // R_m
-  double mu_static;                     // stiction limit, >= mu(0)
-  Curve mu;                             // kinetic mu vs |slip| (x: rad/s)
+  int friction_surfaces;  // N_s
+  double mean_radius_m;   // R_m
+  double mu_static;       // stiction limit, >= mu(0)
+  Curve mu;               // kinetic mu vs |slip| (x: rad/s)
   double piston_area_m2;
   double return_spring_preload_N;
   double return_spring_rate_N_m;
-  double clearance_m;                   // piston travel to the kiss point
-  double pack_stiffness_N_m;            // plate pack axial stiffness after the kiss point
+  double clearance_m;         // piston travel to the kiss point
+  double pack_stiffness_N_m;  // plate pack axial stiffness after the kiss point
 };
 
 struct HydraulicParams {  // one circuit; the plant has two identical ones
   double line_pressure_Pa;
-  double line_ripple_Pa;                // pump ripple amplitude on the line pressure
-  double line_ripple_per_rev;           // ripple periods per engine revolution
+  double line_ripple_Pa;       // pump ripple amplitude on the line pressure
+  double line_ripple_per_rev;  // ripple periods per engine revolution
   double oil_density_kg_m3;
-  double oil_bulk_modulus_Pa;           // pure oil
-  double air_fraction;                  // entrained air volume fraction at atmospheric pressure
+  double oil_bulk_modulus_Pa;  // pure oil
+  double air_fraction;         // entrained air volume fraction at atmospheric pressure
   double atmospheric_pressure_Pa;
-  double polytropic_index;              // air compression index
+  double polytropic_index;  // air compression index
   double discharge_coefficient;
-  double laminar_transition_Pa;         // orifice law turns laminar below this pressure drop
-  double control_volume_m3;             // VFS outlet + feed + piston chamber dead volume
+  double laminar_transition_Pa;  // orifice law turns laminar below this pressure drop
+  double control_volume_m3;      // VFS outlet + feed + piston chamber dead volume
   // VFS: driver, magnet, spool
-  double driver_time_constant_s;        // commanded current -> coil current
-  double max_current_A;                 // driver saturation
-  double magnet_force_per_A;            // N/A
+  double driver_time_constant_s;  // commanded current -> coil current
+  double max_current_A;           // driver saturation
+  double magnet_force_per_A;      // N/A
   double spool_mass_kg;
   double spool_spring_preload_N;
   double spool_spring_rate_N_m;
-  double spool_damping_N_s_m;           // incl. the feedback-chamber damping orifice
+  double spool_damping_N_s_m;  // incl. the feedback-chamber damping orifice
   double feedback_area_m2;
-  double spool_travel_m;                // end stop
-  double supply_open_at_m;              // supply land opens beyond this travel
-  double exhaust_closed_at_m;           // exhaust land closes at this travel
-  double metering_width_m;              // orifice area per metre of opening
+  double spool_travel_m;       // end stop
+  double supply_open_at_m;     // supply land opens beyond this travel
+  double exhaust_closed_at_m;  // exhaust land closes at this travel
+  double metering_width_m;     // orifice area per metre of opening
   // Damper (spring-loaded piston accumulator on the clutch feed)
   bool damper_enabled;
   double damper_area_m2;
-  double damper_preload_Pa;             // pressure at which the damper piston starts to move
+  double damper_preload_Pa;  // pressure at which the damper piston starts to move
   double damper_spring_rate_N_m;
   double damper_travel_m;
   // Pressure sensor
   double sensor_resolution_Pa;
-  double sensor_noise_Pa;               // standard deviation, 0 = off
+  double sensor_noise_Pa;  // standard deviation, 0 = off
 };
 
 struct VehicleParams {
-  double mass_kg;                       // so that J10 = J11 = m r^2 / 2 = Table 1's 67.5585
+  double mass_kg;  // so that J10 = J11 = m r^2 / 2 = Table 1's 67.5585
   double tyre_radius_m;
-  double rolling_resistance;            // coefficient
-  double rolling_smoothing_m_s;         // tanh width of the rolling-resistance sign
-  double drag_area_m2;                  // C_d * A
+  double rolling_resistance;     // coefficient
+  double rolling_smoothing_m_s;  // tanh width of the rolling-resistance sign
+  double drag_area_m2;           // C_d * A
   double air_density_kg_m3;
   double gravity_m_s2;
 };
 
 struct SensorParams {
-  double speed_noise_rad_s;             // standard deviation on speed sensors, 0 = off
-  int noise_seed;                       // seed of the deterministic noise generator
+  double speed_noise_rad_s;  // standard deviation on speed sensors, 0 = off
+  int noise_seed;            // seed of the deterministic noise generator
 };
 
 struct NumericsParams {
-  int mech_substeps;                    // RK4 steps per 1 ms exchange period
-  int hyd_substeps;                     // hydraulic steps per mechanical step
+  int mech_substeps;  // RK4 steps per 1 ms exchange period
+  int hyd_substeps;   // hydraulic steps per mechanical step
 };
 
 struct PlantParams {

@@ -42,19 +42,19 @@ enum Contact : int { kClutch1 = 0, kClutch2, kBrakeLeft, kBrakeRight, kNumContac
 // (spring - spring0) + friction + damping + road_load + brake.
 struct EnergyAccounts {
   double engine_work_J = 0.0;
-  double kinetic_J = 0.0;        // now
-  double kinetic0_J = 0.0;       // at Reset
-  double spring_J = 0.0;         // now
-  double spring0_J = 0.0;        // at Reset
+  double kinetic_J = 0.0;   // now
+  double kinetic0_J = 0.0;  // at Reset
+  double spring_J = 0.0;    // now
+  double spring0_J = 0.0;   // at Reset
   double clutch1_friction_J = 0.0;
   double clutch2_friction_J = 0.0;
   double damping_J = 0.0;
-  double road_load_J = 0.0;      // rolling, aero and grade
+  double road_load_J = 0.0;  // rolling, aero and grade
   double brake_J = 0.0;
   // engine work minus everything it went into (J)
   double Residual_J() const {
-    return engine_work_J - (kinetic_J - kinetic0_J) - (spring_J - spring0_J) -
-           clutch1_friction_J - clutch2_friction_J - damping_J - road_load_J - brake_J;
+    return engine_work_J - (kinetic_J - kinetic0_J) - (spring_J - spring0_J) - clutch1_friction_J -
+           clutch2_friction_J - damping_J - road_load_J - brake_J;
   }
 };
 
@@ -65,8 +65,8 @@ struct PlantState {
   std::array<bool, kNumContacts> locked{};
   std::array<std::int8_t, kNumContacts> slip_direction{};  // +1/-1 while slipping at 0 slip
   std::array<HydraulicState, 2> hydraulics{};
-  double throttle_position = 0.0;   // actual, 0..1
-  double governor_integral = 0.0;   // idle governor integrator (throttle)
+  double throttle_position = 0.0;  // actual, 0..1
+  double governor_integral = 0.0;  // idle governor integrator (throttle)
   // Accumulated energy (J) and counters
   double engine_work_J = 0.0, damping_J = 0.0, road_load_J = 0.0;
   std::array<double, kNumContacts> friction_J{};
@@ -108,9 +108,9 @@ class Plant {
     double supply_Pa = 0.0;
     std::array<double, kNumContacts> capacity{};         // N_s R_m F (clutch), T_b / 2 (brake)
     std::array<double, kNumContacts> static_capacity{};  // holding limit (Nm)
-    std::array<const Curve*, kNumContacts> mu{};          // nullptr: constant (brake)
-    std::array<double, kNumContacts> dir{};               // slip direction while slipping
-    unsigned mask = 0;                                    // locked contacts
+    std::array<const Curve*, kNumContacts> mu{};         // nullptr: constant (brake)
+    std::array<double, kNumContacts> dir{};              // slip direction while slipping
+    unsigned mask = 0;                                   // locked contacts
   };
   struct Spring {
     int i;

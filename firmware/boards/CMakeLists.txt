@@ -62,6 +62,16 @@ dct_board_image(dct-selftest SOURCES selftest/selftest_main.cpp
                 LIBS dct_catalogue dct_replay)
 target_include_directories(dct-selftest-${DCT_BOARD} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/selftest)
 
+# The same workload with FMA contraction allowed (GCC's default): on the M4F its float
+# results differ from the host's; tests/mcu shows it, docs/porting.md explains it.
+if(DCT_ARM_CPU STREQUAL "cortex-m4f")
+  dct_board_image(dct-selftest-fma SOURCES selftest/selftest_main.cpp
+                  LIBS dct_catalogue dct_replay)
+  target_include_directories(dct-selftest-fma-${DCT_BOARD} PRIVATE
+                             ${CMAKE_CURRENT_SOURCE_DIR}/selftest)
+  target_compile_options(dct-selftest-fma-${DCT_BOARD} PRIVATE -ffp-contract=fast)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/replay/CMakeLists.txt)
   include(${CMAKE_CURRENT_SOURCE_DIR}/replay/CMakeLists.txt)
 endif()

@@ -49,6 +49,21 @@ TEST(McuSelftest, CortexM3SoftFloatMatchesHostBitForBit) {
   ExpectSelftestMatchesHost("lm3s6965evb", M3Image("dct-selftest"));
 }
 
+// Why -ffp-contract=off: the same workload built with GCC's default contraction fuses
+// raw * scale + offset into vfma.f32 on the M4F, which rounds once instead of twice, and the
+// decoded floats no longer match the host's. (Integer frames are unaffected.)
+TEST(McuSelftest, FmaContractionOnCortexM4fChangesTheFloatResults) {
+  const std::string elf = M4fImage("dct-selftest-fma");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  const QemuRun run = RunQemu({"mps2-an386", elf, {}, ""});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const board::selftest::Digests d = board::selftest::ComputeDigests();
+  EXPECT_NE(run.output.find("selftest frames " + Hex(d.frames)), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("decoded " + Hex(d.decoded)), std::string::npos)
+      << "with FMA contraction the M4F still matched the host bit for bit:\n" << run.output;
+}
+
 TEST(McuSelftest, PluginCountsTheMarkedWindows) {
   const std::string elf = M4fImage("dct-selftest");
   const std::string missing = MissingForRun(elf);

@@ -10,6 +10,7 @@
 
 #include "catalogue/messages.hpp"
 #include "dbc_writer.hpp"
+#include "markdown_tables.hpp"
 
 namespace dct::dbc {
 namespace {
@@ -30,6 +31,18 @@ TEST(Dbc, CommittedFileEqualsTheGeneratedOne) {
   EXPECT_TRUE(committed == generated)
       << kCommitted << " is stale: the catalogue changed. Regenerate it with\n"
       << "  cmake --build BUILD --target dct-dbc && BUILD/hal/host/dct-dbc --output docs/dct.dbc";
+}
+
+TEST(Dbc, CanBusDocTablesEqualTheGeneratedOnes) {
+  const std::string path = std::string(DCT_SOURCE_DIR) + "/docs/can-bus.md";
+  const std::string doc = ReadFile(path);
+  const std::size_t begin = doc.find(kMarkdownBegin);
+  const std::size_t end = doc.find(kMarkdownEnd);
+  ASSERT_NE(begin, std::string::npos) << path << " lacks the generated section";
+  ASSERT_NE(end, std::string::npos) << path << " lacks the end of the generated section";
+  const std::string section = doc.substr(begin, end + std::string(kMarkdownEnd).size() + 1 - begin);
+  EXPECT_TRUE(section == GenerateMarkdownTables())
+      << path << " tables are stale: replace the generated section with `dct-dbc --markdown`";
 }
 
 TEST(Dbc, IsDeterministic) { EXPECT_EQ(GenerateDbc(), GenerateDbc()); }

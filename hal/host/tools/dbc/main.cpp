@@ -3,6 +3,7 @@
 //   dct-dbc                      DBC text to stdout
 //   dct-dbc --output docs/dct.dbc
 //   dct-dbc --check docs/dct.dbc exit 1 (and say so) when the file differs
+//   dct-dbc --markdown           the catalogue and bus-load tables of docs/can-bus.md
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <sstream>
 
 #include "dbc_writer.hpp"
+#include "markdown_tables.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Generate the DBC file of the DCT CAN message catalogue (hal/catalogue)."};
@@ -19,9 +21,12 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "write the DBC to this file instead of stdout");
   app.add_option("--check", check, "compare this file with the catalogue; exit 1 if it differs")
       ->excludes(app.get_option("--output"));
+  bool markdown = false;
+  app.add_flag("--markdown", markdown,
+               "write the Markdown tables of docs/can-bus.md instead of the DBC");
   CLI11_PARSE(app, argc, argv);
 
-  const std::string dbc = dct::dbc::GenerateDbc();
+  const std::string dbc = markdown ? dct::dbc::GenerateMarkdownTables() : dct::dbc::GenerateDbc();
   if (!check.empty()) {
     std::ifstream in(check, std::ios::binary);
     if (!in) {

@@ -25,6 +25,14 @@ foreach(arith float fixed)
 endforeach()
 target_compile_definitions(dct_firmware_fixed INTERFACE DCT_TCU_ARITH_FIXED=1)
 
+# dct_firmware: the build's arithmetic, chosen by DCT_ARITHMETIC (the cross toolchain sets
+# float for cortex-m4f, fixed for cortex-m3); float when unset.
+if(DCT_ARITHMETIC STREQUAL "fixed")
+  add_library(dct_firmware ALIAS dct_firmware_fixed)
+else()
+  add_library(dct_firmware ALIAS dct_firmware_float)
+endif()
+
 # Board support for microcontroller targets (cross builds only).
 if(CMAKE_CROSSCOMPILING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/boards/CMakeLists.txt)
   add_subdirectory(boards)

@@ -14,3 +14,19 @@ dct_set_warnings(dct_firmware_closed_loop)
 add_executable(launch_probe launch_probe.cpp)
 target_link_libraries(launch_probe PRIVATE dct_firmware_closed_loop)
 dct_set_warnings(launch_probe)
+
+dct_add_gtest(firmware_blocks_test firmware
+  SOURCES fixed_point_test.cpp interpolation_pi_test.cpp calibration_test.cpp actuation_test.cpp
+  LIBS dct_firmware_float dct_firmware_fixed)
+
+dct_add_gtest(firmware_rx_test firmware
+  SOURCES rx_monitor_test.cpp
+  LIBS dct_firmware_float dct_firmware_fixed)
+
+dct_add_gtest(firmware_launch_test firmware
+  SOURCES launch_controller_test.cpp
+  LIBS dct_firmware_float dct_firmware_fixed)
+
+dct_add_gtest(firmware_closed_loop_test firmware
+  SOURCES closed_loop_test.cpp
+  LIBS dct_firmware_closed_loop)

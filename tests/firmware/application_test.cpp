@@ -1,15 +1,20 @@
-// Application glue: Init with good and bad calibration blocks, scheduling, safe state.
+// Application glue: Init with good and bad calibration blocks, the scheduler, the frames the
+// TCU sends, and the time from a missing or corrupt frame to the safe state.
 #include <gtest/gtest.h>
 
 #include <cstdint>
 
+#include "catalogue/signal_physical.hpp"
 #include "hal/memory/memory_board.hpp"
 #include "tcu/application.hpp"
+#include "test_frames.hpp"
 
 namespace dct::tcu {
 namespace {
 
 using hal::memory::MemoryBoard;
+using test::FrameFactory;
+using test::SensorValues;
 
 void StoreCalibration(MemoryBoard& board, const CalibrationBlock& block) {
   std::uint8_t bytes[kCalibrationBlockBytes] = {};
@@ -18,31 +23,184 @@ void StoreCalibration(MemoryBoard& board, const CalibrationBlock& block) {
 }
 
 template <class A>
-class ApplicationTest : public ::testing::Test {};
+class ApplicationTest : public ::testing::Test {
+ protected:
+  void SetUp() override { StoreCalibration(board, DefaultCalibration()); }
+  // One lockstep tick at t = k ms: the plant's frames for the tick, then Poll.
+  void Tick(std::uint64_t k, bool fast = true) {
+    if (fast) Deliver(make.Fast(v));
+    if (k % 10 == 0) Deliver(make.Engine(v));
+    if (k % 10 == 5) Deliver(make.Vehicle(v));
+    board.tick.Set(k * 1000);
+    app.Poll();
+  }
+  void Deliver(const hal::CanFrame& f) { ASSERT_TRUE(hal::IsOk(board.can.Deliver(f))); }
+  // Drains what the TCU sent; returns how many frames had `id`, keeps the last one.
+  int Sent(std::uint32_t id, hal::CanFrame* last = nullptr) {
+    int n = 0;
+    hal::CanFrame f;
+    while (hal::IsOk(board.can.TakeSent(f))) {
+      if (f.id == id) {
+        ++n;
+        if (last != nullptr) *last = f;
+      }
+    }
+    return n;
+  }
+
+  MemoryBoard board;
+  Application<MemoryBoard, A> app{board};
+  FrameFactory make;
+  SensorValues v;
+};
 using Arithmetics = ::testing::Types<FloatArith, FixedArith>;
 TYPED_TEST_SUITE(ApplicationTest, Arithmetics);
 
 TYPED_TEST(ApplicationTest, GoodCalibrationInitialisesReady) {
-  MemoryBoard board;
-  StoreCalibration(board, DefaultCalibration());
-  Application<MemoryBoard, TypeParam> app(board);
-  EXPECT_EQ(app.Init(), hal::Status::kOk);
-  EXPECT_EQ(app.phase(), Phase::kReady);
-  EXPECT_FALSE(app.fault_latched());
+  EXPECT_EQ(this->app.Init(), hal::Status::kOk);
+  EXPECT_EQ(this->app.phase(), Phase::kReady);
+  EXPECT_FALSE(this->app.fault_latched());
+  // acceptance filters: only the three sensor frames get in
+  hal::CanFrame other;
+  other.id = 0x555;
+  EXPECT_EQ(this->board.can.Deliver(other), hal::Status::kNotFound);
 }
 
-TYPED_TEST(ApplicationTest, CorruptCalibrationLatchesSafeState) {
-  MemoryBoard board;
-  StoreCalibration(board, DefaultCalibration());
-  board.nv.data()[kCalibrationHeaderBytes + 3] ^= 0x01U;  // one bit of the first value
-  Application<MemoryBoard, TypeParam> app(board);
-  EXPECT_EQ(app.Init(), hal::Status::kDataLoss);
-  EXPECT_TRUE(app.fault_latched());
-  EXPECT_EQ(app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kCalibrationCrc));
-  EXPECT_EQ(app.phase(), Phase::kSafe);
-  app.Poll();
-  EXPECT_EQ(board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
-  EXPECT_EQ(board.solenoids.current_uA(hal::SolenoidChannel::kClutch2), 0U);
+TYPED_TEST(ApplicationTest, CorruptCalibrationLatchesSafeStateWithoutCrashing) {
+  this->board.nv.data()[kCalibrationHeaderBytes + 3] ^= 0x01U;
+  EXPECT_EQ(this->app.Init(), hal::Status::kDataLoss);
+  EXPECT_TRUE(this->app.fault_latched());
+  EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kCalibrationCrc));
+  EXPECT_EQ(this->app.phase(), Phase::kSafe);
+  this->v.brake = false;
+  this->v.pedal = 0.5;
+  for (std::uint64_t k = 0; k < 100; ++k) this->Tick(k);
+  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
+  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch2), 0U);
+  EXPECT_EQ(this->app.phase(), Phase::kSafe);
+}
+
+TYPED_TEST(ApplicationTest, PollBeforeInitIsTheSafeState) {
+  this->Tick(0);
+  EXPECT_TRUE(this->app.fault_latched());
+  EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kNotInitialised));
+}
+
+TYPED_TEST(ApplicationTest, OneClutchTaskPerMillisecondAndSlowFramesEveryTenth) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  int requests = 0, statuses = 0;
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    this->Tick(k);
+    this->app.Poll();  // a second Poll in the same millisecond runs nothing
+    hal::CanFrame f;
+    while (hal::IsOk(this->board.can.TakeSent(f))) {
+      if (f.id == can::kTcuEngineRequest.id) ++requests;
+      if (f.id == can::kTcuStatus.id) {
+        ++statuses;
+        EXPECT_EQ(k % 10, 0U) << "TCU_STATUS on the 1st, 11th, ... run";
+      }
+    }
+  }
+  EXPECT_EQ(this->app.clutch_task_runs(), 100U);
+  EXPECT_EQ(requests, 10);
+  EXPECT_EQ(statuses, 10);
+  EXPECT_EQ(this->board.watchdog.kicks(), 100U);
+  EXPECT_EQ(this->board.solenoids.writes(hal::SolenoidChannel::kClutch1), 100U);
+  EXPECT_EQ(this->app.overrun_count(), 0U);
+}
+
+TYPED_TEST(ApplicationTest, MissedPeriodsAreCountedAsOverrunsNotCaughtUp) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  this->Tick(0);
+  this->Tick(1);
+  this->board.tick.Set(5000);  // 2, 3 and 4 ms passed without a Poll
+  this->app.Poll();
+  EXPECT_EQ(this->app.overrun_count(), 3U);
+  EXPECT_EQ(this->app.clutch_task_runs(), 3U);
+}
+
+TYPED_TEST(ApplicationTest, SentFramesCarryValidE2eAndTheStatus) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  can::E2eReceiver status_rx, request_rx;
+  for (std::uint64_t k = 0; k < 30; ++k) {
+    this->Tick(k);
+    hal::CanFrame f;
+    while (hal::IsOk(this->board.can.TakeSent(f))) {
+      if (f.id == can::kTcuStatus.id) {
+        EXPECT_TRUE(can::E2eStatusIsUsable(status_rx.Check(can::kTcuStatus, f)));
+        EXPECT_EQ(can::ExtractRaw(f.data, can::tcu_status::kPhase), 0U);
+        EXPECT_EQ(can::ExtractRaw(f.data, can::tcu_status::kLaunchMode), 1U);
+        EXPECT_EQ(can::ExtractRaw(f.data, can::tcu_status::kFaultLatched), 0U);
+      } else if (f.id == can::kTcuEngineRequest.id) {
+        EXPECT_TRUE(can::E2eStatusIsUsable(request_rx.Check(can::kTcuEngineRequest, f)));
+        EXPECT_EQ(can::ExtractRaw(f.data, can::tcu_engine_request::kRequestActive), 0U);
+      }
+    }
+  }
+}
+
+// Stated in docs/controller.md: a missing PT_CLUTCH_FAST reaches the safe state at the first
+// 1 ms run with age > 10 ms (11 ms after the last good frame); ENGINE_STATUS and
+// VEHICLE_STATUS after 51 ms; a corrupt, wrong-length or out-of-range frame in the run that
+// receives it.
+TYPED_TEST(ApplicationTest, MissingFastFrameGivesSafeStateElevenMillisecondsAfterTheLastOne) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  this->v.brake = false;
+  this->v.pedal = 0.5;
+  std::uint64_t k = 0;
+  for (; k < 300; ++k) this->Tick(k);
+  ASSERT_EQ(this->app.phase(), Phase::kSlip);
+  ASSERT_GT(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
+  const std::uint64_t last_good = k - 1;
+  for (; k < last_good + 11; ++k) {
+    this->Tick(k, false);
+    EXPECT_FALSE(this->app.fault_latched()) << k;
+  }
+  this->Tick(k, false);  // last_good + 11 ms
+  EXPECT_TRUE(this->app.fault_latched());
+  EXPECT_EQ(this->app.diagnostic(), FrameDiagnostic(kDiagnosticPtClutchFastBase,
+                                                    FrameFault::kTimeout));
+  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
+  EXPECT_EQ(this->app.phase(), Phase::kSafe);
+  EXPECT_TRUE(this->app.throttle_request_active());
+  EXPECT_EQ(ToDouble(this->app.throttle_request()), 0.0);
+}
+
+TYPED_TEST(ApplicationTest, CorruptFrameGivesSafeStateInTheSameTickAndStatusReportsIt) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  for (std::uint64_t k = 0; k < 20; ++k) this->Tick(k);
+  (void)this->Sent(can::kTcuStatus.id);
+  hal::CanFrame bad = this->make.Fast(this->v);
+  bad.data[3] ^= 0x40U;
+  this->Deliver(bad);
+  this->board.tick.Set(20 * 1000);
+  this->app.Poll();
+  EXPECT_TRUE(this->app.fault_latched());
+  EXPECT_EQ(this->app.diagnostic(), FrameDiagnostic(kDiagnosticPtClutchFastBase,
+                                                    FrameFault::kWrongCrc));
+  hal::CanFrame status;
+  ASSERT_EQ(this->Sent(can::kTcuStatus.id, &status), 1);  // tick 20 is a 10 ms tick
+  EXPECT_EQ(can::ExtractRaw(status.data, can::tcu_status::kPhase),
+            static_cast<std::uint32_t>(Phase::kSafe));
+  EXPECT_EQ(can::ExtractRaw(status.data, can::tcu_status::kFaultLatched), 1U);
+  EXPECT_EQ(can::ExtractRaw(status.data, can::tcu_status::kDiagnosticCode), 0x12U);
+  // Latched: good frames afterwards change nothing.
+  for (std::uint64_t k = 21; k < 100; ++k) this->Tick(k);
+  EXPECT_EQ(this->app.phase(), Phase::kSafe);
+}
+
+TYPED_TEST(ApplicationTest, NvStorageTooSmallIsAReadFailure) {
+  struct SmallBoard {
+    hal::memory::MemoryCan<> can;
+    hal::memory::ManualTick tick;
+    hal::memory::MemorySolenoids solenoids;
+    hal::memory::CountingWatchdog watchdog;
+    hal::memory::MemoryNv<16> nv;
+  } small;
+  Application<SmallBoard, TypeParam> small_app(small);
+  EXPECT_EQ(small_app.Init(), hal::Status::kDataLoss);
+  EXPECT_EQ(small_app.diagnostic(),
+            static_cast<std::uint8_t>(Diagnostic::kCalibrationReadFailed));
 }
 
 }  // namespace

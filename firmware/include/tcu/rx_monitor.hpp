@@ -13,6 +13,7 @@
 
 #include "catalogue/e2e.hpp"
 #include "hal/can_frame.hpp"
+#include "tcu/arithmetic.hpp"
 #include "tcu/diagnostic.hpp"
 #include "tcu/sensor_inputs.hpp"
 

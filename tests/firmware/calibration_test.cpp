@@ -1,0 +1,111 @@
+// The calibration block: table sanity, serialisation, CRC and range rejection.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <set>
+#include <string>
+
+#include "tcu/calibration.hpp"
+
+namespace dct::tcu {
+namespace {
+
+struct Bytes {
+  std::uint8_t b[kCalibrationBlockBytes] = {};
+};
+Bytes Serialised(const CalibrationBlock& block) {
+  Bytes out;
+  SerialiseCalibration(block, out.b);
+  return out;
+}
+
+TEST(Calibration, TableDeclaresEveryParameterOnceWithTheDefaultInRange) {
+  std::set<std::string> names;
+  for (const ParamSpec& p : kParamSpecs) {
+    EXPECT_TRUE(names.insert(p.name).second) << p.name;
+    EXPECT_LE(p.minimum, p.default_value) << p.name;
+    EXPECT_LE(p.default_value, p.maximum) << p.name;
+    EXPECT_NE(std::string(p.unit), "") << p.name;
+  }
+  EXPECT_EQ(names.size(), kParamCount);
+  EXPECT_EQ(kCalibrationBlockBytes, 16 + 4 * kParamCount);
+}
+
+TEST(Calibration, DefaultBlockRoundTripsThroughTheSerialisedForm) {
+  const Bytes bytes = Serialised(DefaultCalibration());
+  EXPECT_EQ(bytes.b[0], 'D');
+  EXPECT_EQ(bytes.b[3], 'C');
+  CalibrationBlock parsed;
+  ASSERT_EQ(ParseCalibration(bytes.b, sizeof(bytes.b), parsed), Diagnostic::kNone);
+  EXPECT_EQ(std::memcmp(parsed.values, DefaultCalibration().values, sizeof(parsed.values)), 0);
+}
+
+TEST(Calibration, Crc32MatchesTheStandardCheckValue) {
+  const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  EXPECT_EQ(Crc32(check, sizeof(check)), 0xCBF43926U);  // CRC-32/ISO-HDLC check value
+}
+
+TEST(Calibration, EverySingleBitFlipIsRejected) {
+  const Bytes good = Serialised(DefaultCalibration());
+  for (std::size_t byte = 0; byte < kCalibrationBlockBytes; ++byte) {
+    for (int bit = 0; bit < 8; ++bit) {
+      Bytes bad = good;
+      bad.b[byte] = static_cast<std::uint8_t>(bad.b[byte] ^ (1U << bit));
+      CalibrationBlock out;
+      EXPECT_NE(ParseCalibration(bad.b, sizeof(bad.b), out), Diagnostic::kNone)
+          << "byte " << byte << " bit " << bit;
+    }
+  }
+}
+
+TEST(Calibration, CrcMismatchIsReportedAsSuch) {
+  Bytes bad = Serialised(DefaultCalibration());
+  bad.b[kCalibrationHeaderBytes + 5] ^= 0x10U;
+  CalibrationBlock out;
+  EXPECT_EQ(ParseCalibration(bad.b, sizeof(bad.b), out), Diagnostic::kCalibrationCrc);
+  // and the output stays at the defaults
+  EXPECT_EQ(std::memcmp(out.values, DefaultCalibration().values, sizeof(out.values)), 0);
+}
+
+TEST(Calibration, HeaderVersionAndLengthAreChecked) {
+  CalibrationBlock out;
+  Bytes b = Serialised(DefaultCalibration());
+  EXPECT_EQ(ParseCalibration(b.b, sizeof(b.b) - 1, out), Diagnostic::kCalibrationHeader);
+  EXPECT_EQ(ParseCalibration(nullptr, sizeof(b.b), out), Diagnostic::kCalibrationHeader);
+  CalibrationBlock v2 = DefaultCalibration();
+  v2.version = 2;
+  b = Serialised(v2);
+  EXPECT_EQ(ParseCalibration(b.b, sizeof(b.b), out), Diagnostic::kCalibrationVersion);
+  b = Serialised(DefaultCalibration());
+  b.b[6] = static_cast<std::uint8_t>(b.b[6] + 1);  // parameter count (CRC not recomputed)
+  EXPECT_EQ(ParseCalibration(b.b, sizeof(b.b), out), Diagnostic::kCalibrationHeader);
+}
+
+TEST(Calibration, ValuesOutsideTheirRangeOrNanAreRejectedEvenWithAGoodCrc) {
+  CalibrationBlock out;
+  for (const float v : {kParamSpecs[static_cast<std::size_t>(Param::kFillCurrent_A)].maximum * 2,
+                        -1.0F, std::numeric_limits<float>::quiet_NaN(),
+                        std::numeric_limits<float>::infinity()}) {
+    CalibrationBlock block = DefaultCalibration();
+    block.Set(Param::kFillCurrent_A, v);
+    const Bytes b = Serialised(block);
+    EXPECT_EQ(ParseCalibration(b.b, sizeof(b.b), out), Diagnostic::kCalibrationRange) << v;
+  }
+}
+
+TEST(Calibration, TablesMustIncreaseAndRulesHold) {
+  CalibrationBlock block = DefaultCalibration();
+  block.Set(Param::kVfsPressure3_Pa, block.Get(Param::kVfsPressure2_Pa));
+  EXPECT_EQ(ValidateCalibration(block), Diagnostic::kCalibrationTable);
+  block = DefaultCalibration();
+  block.Set(Param::kPedalReleaseThreshold, block.Get(Param::kPedalLaunchThreshold));
+  EXPECT_EQ(ValidateCalibration(block), Diagnostic::kCalibrationTable);
+  block = DefaultCalibration();
+  block.Set(Param::kClutch2ReleaseTime_s, block.Get(Param::kSyncTimeMin_s) + 0.01F);
+  EXPECT_EQ(ValidateCalibration(block), Diagnostic::kCalibrationTable);
+}
+
+}  // namespace
+}  // namespace dct::tcu

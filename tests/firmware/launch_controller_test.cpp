@@ -1,0 +1,256 @@
+// Every phase transition of the launch state machine, with synthetic inputs, both arithmetics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tcu/calibration.hpp"
+#include "tcu/controller_params.hpp"
+#include "tcu/launch_controller.hpp"
+
+namespace dct::tcu {
+namespace {
+
+template <class A>
+class LaunchTest : public ::testing::Test {
+ protected:
+  using Speed = typename A::Speed;
+  void SetUp() override {
+    p = DeriveParams<A>(DefaultCalibration());
+    ctl.Reset(p);
+    Set(84, 0, 84, 10, 0.0, true);
+  }
+  // drum/engine speed, hub 1 speed (hub 2 follows the gear ratios), engine speed, torque,
+  // pedal, brake
+  void Set(double drum, double hub1, double engine, double torque, double pedal, bool brake) {
+    in.drum_speed = Lit<Speed>(drum);
+    in.shaft1_speed = Lit<Speed>(hub1);
+    in.shaft2_speed = Lit<Speed>(hub1 * 2.18 / 3.78);
+    in.engine_speed = Lit<Speed>(engine);
+    in.engine_torque = Lit<typename A::Torque>(torque);
+    in.pedal = Lit<typename A::Ratio>(pedal);
+    in.brake_pressed = brake;
+  }
+  // Runs n 1 ms ticks as the scheduler does (strategy on every 10th, first).
+  void Run(int n) {
+    for (int i = 0; i < n; ++i) {
+      if (tick_++ % 10 == 0) ctl.StrategyStep(in, p);
+      ctl.ClutchStep(in, p);
+    }
+  }
+  // True when `phase` was the phase after any of up to n ticks (transient phases included).
+  bool Saw(Phase phase, int n) {
+    for (int i = 0; i < n; ++i) {
+      Run(1);
+      if (ctl.state().phase == phase) return true;
+    }
+    return false;
+  }
+  void RunUntil(Phase phase, int max_ticks) {
+    for (int i = 0; i < max_ticks && ctl.state().phase != phase; ++i) Run(1);
+  }
+  Phase phase() const { return ctl.state().phase; }
+  double current(int k) const { return ToDouble(ctl.state().current[k]); }
+  double torque(int k) const { return ToDouble(ctl.state().clutch_torque[k]); }
+  void Launch() {  // pedal 50 %, brake released, into slip
+    Set(84, 0, 84, 20, 0.5, false);
+    RunUntil(Phase::kSlip, 200);
+    ASSERT_EQ(phase(), Phase::kSlip);
+  }
+
+  ControllerParams<A> p;
+  LaunchController<A> ctl;
+  SensorInputs<A> in;
+  int tick_ = 0;
+};
+using Arithmetics = ::testing::Types<FloatArith, FixedArith>;
+TYPED_TEST_SUITE(LaunchTest, Arithmetics);
+
+TYPED_TEST(LaunchTest, ReadyHoldsWithTheBrakeAndKeepsClutchesOpen) {
+  this->Set(84, 0, 84, 10, 0.6, true);
+  this->Run(100);
+  EXPECT_EQ(this->phase(), Phase::kReady);
+  EXPECT_EQ(this->current(0), 0.0);
+  EXPECT_EQ(this->current(1), 0.0);
+  EXPECT_FALSE(this->ctl.state().throttle_active);
+}
+
+TYPED_TEST(LaunchTest, ReadyToFillPulseThenKissPointThenSlip) {
+  this->Set(84, 0, 84, 10, 0.5, false);
+  this->Run(1);
+  EXPECT_EQ(this->phase(), Phase::kFill);
+  EXPECT_NEAR(this->current(0), 1.0, 1e-6);  // fast fill
+  EXPECT_EQ(this->current(1), 0.0);          // ONE_CLUTCH: clutch 2 stays empty
+  this->Run(static_cast<int>(this->p.fill_ticks));
+  // kiss point: 2.0e5 Pa -> 0.20 + (200000 - 165620) / (274779... table) ~ 0.2157 A
+  EXPECT_NEAR(this->current(0), 0.20 + (2.0e5 - 165620.0) / (385214.0 - 165620.0) * 0.10, 1e-5);
+  this->RunUntil(Phase::kSlip, 200);
+  EXPECT_EQ(this->phase(), Phase::kSlip);
+  EXPECT_EQ(this->ctl.state().phase_ticks, 0U);
+}
+
+TYPED_TEST(LaunchTest, TwoClutchModeFillsBothAndSharesTheTorque) {
+  this->in.launch_mode_request = 2;
+  this->Launch();
+  EXPECT_EQ(this->ctl.state().mode, LaunchMode::kTwoClutch);
+  this->Set(190, 20, 190, 150, 0.5, false);  // engine above target: torque builds
+  this->Run(300);
+  const double t1 = this->torque(0), t2 = this->torque(1);
+  EXPECT_GT(t2, 1.0);
+  EXPECT_NEAR(t2 / (t1 + t2), 0.4, 1e-3);  // kTwoClutchShare
+}
+
+TYPED_TEST(LaunchTest, ClutchTwoNeverCarriesTorqueWithoutForwardSlip) {
+  this->in.launch_mode_request = 2;
+  this->Launch();
+  this->Set(190, 20, 190, 150, 0.5, false);
+  this->in.shaft2_speed = this->in.drum_speed;  // no forward slip on clutch 2
+  this->Run(100);
+  EXPECT_EQ(this->torque(1), 0.0);
+  EXPECT_GT(this->torque(0), 1.0);
+}
+
+TYPED_TEST(LaunchTest, PedalReleaseDuringFillAborts) {
+  this->Set(84, 0, 84, 10, 0.5, false);
+  this->Run(5);
+  ASSERT_EQ(this->phase(), Phase::kFill);
+  this->Set(84, 0, 84, 10, 0.0, false);
+  // Abort lasts one tick here (no torque to ramp out yet), then ready with clutches open.
+  this->RunUntil(Phase::kReady, 20);
+  EXPECT_EQ(this->phase(), Phase::kReady);
+  EXPECT_EQ(this->current(0), 0.0);
+  EXPECT_FALSE(this->ctl.state().throttle_active);
+}
+
+TYPED_TEST(LaunchTest, BrakeDuringSlipAbortsAndRampsTheTorqueOut) {
+  this->Launch();
+  this->Set(190, 20, 190, 150, 0.5, false);
+  this->Run(400);
+  const double before = this->torque(0);
+  ASSERT_GT(before, 50.0);
+  this->in.brake_pressed = true;
+  this->RunUntil(Phase::kAbort, 20);
+  ASSERT_EQ(this->phase(), Phase::kAbort);
+  const double abort_step = ToDouble(this->p.abort_step);  // 3 Nm per ms
+  const double t0 = this->torque(0);
+  this->Run(1);
+  EXPECT_NEAR(t0 - this->torque(0), abort_step, 1e-3);  // a ramp, not a step
+  this->RunUntil(Phase::kReady, 1000);
+  EXPECT_EQ(this->phase(), Phase::kReady);
+  EXPECT_EQ(this->torque(0), 0.0);
+}
+
+TYPED_TEST(LaunchTest, ModeChangeDuringALaunchAborts) {
+  this->Launch();
+  this->Set(190, 20, 190, 150, 0.5, false);
+  this->Run(300);  // torque to ramp out
+  this->in.launch_mode_request = 2;
+  EXPECT_TRUE(this->Saw(Phase::kAbort, 20));
+  // The pedal is still pressed: the launch starts again in the new mode.
+  this->RunUntil(Phase::kFill, 300);
+  EXPECT_EQ(this->phase(), Phase::kFill);
+  EXPECT_EQ(this->ctl.state().mode, LaunchMode::kTwoClutch);
+}
+
+TYPED_TEST(LaunchTest, ModeRequestIsTakenInReady) {
+  this->in.launch_mode_request = 2;
+  this->Run(10);
+  EXPECT_EQ(this->ctl.state().mode, LaunchMode::kTwoClutch);
+  this->in.launch_mode_request = 0;  // calibration default: ONE_CLUTCH
+  this->Run(10);
+  EXPECT_EQ(this->ctl.state().mode, LaunchMode::kOneClutch);
+}
+
+TYPED_TEST(LaunchTest, SlipToSyncToLockedWithSlipAndItsRateReachingZeroTogether) {
+  this->Launch();
+  this->Set(190, 20, 190, 150, 0.5, false);  // slip 170 rad/s: over the largest entry slip
+  this->Run(600);  // torque builds until the model says the slip is closing
+  EXPECT_EQ(this->phase(), Phase::kSlip);
+  this->Set(190, 185, 190, 150, 0.5, false);  // slip 5 rad/s: well inside the entry slip
+  this->RunUntil(Phase::kSync, 100);
+  ASSERT_EQ(this->phase(), Phase::kSync);
+  // The slip target follows s0 (1 - tau/T)^2 down to 0 at tau = T.
+  const double duration = ToDouble(this->ctl.state().sync_duration);
+  EXPECT_GE(duration, 0.25 - 1e-6);
+  EXPECT_LE(duration, 1.0 + 1e-6);
+  this->Set(190, 190, 190, 150, 0.5, false);  // slip gone
+  this->RunUntil(Phase::kLocked, 200);
+  EXPECT_EQ(this->phase(), Phase::kLocked);
+  EXPECT_EQ(this->current(1), 0.0);
+}
+
+TYPED_TEST(LaunchTest, TwoClutchSyncReleasesClutchTwoBeforeLocking) {
+  this->in.launch_mode_request = 2;
+  this->Launch();
+  this->Set(190, 100, 190, 150, 0.5, false);
+  this->Run(100);
+  this->Set(190, 190, 190, 150, 0.5, false);
+  this->RunUntil(Phase::kSync, 100);
+  ASSERT_EQ(this->phase(), Phase::kSync);
+  int ticks = 0;
+  while (this->phase() == Phase::kSync && ticks < 1000) {
+    this->Run(1);
+    ++ticks;
+  }
+  EXPECT_EQ(this->phase(), Phase::kLocked);
+  // the share ramps out over kClutch2ReleaseTime_s = 0.2 s, then kLockConfirmTime_s
+  EXPECT_GE(ticks, 200);
+  EXPECT_EQ(this->current(1), 0.0);
+}
+
+TYPED_TEST(LaunchTest, LockedHoldsWithMarginAndHandsTheThrottleBackWithoutAStep) {
+  this->Launch();
+  this->Set(190, 190, 190, 150, 0.5, false);
+  this->RunUntil(Phase::kSync, 200);
+  this->RunUntil(Phase::kLocked, 500);
+  ASSERT_EQ(this->phase(), Phase::kLocked);
+  this->in.pedal = Lit<typename TypeParam::Ratio>(0.8);  // pedal moved: the throttle follows
+  double last = ToDouble(this->ctl.state().throttle);
+  bool was_active = this->ctl.state().throttle_active;
+  for (int i = 0; i < 100 && was_active; ++i) {
+    this->Run(10);
+    const double now = ToDouble(this->ctl.state().throttle);
+    EXPECT_LE(std::abs(now - last), ToDouble(this->p.handback_step) + 1e-6);
+    last = now;
+    was_active = this->ctl.state().throttle_active;
+  }
+  EXPECT_FALSE(was_active);
+  EXPECT_NEAR(last, 0.8, 0.005);
+  this->Run(3000);  // hold capacity: 1.3 * 150 + 40 = 235 Nm
+  EXPECT_NEAR(this->torque(0), 1.3 * 150 + 40, 0.01);
+}
+
+TYPED_TEST(LaunchTest, StallGuardAbortsALockedLaunch) {
+  this->Launch();
+  this->Set(190, 190, 190, 150, 0.5, false);
+  this->RunUntil(Phase::kSync, 200);
+  this->RunUntil(Phase::kLocked, 500);
+  ASSERT_EQ(this->phase(), Phase::kLocked);
+  this->Set(60, 60, 60, 50, 0.5, false);  // under idle 83.8 - margin 15
+  EXPECT_TRUE(this->Saw(Phase::kAbort, 20));
+}
+
+TYPED_TEST(LaunchTest, SafeStateOpensBothClutchesIdlesTheThrottleAndLatches) {
+  this->Launch();
+  this->Set(190, 20, 190, 150, 0.5, false);
+  this->Run(200);
+  this->ctl.EnterSafe();
+  this->Run(500);
+  EXPECT_EQ(this->phase(), Phase::kSafe);
+  EXPECT_EQ(this->current(0), 0.0);
+  EXPECT_EQ(this->current(1), 0.0);
+  EXPECT_TRUE(this->ctl.state().throttle_active);
+  EXPECT_EQ(ToDouble(this->ctl.state().throttle), 0.0);
+}
+
+TYPED_TEST(LaunchTest, ThrottleCutsFlareAndAddsAgainstStall) {
+  this->Launch();
+  this->Set(190, 20, 300, 150, 0.5, false);  // engine far above target: flare
+  this->Run(10);
+  EXPECT_LT(ToDouble(this->ctl.state().throttle), 0.5);
+  this->Set(70, 20, 70, 150, 0.5, false);  // engine under idle + margin
+  this->Run(10);
+  EXPECT_GT(ToDouble(this->ctl.state().throttle), 0.5);
+}
+
+}  // namespace
+}  // namespace dct::tcu

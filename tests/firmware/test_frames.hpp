@@ -1,0 +1,68 @@
+#pragma once
+// Builds the plant's sensor frames for firmware tests (catalogue codec, E2E protected).
+#include "catalogue/e2e.hpp"
+#include "catalogue/messages.hpp"
+#include "catalogue/signal_physical.hpp"
+#include "hal/can_frame.hpp"
+
+namespace dct::tcu::test {
+
+struct SensorValues {
+  double p1_Pa = 0, p2_Pa = 0, drum_rad_s = 84, shaft1_rad_s = 0;
+  double engine_rad_s = 84, engine_torque_Nm = 10, throttle = 0.05;
+  bool idle = true;
+  double shaft2_rad_s = 0, output_rad_s = 0, wheel_rad_s = 0, pedal = 0;
+  bool brake = true;
+  unsigned mode_request = 0;
+};
+
+class FrameFactory {
+ public:
+  hal::CanFrame Fast(const SensorValues& v) {
+    namespace m = can::pt_clutch_fast;
+    hal::CanFrame f = Empty(can::kPtClutchFast);
+    can::EncodeInto(f.data, m::kClutch1Pressure, v.p1_Pa);
+    can::EncodeInto(f.data, m::kClutch2Pressure, v.p2_Pa);
+    can::EncodeInto(f.data, m::kDrumSpeed, v.drum_rad_s);
+    can::EncodeInto(f.data, m::kInputShaft1Speed, v.shaft1_rad_s);
+    fast_.Protect(can::kPtClutchFast, f);
+    return f;
+  }
+  hal::CanFrame Engine(const SensorValues& v) {
+    namespace m = can::engine_status;
+    hal::CanFrame f = Empty(can::kEngineStatus);
+    can::EncodeInto(f.data, m::kEngineSpeed, v.engine_rad_s);
+    can::EncodeInto(f.data, m::kEngineTorque, v.engine_torque_Nm);
+    can::EncodeInto(f.data, m::kThrottlePosition, v.throttle);
+    can::InsertRaw(f.data, m::kIdleGovernorActive, v.idle ? 1U : 0U);
+    engine_.Protect(can::kEngineStatus, f);
+    return f;
+  }
+  hal::CanFrame Vehicle(const SensorValues& v) {
+    namespace m = can::vehicle_status;
+    hal::CanFrame f = Empty(can::kVehicleStatus);
+    can::EncodeInto(f.data, m::kInputShaft2Speed, v.shaft2_rad_s);
+    can::EncodeInto(f.data, m::kOutputShaftSpeed, v.output_rad_s);
+    can::EncodeInto(f.data, m::kWheelSpeed, v.wheel_rad_s);
+    can::EncodeInto(f.data, m::kPedalPosition, v.pedal);
+    can::InsertRaw(f.data, m::kBrakePressed, v.brake ? 1U : 0U);
+    can::InsertRaw(f.data, m::kLaunchModeRequest, v.mode_request);
+    vehicle_.Protect(can::kVehicleStatus, f);
+    return f;
+  }
+  // Re-protects a frame whose payload a test changed (so only the change is wrong).
+  static void Reprotect(const can::MessageSpec& spec, hal::CanFrame& f) {
+    f.data[0] = can::E2eCrc(f.data, spec.dlc, spec.e2e_data_id);
+  }
+
+ private:
+  static hal::CanFrame Empty(const can::MessageSpec& spec) {
+    hal::CanFrame f;
+    f.id = spec.id;
+    f.dlc = spec.dlc;
+    return f;
+  }
+  can::E2eSender fast_, engine_, vehicle_;
+};
+
+}  // namespace dct::tcu::test

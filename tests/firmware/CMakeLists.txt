@@ -30,3 +30,26 @@ dct_add_gtest(firmware_launch_test firmware
 dct_add_gtest(firmware_closed_loop_test firmware
   SOURCES closed_loop_test.cpp
   LIBS dct_firmware_closed_loop)
+
+# No allocation at run time (operator new replaced, malloc/calloc/realloc wrapped at link time).
+dct_add_gtest(firmware_no_alloc_test firmware
+  SOURCES no_alloc_test.cpp
+  LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
+target_link_options(firmware_no_alloc_test PRIVATE
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+
+# ... and none at link time: the firmware libraries reference no allocator/exception/RTTI.
+add_test(NAME firmware_link_check
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+                 "-DLIBS=$<TARGET_FILE:dct_firmware_float>;$<TARGET_FILE:dct_firmware_fixed>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_symbols.cmake)
+set_tests_properties(firmware_link_check PROPERTIES LABELS firmware TIMEOUT 60)
+
+# The check can fail: a canary library with malloc and throw must be rejected.
+add_library(firmware_link_check_canary STATIC link_check_canary.cpp)
+add_test(NAME firmware_link_check_rejects_canary
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+                 "-DLIBS=$<TARGET_FILE:firmware_link_check_canary>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_symbols.cmake)
+set_tests_properties(firmware_link_check_rejects_canary PROPERTIES LABELS firmware TIMEOUT 60
+                     WILL_FAIL TRUE)

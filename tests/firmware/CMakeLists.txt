@@ -47,9 +47,18 @@ set_tests_properties(firmware_link_check PROPERTIES LABELS firmware TIMEOUT 60)
 
 # The check can fail: a canary library with malloc and throw must be rejected.
 add_library(firmware_link_check_canary STATIC link_check_canary.cpp)
+dct_set_warnings(firmware_link_check_canary)
 add_test(NAME firmware_link_check_rejects_canary
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
                  "-DLIBS=$<TARGET_FILE:firmware_link_check_canary>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_symbols.cmake)
 set_tests_properties(firmware_link_check_rejects_canary PROPERTIES LABELS firmware TIMEOUT 60
                      WILL_FAIL TRUE)
+
+# Benchmarks (not tests): ns per step (Google Benchmark) and instructions per step (callgrind).
+add_executable(firmware_benchmark firmware_benchmark.cpp)
+target_link_libraries(firmware_benchmark PRIVATE dct_firmware_closed_loop benchmark::benchmark)
+dct_set_warnings(firmware_benchmark)
+add_executable(firmware_step_count step_count.cpp)
+target_link_libraries(firmware_step_count PRIVATE dct_firmware_closed_loop)
+dct_set_warnings(firmware_step_count)

@@ -43,7 +43,8 @@ hal::CanFrame PackSolenoidCmd(const hal::memory::MemorySolenoids& sol, can::E2eS
 }  // namespace
 
 template <class A>
-LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace) {
+LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace,
+                       std::vector<TickFrames>* received) {
   using hal::memory::MemoryBoard;
   static MemoryBoard board;  // large queues: keep them off the stack
   board = MemoryBoard{};
@@ -77,6 +78,12 @@ LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace) 
     hal::CanFrame frames[sil::kMaxSensorFramesPerTick];
     const std::size_t n = bridge.PackSensorFrames(k, out, in, switches, frames);
     for (std::size_t i = 0; i < n; ++i) hal::IgnoreError(board.can.Deliver(frames[i]));
+    if (received != nullptr) {
+      TickFrames tf;
+      tf.count = n;
+      for (std::size_t i = 0; i < n; ++i) tf.frames[i] = frames[i];
+      received->push_back(tf);
+    }
     board.tick.Set(now_us);
     app.Poll();
     hal::CanFrame sent;
@@ -137,7 +144,9 @@ LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace) 
   return r;
 }
 
-template LaunchResult RunLaunch<FloatArith>(const LaunchScenario&, std::vector<TracePoint>*);
-template LaunchResult RunLaunch<FixedArith>(const LaunchScenario&, std::vector<TracePoint>*);
+template LaunchResult RunLaunch<FloatArith>(const LaunchScenario&, std::vector<TracePoint>*,
+                                           std::vector<TickFrames>*);
+template LaunchResult RunLaunch<FixedArith>(const LaunchScenario&, std::vector<TracePoint>*,
+                                           std::vector<TickFrames>*);
 
 }  // namespace dct::tcu::test

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hal/can_frame.hpp"
 #include "tcu/calibration.hpp"
 #include "tcu/controller_params.hpp"
 #include "tcu/launch_controller.hpp"
@@ -53,7 +54,14 @@ struct LaunchResult {
   std::uint32_t overruns = 0;
 };
 
+// The frames the TCU received in one tick (for replays and benchmarks).
+struct TickFrames {
+  std::size_t count = 0;
+  hal::CanFrame frames[3];
+};
+
 template <class A>
-LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace = nullptr);
+LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace = nullptr,
+                       std::vector<TickFrames>* received = nullptr);
 
 }  // namespace dct::tcu::test

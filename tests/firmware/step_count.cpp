@@ -1,0 +1,39 @@
+// Instruction counts per 1 ms step with callgrind (exact and repeatable):
+//   valgrind --tool=callgrind --toggle-collect='*StepOnce*'
+//            build/<dir>/tests/firmware/firmware_step_count float 5000
+//   instructions per step = the Ir total / 5000
+// Only StepOnce (frames in, Poll, frames out) is counted; recording the launch is not.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "step_replay.hpp"
+
+namespace {
+template <class A>
+__attribute__((noinline)) void StepOnce(dct::tcu::test::StepReplay<A>& r) {
+  r.Step();
+}
+template <class A>
+int Run(long steps) {
+  static dct::tcu::test::StepReplay<A> replay(dct::tcu::test::RecordStandardLaunch());
+  for (long i = 0; i < steps; ++i) StepOnce(replay);
+  std::printf("%ld steps of %s, launch of %zu ticks\n", steps,
+              std::strcmp(A::kName, "float") == 0 ? "float" : "fixed", replay.ticks());
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3 || (std::strcmp(argv[1], "float") != 0 && std::strcmp(argv[1], "fixed") != 0)) {
+    std::fprintf(stderr, "usage: firmware_step_count float|fixed STEPS\n");
+    return 2;
+  }
+  const long steps = std::strtol(argv[2], nullptr, 10);
+  if (steps <= 0) {
+    std::fprintf(stderr, "firmware_step_count: STEPS must be a positive integer\n");
+    return 2;
+  }
+  return std::strcmp(argv[1], "float") == 0 ? Run<dct::tcu::FloatArith>(steps)
+                                            : Run<dct::tcu::FixedArith>(steps);
+}

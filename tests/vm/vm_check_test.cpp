@@ -14,6 +14,8 @@
 #include <string>
 
 #include "candump_log.hpp"
+#include "catalogue/spec.hpp"
+#include "lockstep_view.hpp"
 
 namespace dct::vmcheck {
 namespace {
@@ -98,6 +100,9 @@ class VmCheck : public ::testing::Test {
 int VmCheck::script_status_ = -1;
 
 TEST_F(VmCheck, GuestBootedRanItsJobAndReportedThroughQemu) {
+  ASSERT_TRUE(exists(kOut + "/vm-status"))
+      << "vm-check never started the VM (exit " << script_status_
+      << "): qemu or Debian's kernel package missing? Its message is printed above.";
   EXPECT_EQ(read_file(kOut + "/vm-status"), "0\n")
       << "run-vm failed; guest console:\n" << read_file(kShare + "/console.log");
   EXPECT_TRUE(exists(kShare + "/boot-seconds")) << "the guest never mounted the 9p share";
@@ -130,9 +135,25 @@ void expect_sil_run_succeeded(const std::string& name) {
   EXPECT_FALSE(read_file(dir + "/bus.log").empty()) << dir << "/bus.log missing or empty";
 }
 
-TEST_F(VmCheck, LockstepSilSucceededOverSocketcan) { expect_sil_run_succeeded("lockstep"); }
+TEST_F(VmCheck, LockstepSilSucceededOverSocketcan) {
+  expect_sil_run_succeeded("lockstep");
+  const auto vm = nlohmann::json::parse(read_file(kShare + "/lockstep/metrics.json"), nullptr, false);
+  const auto host = nlohmann::json::parse(read_file(kOut + "/host-udp/metrics.json"), nullptr, false);
+  ASSERT_FALSE(vm.is_discarded() || host.is_discarded());
+  const auto ticks = nlohmann::json::json_pointer("/run/lockstep/ticks");
+  ASSERT_TRUE(vm.contains(ticks) && host.contains(ticks)) << vm.dump(2);
+  EXPECT_EQ(vm[ticks], host[ticks]) << "the guest and the host ran different numbers of ticks";
+  std::cout << "vm_check: lockstep in the guest: " << vm["run"].dump() << std::endl;
+}
 
-TEST_F(VmCheck, RealtimeSilSucceededOverSocketcan) { expect_sil_run_succeeded("realtime"); }
+TEST_F(VmCheck, RealtimeSilSucceededOverSocketcan) {
+  expect_sil_run_succeeded("realtime");
+  // Under TCG emulation the guest cannot keep 1 kHz: report how far it got, do not judge it.
+  const auto m = nlohmann::json::parse(read_file(kShare + "/realtime/metrics.json"), nullptr, false);
+  if (!m.is_discarded() && m.contains("run")) {
+    std::cout << "vm_check: realtime in the guest: " << m["run"].dump() << std::endl;
+  }
+}
 
 TEST_F(VmCheck, LockstepTraceInGuestIsBitIdenticalToHostUdpRun) {
   ASSERT_EQ(read_file(kOut + "/host-udp-status"), "0\n")
@@ -154,32 +175,78 @@ TEST_F(VmCheck, LockstepTraceInGuestIsBitIdenticalToHostUdpRun) {
             << (vm == host ? "yes" : "no") << std::endl;
 }
 
-void expect_same_frames(const std::string& name, bool exact) {
-  const CandumpLog candump = read_candump_log(kShare + "/" + name + ".candump.log");
-  const CandumpLog bus = read_candump_log(kShare + "/" + name + "/bus.log");
-  ASSERT_TRUE(candump.opened) << "no candump log for " << name;
-  ASSERT_TRUE(bus.opened) << "no bus.log for " << name;
-  EXPECT_TRUE(candump.bad_lines.empty()) << "candump line not understood: " << candump.bad_lines[0];
-  EXPECT_TRUE(bus.bad_lines.empty()) << "bus.log line not in candump format: " << bus.bad_lines[0];
-  std::cout << "vm_check: " << name << ": candump saw " << candump.frames.size()
-            << " frames, bus.log holds " << bus.frames.size() << std::endl;
-  ASSERT_FALSE(candump.frames.empty()) << "candump saw nothing on vcan0";
-  if (!exact) {
-    return;
-  }
-  ASSERT_EQ(candump.frames.size(), bus.frames.size()) << "frame counts differ";
-  for (std::size_t i = 0; i < candump.frames.size(); ++i) {
-    ASSERT_TRUE(candump.frames[i].same_frame(bus.frames[i]))
-        << "frame " << i << ": candump " << to_string(candump.frames[i]) << ", bus.log "
-        << to_string(bus.frames[i]);
-  }
+struct Logs {
+  CandumpLog candump;  // what real candump -L vcan0 saw during the run
+  CandumpLog bus;      // the project's bus.log of the run
+};
+
+Logs read_logs(const std::string& name) {
+  Logs logs{read_candump_log(kShare + "/" + name + ".candump.log"),
+            read_candump_log(kShare + "/" + name + "/bus.log")};
+  EXPECT_TRUE(logs.candump.opened) << "no candump log for " << name;
+  EXPECT_TRUE(logs.bus.opened) << "no bus.log for " << name;
+  EXPECT_TRUE(logs.candump.bad_lines.empty())
+      << "candump line not understood: " << logs.candump.bad_lines.front();
+  EXPECT_TRUE(logs.bus.bad_lines.empty())
+      << "bus.log line not in candump format: " << logs.bus.bad_lines.front();
+  EXPECT_FALSE(logs.candump.frames.empty()) << "candump saw nothing on vcan0 during " << name;
+  return logs;
+}
+
+// Index of the first frame where a and b differ (a.size() if b starts with all of a).
+std::size_t first_difference(const std::vector<LoggedFrame>& a, const std::vector<LoggedFrame>& b) {
+  std::size_t i = 0;
+  while (i < a.size() && i < b.size() && a[i].same_frame(b[i])) ++i;
+  return i;
+}
+
+std::string frame_at(const std::vector<LoggedFrame>& frames, std::size_t i) {
+  return i < frames.size() ? to_string(frames[i]) : std::string("(end)");
 }
 
 TEST_F(VmCheck, RealCandumpAndBusLogHoldTheSameLockstepFrames) {
-  expect_same_frames("lockstep", true);
+  const Logs logs = read_logs("lockstep");
+  const LockstepView view = ReduceToLockstepView(logs.candump.frames);
+  std::cout << "vm_check: lockstep: candump saw " << logs.candump.frames.size() << " frames ("
+            << view.syncs << " SIL_SYNC, " << view.acks << " SIL_ACK, "
+            << view.resent_plant_blocks << " resent plant ticks, " << view.resent_tcu_blocks
+            << " resent TCU answers); bus.log holds " << logs.bus.frames.size() << std::endl;
+  EXPECT_EQ(view.unknown_frames, 0U) << "frames of neither side on vcan0";
+  EXPECT_EQ(view.unterminated_frames, 0U) << "frames after the last SIL_SYNC/SIL_ACK";
+  EXPECT_GT(view.syncs, 0U) << "no SIL_SYNC on vcan0: not a lockstep run?";
+  const auto& bus = logs.bus.frames;
+  const std::size_t i = first_difference(view.frames, bus);
+  EXPECT_EQ(view.frames.size(), bus.size()) << "frame counts differ";
+  EXPECT_TRUE(i == view.frames.size() && i == bus.size())
+      << "first difference at frame " << i << ": candump " << frame_at(view.frames, i)
+      << ", bus.log " << frame_at(bus, i);
 }
 
-TEST_F(VmCheck, RealCandumpRecordedTheRealtimeRun) { expect_same_frames("realtime", false); }
+// Real time: the plant logs its own frames as it sends them and the TCU's as it reads them
+// (the latest first each period), so the two directions are compared separately. The TCU's
+// last frames, sent after the plant's final read, are on the bus but not in bus.log.
+TEST_F(VmCheck, RealCandumpAndBusLogAgreeOnTheRealtimeRun) {
+  const Logs logs = read_logs("realtime");
+  const auto wire_plant = SentBy(logs.candump.frames, can::Node::kPlant);
+  const auto wire_tcu = SentBy(logs.candump.frames, can::Node::kTcu);
+  const auto log_plant = SentBy(logs.bus.frames, can::Node::kPlant);
+  const auto log_tcu = SentBy(logs.bus.frames, can::Node::kTcu);
+  std::cout << "vm_check: realtime: candump saw " << logs.candump.frames.size() << " frames ("
+            << wire_plant.size() << " plant, " << wire_tcu.size() << " TCU); bus.log holds "
+            << logs.bus.frames.size() << " (" << log_plant.size() << " plant, " << log_tcu.size()
+            << " TCU)" << std::endl;
+  EXPECT_EQ(wire_plant.size() + wire_tcu.size(), logs.candump.frames.size())
+      << "frames of neither side on vcan0";
+  const std::size_t p = first_difference(wire_plant, log_plant);
+  EXPECT_TRUE(p == wire_plant.size() && p == log_plant.size())
+      << "plant frames differ at " << p << ": candump " << frame_at(wire_plant, p) << ", bus.log "
+      << frame_at(log_plant, p);
+  const std::size_t t = first_difference(log_tcu, wire_tcu);
+  EXPECT_EQ(t, log_tcu.size()) << "bus.log's TCU frames are not what was on the wire, from "
+                               << t << ": bus.log " << frame_at(log_tcu, t) << ", candump "
+                               << frame_at(wire_tcu, t);
+  EXPECT_FALSE(log_tcu.empty()) << "the plant received no TCU frame in real time";
+}
 
 }  // namespace
 }  // namespace dct::vmcheck

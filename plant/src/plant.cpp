@@ -233,6 +233,15 @@ void Plant::UpdateOutputs(const PlantInputs& in, bool clamped, double governor) 
   o.clutch1_breakaway_events = s_.breakaway_events[0];
   o.clutch2_breakaway_events = s_.breakaway_events[1];
   o.input_clamped = clamped;
+  double* shaft_torque[2] = {&o.input_shaft1_torque_Nm, &o.input_shaft2_torque_Nm};
+  double* path_power[2] = {&o.gear1_path_power_W, &o.gear2_path_power_W};
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Spring& sp = springs_[kShaft1Spring + k];  // hub k -> gear k on the output shaft
+    const double t =
+        sp.k * (sp.gi * q[sp.i] - sp.gj * q[sp.j]) + sp.c * (sp.gi * wv[sp.i] - sp.gj * wv[sp.j]);
+    *shaft_torque[k] = t;
+    *path_power[k] = t * sp.gj * wv[sp.j];
+  }
   // Sensors: resolution, optional deterministic noise, CAN range.
   const double sn = p_.sensors.speed_noise_rad_s;
   auto speed = [&](double v) { return sn > 0.0 ? v + sn * Gaussian(s_.rng_state) : v; };

@@ -4,6 +4,7 @@ dct_add_gtest(plant_test plant
     bad_input_test.cpp
     coast_down_test.cpp
     convergence_test.cpp
+    determinism_test.cpp
     energy_test.cpp
     hydraulics_test.cpp
     modal_test.cpp

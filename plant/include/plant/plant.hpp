@@ -121,6 +121,7 @@ class Plant {
     double c;
   };
   static constexpr int kNumSprings = 9;
+  static constexpr std::size_t kShaft1Spring = 2;  // springs_[2], [3]: Kc1, Kc2
 
   void BuildStructure();
   void GovernorAndSupply(const PlantInputs& in);

@@ -58,6 +58,11 @@ struct PlantOutputs {
   std::uint32_t clutch1_breakaway_events = 0;  // locked -> slipping transitions since Reset
   std::uint32_t clutch2_breakaway_events = 0;
   bool input_clamped = false;             // an input was non-finite or out of range this period
+  // Power flow through the two gear paths (tie-up / circulating power shows here):
+  double input_shaft1_torque_Nm = 0.0;    // torque in shaft Kc1, hub 1 -> gear 1, positive forward
+  double input_shaft2_torque_Nm = 0.0;
+  double gear1_path_power_W = 0.0;        // power delivered by gear 1 into the output shaft
+  double gear2_path_power_W = 0.0;        // negative: the path carries power backwards
 };
 
 }  // namespace dct::plant

@@ -62,3 +62,10 @@ dct_set_warnings(firmware_benchmark)
 add_executable(firmware_step_count step_count.cpp)
 target_link_libraries(firmware_step_count PRIVATE dct_firmware_closed_loop)
 dct_set_warnings(firmware_step_count)
+
+add_executable(firmware_param_table param_table.cpp)
+target_link_libraries(firmware_param_table PRIVATE dct_firmware_headers)
+dct_set_warnings(firmware_param_table)
+dct_add_gtest(firmware_docs_test firmware SOURCES docs_test.cpp LIBS dct_firmware_headers)
+target_compile_definitions(firmware_docs_test PRIVATE
+  DCT_CONTROLLER_DOC="${PROJECT_SOURCE_DIR}/docs/controller.md")

@@ -29,7 +29,7 @@ TYPED_TEST(ActuationTest, TorqueToPressureIsKissPlusTorqueOverGeometry) {
   EXPECT_NEAR(p_at(0.0), kKiss_Pa, 0.5);
   EXPECT_NEAR(p_at(-50.0), kKiss_Pa, 0.5);  // never below the kiss point
   EXPECT_NEAR(p_at(100.0), kKiss_Pa + 100.0 / kTorquePerPressure1, 20.0);
-  EXPECT_NEAR(p_at(2000.0), 1.8e6, 0.5);    // clamped at the pressure ceiling
+  EXPECT_NEAR(p_at(2000.0), 1.8e6, 0.5);  // clamped at the pressure ceiling
 }
 
 TYPED_TEST(ActuationTest, PressureToCurrentFollowsTheInverseVfsTable) {

@@ -158,8 +158,8 @@ TYPED_TEST(ApplicationTest, MissingFastFrameGivesSafeStateElevenMillisecondsAfte
   }
   this->Tick(k, false);  // last_good + 11 ms
   EXPECT_TRUE(this->app.fault_latched());
-  EXPECT_EQ(this->app.diagnostic(), FrameDiagnostic(kDiagnosticPtClutchFastBase,
-                                                    FrameFault::kTimeout));
+  EXPECT_EQ(this->app.diagnostic(),
+            FrameDiagnostic(kDiagnosticPtClutchFastBase, FrameFault::kTimeout));
   EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
   EXPECT_EQ(this->app.phase(), Phase::kSafe);
   EXPECT_TRUE(this->app.throttle_request_active());
@@ -176,8 +176,8 @@ TYPED_TEST(ApplicationTest, CorruptFrameGivesSafeStateInTheSameTickAndStatusRepo
   this->board.tick.Set(20 * 1000);
   this->app.Poll();
   EXPECT_TRUE(this->app.fault_latched());
-  EXPECT_EQ(this->app.diagnostic(), FrameDiagnostic(kDiagnosticPtClutchFastBase,
-                                                    FrameFault::kWrongCrc));
+  EXPECT_EQ(this->app.diagnostic(),
+            FrameDiagnostic(kDiagnosticPtClutchFastBase, FrameFault::kWrongCrc));
   hal::CanFrame status;
   ASSERT_EQ(this->Sent(can::kTcuStatus.id, &status), 1);  // tick 20 is a 10 ms tick
   EXPECT_EQ(can::ExtractRaw(status.data, can::tcu_status::kPhase),
@@ -199,8 +199,7 @@ TYPED_TEST(ApplicationTest, NvStorageTooSmallIsAReadFailure) {
   } small;
   Application<SmallBoard, TypeParam> small_app(small);
   EXPECT_EQ(small_app.Init(), hal::Status::kDataLoss);
-  EXPECT_EQ(small_app.diagnostic(),
-            static_cast<std::uint8_t>(Diagnostic::kCalibrationReadFailed));
+  EXPECT_EQ(small_app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kCalibrationReadFailed));
 }
 
 }  // namespace

@@ -85,9 +85,9 @@ TEST(Calibration, HeaderVersionAndLengthAreChecked) {
 
 TEST(Calibration, ValuesOutsideTheirRangeOrNanAreRejectedEvenWithAGoodCrc) {
   CalibrationBlock out;
-  for (const float v : {kParamSpecs[static_cast<std::size_t>(Param::kFillCurrent_A)].maximum * 2,
-                        -1.0F, std::numeric_limits<float>::quiet_NaN(),
-                        std::numeric_limits<float>::infinity()}) {
+  for (const float v :
+       {kParamSpecs[static_cast<std::size_t>(Param::kFillCurrent_A)].maximum * 2, -1.0F,
+        std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
     CalibrationBlock block = DefaultCalibration();
     block.Set(Param::kFillCurrent_A, v);
     const Bytes b = Serialised(block);

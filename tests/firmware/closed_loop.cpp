@@ -15,7 +15,7 @@ namespace dct::tcu::test {
 namespace {
 
 constexpr std::uint32_t kMicroampsPerCurrentBit = 50;  // TCU_SOLENOID_CMD: 50 uA per bit
-constexpr int kJerkWindowTicks = 10;                     // 10 ms mean acceleration
+constexpr int kJerkWindowTicks = 10;                   // 10 ms mean acceleration
 
 double Ramp(double t, double t0, double t1, double v0, double v1) {
   if (t <= t0) return v0;
@@ -98,7 +98,8 @@ LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace,
       r.locked = true;
       r.lock_time_s = t - kPedalStart_s;
     }
-    if (t >= kPedalStart_s) r.min_engine_rad_s = std::min(r.min_engine_rad_s, out.engine_speed_rad_s);
+    if (t >= kPedalStart_s)
+      r.min_engine_rad_s = std::min(r.min_engine_rad_s, out.engine_speed_rad_s);
     r.min_clutch2_torque_Nm = std::min(r.min_clutch2_torque_Nm, out.clutch2_torque_Nm);
     accel_sum += out.vehicle_accel_m_s2;
     double jerk_filtered = 0.0;
@@ -114,7 +115,8 @@ LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace,
       const double effective =
           app.throttle_request_active() ? ToDouble(app.throttle_request()) : in.pedal_position;
       if (r.locked && last_effective_throttle >= 0.0) {
-        r.max_throttle_step = std::max(r.max_throttle_step, std::abs(effective - last_effective_throttle));
+        r.max_throttle_step =
+            std::max(r.max_throttle_step, std::abs(effective - last_effective_throttle));
       }
       last_effective_throttle = effective;
     }
@@ -122,15 +124,29 @@ LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace,
       r.peak_raw_jerk_m_s3 = std::max(r.peak_raw_jerk_m_s3, std::abs(out.jerk_m_s3));
     }
     if (trace != nullptr) {
-      trace->push_back(TracePoint{
-          t, out.engine_speed_rad_s, out.drum_speed_rad_s, out.input_shaft1_speed_rad_s,
-          out.input_shaft2_speed_rad_s, out.vehicle_speed_m_s, out.vehicle_accel_m_s2,
-          out.jerk_m_s3, jerk_filtered, out.clutch1_pressure_Pa, out.clutch2_pressure_Pa,
-          out.clutch1_torque_Nm, out.clutch2_torque_Nm, ToDouble(app.clutch_torque_target(0)),
-          ToDouble(app.clutch_torque_target(1)), ToDouble(app.throttle_request()),
-          out.throttle_position, in.solenoid1_current_A, in.solenoid2_current_A,
-          out.engine_torque_estimate_Nm, out.engine_torque_Nm,
-          static_cast<int>(phase), app.throttle_request_active()});
+      trace->push_back(TracePoint{t,
+                                  out.engine_speed_rad_s,
+                                  out.drum_speed_rad_s,
+                                  out.input_shaft1_speed_rad_s,
+                                  out.input_shaft2_speed_rad_s,
+                                  out.vehicle_speed_m_s,
+                                  out.vehicle_accel_m_s2,
+                                  out.jerk_m_s3,
+                                  jerk_filtered,
+                                  out.clutch1_pressure_Pa,
+                                  out.clutch2_pressure_Pa,
+                                  out.clutch1_torque_Nm,
+                                  out.clutch2_torque_Nm,
+                                  ToDouble(app.clutch_torque_target(0)),
+                                  ToDouble(app.clutch_torque_target(1)),
+                                  ToDouble(app.throttle_request()),
+                                  out.throttle_position,
+                                  in.solenoid1_current_A,
+                                  in.solenoid2_current_A,
+                                  out.engine_torque_estimate_Nm,
+                                  out.engine_torque_Nm,
+                                  static_cast<int>(phase),
+                                  app.throttle_request_active()});
     }
   }
   const plant::EnergyAccounts e = plant.energy();
@@ -145,8 +161,8 @@ LaunchResult RunLaunch(const LaunchScenario& s, std::vector<TracePoint>* trace,
 }
 
 template LaunchResult RunLaunch<FloatArith>(const LaunchScenario&, std::vector<TracePoint>*,
-                                           std::vector<TickFrames>*);
+                                            std::vector<TickFrames>*);
 template LaunchResult RunLaunch<FixedArith>(const LaunchScenario&, std::vector<TracePoint>*,
-                                           std::vector<TickFrames>*);
+                                            std::vector<TickFrames>*);
 
 }  // namespace dct::tcu::test

@@ -23,7 +23,7 @@ struct LaunchScenario {
   CalibrationBlock calibration = DefaultCalibration();
 };
 
-inline constexpr double kPedalStart_s = 0.4;   // driver starts pressing the pedal
+inline constexpr double kPedalStart_s = 0.4;  // driver starts pressing the pedal
 inline constexpr double kBrakeRelease_s = 0.3;
 inline constexpr double kBrakeReleased_s = 0.4;
 inline constexpr double kPedalRampEnd_s = 0.6;
@@ -39,14 +39,15 @@ struct TracePoint {
 
 struct LaunchResult {
   bool locked = false;
-  double lock_time_s = -1;           // from kPedalStart_s to phase kLocked
-  double min_engine_rad_s = 1e9;     // from the pedal start to the end
-  double peak_jerk_m_s3 = 0;         // |jerk| of the 10 ms mean acceleration, after the brake
-  double peak_raw_jerk_m_s3 = 0;     // |jerk| of the plant's 1 ms acceleration
+  double lock_time_s = -1;        // from kPedalStart_s to phase kLocked
+  double min_engine_rad_s = 1e9;  // from the pedal start to the end
+  double peak_jerk_m_s3 = 0;      // |jerk| of the 10 ms mean acceleration, after the brake
+  double peak_raw_jerk_m_s3 = 0;  // |jerk| of the plant's 1 ms acceleration
   double clutch1_work_J = 0;
   double clutch2_work_J = 0;
   double min_clutch2_torque_Nm = 0;  // most negative clutch 2 torque (plant truth)
-  double max_throttle_step = 0;      // largest change of the effective throttle command in 10 ms after lock-up
+  double max_throttle_step =
+      0;  // largest change of the effective throttle command in 10 ms after lock-up
   double final_speed_m_s = 0;
   bool fault = false;
   std::uint8_t diagnostic = 0;

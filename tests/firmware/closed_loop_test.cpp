@@ -13,13 +13,13 @@
 namespace dct::tcu::test {
 namespace {
 
-constexpr double kIdle_rad_s = 83.776;         // plant idle, 800 rpm
-constexpr double kStallMargin_rad_s = 5.0;     // engine never below idle - 5 rad/s
-constexpr double kMaxLockTime_s = 3.6;         // pedal start to clutch 1 locked
-constexpr double kMaxJerk_m_s3 = 45.0;         // |d/dt| of the 10 ms mean acceleration
-constexpr double kMinFrictionWork_J = 1000.0;  // "does friction work" in TWO_CLUTCH
-constexpr double kBackwardTolerance_Nm = 0.5;  // clutch 2 torque never below -0.5 Nm
-constexpr double kHandbackStep = 0.015 + 1e-6; // 1.5 /s * 10 ms: throttle change per 10 ms
+constexpr double kIdle_rad_s = 83.776;          // plant idle, 800 rpm
+constexpr double kStallMargin_rad_s = 5.0;      // engine never below idle - 5 rad/s
+constexpr double kMaxLockTime_s = 3.6;          // pedal start to clutch 1 locked
+constexpr double kMaxJerk_m_s3 = 45.0;          // |d/dt| of the 10 ms mean acceleration
+constexpr double kMinFrictionWork_J = 1000.0;   // "does friction work" in TWO_CLUTCH
+constexpr double kBackwardTolerance_Nm = 0.5;   // clutch 2 torque never below -0.5 Nm
+constexpr double kHandbackStep = 0.015 + 1e-6;  // 1.5 /s * 10 ms: throttle change per 10 ms
 
 enum class Arith { kFloat, kFixed };
 using Case = std::tuple<double, double, LaunchMode, Arith>;
@@ -36,10 +36,11 @@ class ClosedLoopLaunch : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ClosedLoopLaunch, LocksWithinBoundsWithoutStallOrBackwardTorque) {
   const LaunchResult r = RunCase(GetParam());
-  std::printf("lock %.3f s, min engine %.1f rad/s, peak jerk %.1f m/s^3, W1 %.0f J, W2 %.0f J, "
-              "min T2 %.3f Nm, v_end %.2f m/s\n",
-              r.lock_time_s, r.min_engine_rad_s, r.peak_jerk_m_s3, r.clutch1_work_J,
-              r.clutch2_work_J, r.min_clutch2_torque_Nm, r.final_speed_m_s);
+  std::printf(
+      "lock %.3f s, min engine %.1f rad/s, peak jerk %.1f m/s^3, W1 %.0f J, W2 %.0f J, "
+      "min T2 %.3f Nm, v_end %.2f m/s\n",
+      r.lock_time_s, r.min_engine_rad_s, r.peak_jerk_m_s3, r.clutch1_work_J, r.clutch2_work_J,
+      r.min_clutch2_torque_Nm, r.final_speed_m_s);
   EXPECT_FALSE(r.fault) << "diagnostic " << static_cast<int>(r.diagnostic);
   ASSERT_TRUE(r.locked);
   EXPECT_EQ(r.final_phase, static_cast<int>(Phase::kLocked));
@@ -60,18 +61,16 @@ TEST_P(ClosedLoopLaunch, LocksWithinBoundsWithoutStallOrBackwardTorque) {
 std::string Name(const ::testing::TestParamInfo<Case>& info) {
   const auto& [pedal, grade, mode, arith] = info.param;
   return "pedal" + std::to_string(static_cast<int>(pedal * 100 + 0.5)) +
-         (grade > 0 ? "_grade10" : "_flat") +
-         (mode == LaunchMode::kTwoClutch ? "_two" : "_one") +
+         (grade > 0 ? "_grade10" : "_flat") + (mode == LaunchMode::kTwoClutch ? "_two" : "_one") +
          (arith == Arith::kFixed ? "_fixed" : "_float");
 }
 
-INSTANTIATE_TEST_SUITE_P(Standard, ClosedLoopLaunch,
-                         ::testing::Combine(::testing::Values(0.3, 0.5, 1.0),
-                                            ::testing::Values(0.0, 0.10),
-                                            ::testing::Values(LaunchMode::kOneClutch,
-                                                              LaunchMode::kTwoClutch),
-                                            ::testing::Values(Arith::kFloat, Arith::kFixed)),
-                         Name);
+INSTANTIATE_TEST_SUITE_P(
+    Standard, ClosedLoopLaunch,
+    ::testing::Combine(::testing::Values(0.3, 0.5, 1.0), ::testing::Values(0.0, 0.10),
+                       ::testing::Values(LaunchMode::kOneClutch, LaunchMode::kTwoClutch),
+                       ::testing::Values(Arith::kFloat, Arith::kFixed)),
+    Name);
 
 // The two arithmetics are one controller: the same launch within stated tolerances.
 TEST(ClosedLoopArithmetics, FixedPointTracksFloat) {

@@ -39,7 +39,7 @@ TEST(FixedPoint, ProductIsExactAndCastRoundsHalfAwayFromZero) {
 }
 
 TEST(FixedPoint, CastSaturatesWhenTheTargetRangeIsSmaller) {
-  EXPECT_EQ(Cast<Q<28>>(Lit<Q<16>>(100.0)).raw(), fx::kRawMax);   // Q<28> holds +-8
+  EXPECT_EQ(Cast<Q<28>>(Lit<Q<16>>(100.0)).raw(), fx::kRawMax);  // Q<28> holds +-8
   EXPECT_EQ(Cast<Q<28>>(Lit<Q<16>>(-100.0)).raw(), fx::kRawMin);
   EXPECT_EQ(Cast<Q<16>>(Q16::Max() * Q16::Max()).raw(), fx::kRawMax);
   EXPECT_EQ(Cast<Q<16>>(Q16::Max() * Q16::Lowest()).raw(), fx::kRawMin);

@@ -30,8 +30,7 @@ TYPED_TEST(BlocksTest, InterpolationHitsKnotsClampsEndsAndIsLinearBetween) {
 TYPED_TEST(BlocksTest, PiProportionalPlusIntegral) {
   using A = TypeParam;
   PiController<typename A::Speed, typename A::SpeedGain, typename A::Torque> pi;
-  typename decltype(pi)::Gains g{Lit<typename A::SpeedGain>(2.0),
-                                 Lit<typename A::SpeedGain>(0.5),
+  typename decltype(pi)::Gains g{Lit<typename A::SpeedGain>(2.0), Lit<typename A::SpeedGain>(0.5),
                                  Lit<typename A::Torque>(0.0), Lit<typename A::Torque>(100.0)};
   const auto e = Lit<typename A::Speed>(4.0);
   const auto ff = Lit<typename A::Torque>(10.0);
@@ -44,11 +43,11 @@ TYPED_TEST(BlocksTest, PiAntiWindupHoldsTheIntegratorWhileSaturated) {
   using A = TypeParam;
   using T = typename A::Torque;
   PiController<typename A::Speed, typename A::SpeedGain, T> pi;
-  typename decltype(pi)::Gains g{Lit<typename A::SpeedGain>(1.0),
-                                 Lit<typename A::SpeedGain>(1.0), Lit<T>(0.0), Lit<T>(50.0)};
+  typename decltype(pi)::Gains g{Lit<typename A::SpeedGain>(1.0), Lit<typename A::SpeedGain>(1.0),
+                                 Lit<T>(0.0), Lit<T>(50.0)};
   for (int i = 0; i < 1000; ++i) {
-    EXPECT_NEAR(ToDouble(pi.Step(Lit<typename A::Speed>(10.0), T{}, g)), i < 4 ? 10.0 * (i + 2)
-                                                                               : 50.0, 1e-4);
+    EXPECT_NEAR(ToDouble(pi.Step(Lit<typename A::Speed>(10.0), T{}, g)),
+                i < 4 ? 10.0 * (i + 2) : 50.0, 1e-4);
   }
   // Without anti-windup the integrator would be 10000; it stopped where the output saturated.
   EXPECT_NEAR(ToDouble(pi.integral()), 40.0, 1e-4);
@@ -62,8 +61,8 @@ TYPED_TEST(BlocksTest, PiIntegratorIsBoundedByTheOutputSpan) {
   using T = typename A::Torque;
   PiController<typename A::Speed, typename A::SpeedGain, T> pi;
   // The feed-forward keeps the output inside while the integral runs away negative.
-  typename decltype(pi)::Gains g{Lit<typename A::SpeedGain>(0.0),
-                                 Lit<typename A::SpeedGain>(1.0), Lit<T>(-20.0), Lit<T>(20.0)};
+  typename decltype(pi)::Gains g{Lit<typename A::SpeedGain>(0.0), Lit<typename A::SpeedGain>(1.0),
+                                 Lit<T>(-20.0), Lit<T>(20.0)};
   for (int i = 0; i < 500; ++i) (void)pi.Step(Lit<typename A::Speed>(-1.0), Lit<T>(1000.0), g);
   EXPECT_NEAR(ToDouble(pi.integral()), -40.0, 1e-4);
 }

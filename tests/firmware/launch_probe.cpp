@@ -39,20 +39,25 @@ int main(int argc, char** argv) {
   }
   std::vector<TracePoint> tr;
   const LaunchResult r = std::strcmp(argv[4], "fixed") == 0 ? RunLaunch<FixedArith>(s, &tr)
-                                                             : RunLaunch<FloatArith>(s, &tr);
-  std::printf("t     ph eng   drum  hub1  hub2  v     acc   jerkf  p1     p2     T1    T2    T1*   T2*   thr  thp  i1    i2    Te^   Te\n");
+                                                            : RunLaunch<FloatArith>(s, &tr);
+  std::printf(
+      "t     ph eng   drum  hub1  hub2  v     acc   jerkf  p1     p2     T1    T2    T1*   T2*   "
+      "thr  thp  i1    i2    Te^   Te\n");
   for (std::size_t i = 0; i < tr.size(); i += static_cast<std::size_t>(every)) {
     const TracePoint& p = tr[i];
-    std::printf("%.3f %d %5.1f %5.1f %5.1f %5.1f %5.2f %5.2f %6.1f %6.0f %6.0f %5.1f %5.1f %5.1f %5.1f %4.2f%c %4.2f %5.3f %5.3f %5.1f %5.1f\n",
-                p.time_s, p.phase, p.engine_rad_s, p.drum_rad_s, p.hub1_rad_s, p.hub2_rad_s,
-                p.vehicle_m_s, p.accel_m_s2, p.jerk_filtered_m_s3, p.p1_Pa, p.p2_Pa, p.t1_Nm,
-                p.t2_Nm, p.t1_target_Nm, p.t2_target_Nm, p.throttle_req,
-                p.throttle_active ? '*' : ' ', p.throttle_pos, p.i1_A, p.i2_A,
-                p.engine_torque_estimate_Nm, p.engine_torque_Nm);
+    std::printf(
+        "%.3f %d %5.1f %5.1f %5.1f %5.1f %5.2f %5.2f %6.1f %6.0f %6.0f %5.1f %5.1f %5.1f %5.1f "
+        "%4.2f%c %4.2f %5.3f %5.3f %5.1f %5.1f\n",
+        p.time_s, p.phase, p.engine_rad_s, p.drum_rad_s, p.hub1_rad_s, p.hub2_rad_s, p.vehicle_m_s,
+        p.accel_m_s2, p.jerk_filtered_m_s3, p.p1_Pa, p.p2_Pa, p.t1_Nm, p.t2_Nm, p.t1_target_Nm,
+        p.t2_target_Nm, p.throttle_req, p.throttle_active ? '*' : ' ', p.throttle_pos, p.i1_A,
+        p.i2_A, p.engine_torque_estimate_Nm, p.engine_torque_Nm);
   }
-  std::printf("locked=%d lock_time=%.3f min_engine=%.1f peak_jerk=%.2f raw_jerk=%.1f W1=%.0f W2=%.0f min_T2=%.2f thr_step=%.4f v_end=%.2f fault=%d diag=0x%02x phase=%d\n",
-              r.locked, r.lock_time_s, r.min_engine_rad_s, r.peak_jerk_m_s3, r.peak_raw_jerk_m_s3,
-              r.clutch1_work_J, r.clutch2_work_J, r.min_clutch2_torque_Nm, r.max_throttle_step,
-              r.final_speed_m_s, r.fault, r.diagnostic, r.final_phase);
+  std::printf(
+      "locked=%d lock_time=%.3f min_engine=%.1f peak_jerk=%.2f raw_jerk=%.1f W1=%.0f W2=%.0f "
+      "min_T2=%.2f thr_step=%.4f v_end=%.2f fault=%d diag=0x%02x phase=%d\n",
+      r.locked, r.lock_time_s, r.min_engine_rad_s, r.peak_jerk_m_s3, r.peak_raw_jerk_m_s3,
+      r.clutch1_work_J, r.clutch2_work_J, r.min_clutch2_torque_Nm, r.max_throttle_step,
+      r.final_speed_m_s, r.fault, r.diagnostic, r.final_phase);
   return 0;
 }

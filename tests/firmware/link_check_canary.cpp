@@ -2,5 +2,9 @@
 #include <cstdlib>
 #include <stdexcept>
 
-void* LinkCheckCanaryAllocates(std::size_t n) { return std::malloc(n); }
-void LinkCheckCanaryThrows() { throw std::runtime_error("canary"); }
+void* LinkCheckCanaryAllocates(std::size_t n) {
+  return std::malloc(n);
+}
+void LinkCheckCanaryThrows() {
+  throw std::runtime_error("canary");
+}

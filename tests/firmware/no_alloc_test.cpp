@@ -51,10 +51,18 @@ void* operator new[](std::size_t n) {
   if (p == nullptr) throw std::bad_alloc();
   return p;
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace dct::tcu {
 namespace {
@@ -95,8 +103,12 @@ void RunFirmware() {
   EXPECT_FALSE(app.fault_latched());
 }
 
-TEST(NoAllocation, FloatFirmwareRunsALaunchWithoutAllocating) { RunFirmware<FloatArith>(); }
-TEST(NoAllocation, FixedFirmwareRunsALaunchWithoutAllocating) { RunFirmware<FixedArith>(); }
+TEST(NoAllocation, FloatFirmwareRunsALaunchWithoutAllocating) {
+  RunFirmware<FloatArith>();
+}
+TEST(NoAllocation, FixedFirmwareRunsALaunchWithoutAllocating) {
+  RunFirmware<FixedArith>();
+}
 
 // The hooks are live: an allocation while armed dies loudly.
 TEST(NoAllocationDeathTest, HooksFailLoudly) {

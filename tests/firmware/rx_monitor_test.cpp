@@ -20,11 +20,13 @@ class RxTest : public ::testing::Test {
 using Arithmetics = ::testing::Types<FloatArith, FixedArith>;
 TYPED_TEST_SUITE(RxTest, Arithmetics);
 
-constexpr std::uint8_t Code(std::uint8_t base, FrameFault f) { return FrameDiagnostic(base, f); }
+constexpr std::uint8_t Code(std::uint8_t base, FrameFault f) {
+  return FrameDiagnostic(base, f);
+}
 
 TYPED_TEST(RxTest, GoodFramesDecodeToSiValues) {
-  this->v = {4.5e5, 1.2e5, 150.25, 100.5, 151.0, 123.25, 0.5, false, 57.0, 26.5, 7.5, 0.5,
-             false, 2};
+  this->v = {4.5e5, 1.2e5, 150.25, 100.5, 151.0, 123.25, 0.5,
+             false, 57.0,  26.5,   7.5,   0.5,   false,  2};
   EXPECT_EQ(this->rx.Accept(this->make.Fast(this->v), 1000), FrameFault::kNone);
   EXPECT_EQ(this->rx.Accept(this->make.Engine(this->v), 1000), FrameFault::kNone);
   EXPECT_EQ(this->rx.Accept(this->make.Vehicle(this->v), 1000), FrameFault::kNone);
@@ -53,8 +55,7 @@ TYPED_TEST(RxTest, WrongCrcIsAFaultAndChangesNothing) {
   f.data[0] ^= 0x01U;
   EXPECT_EQ(this->rx.Accept(f, 1000), FrameFault::kWrongCrc);
   EXPECT_NEAR(ToDouble(this->rx.inputs().drum_speed), 84.0, 1e-4);
-  EXPECT_EQ(this->rx.first_fault_code(),
-            Code(kDiagnosticPtClutchFastBase, FrameFault::kWrongCrc));
+  EXPECT_EQ(this->rx.first_fault_code(), Code(kDiagnosticPtClutchFastBase, FrameFault::kWrongCrc));
 }
 
 TYPED_TEST(RxTest, WrongLengthIsAFault) {
@@ -103,8 +104,7 @@ TYPED_TEST(RxTest, StaleAfterTimeoutNotBefore) {
   this->rx.CheckTimeouts(10'000);  // PT_CLUTCH_FAST timeout 10 ms: exactly 10 ms is not stale
   EXPECT_FALSE(this->rx.faulted());
   this->rx.CheckTimeouts(11'000);
-  EXPECT_EQ(this->rx.first_fault_code(),
-            Code(kDiagnosticPtClutchFastBase, FrameFault::kTimeout));
+  EXPECT_EQ(this->rx.first_fault_code(), Code(kDiagnosticPtClutchFastBase, FrameFault::kTimeout));
 }
 
 TYPED_TEST(RxTest, NeverReceivedTimesOutFromReset) {

@@ -18,7 +18,7 @@ inline constexpr int kVfsTablePoints = 8;
 
 template <class A>
 struct ClutchActuationParams {
-  typename A::PressurePerTorque pressure_per_torque{};  // Pa/Nm, 1/(N_s R_m mu A)
+  typename A::PressurePerTorque pressure_per_torque{};   // Pa/Nm, 1/(N_s R_m mu A)
   typename A::Pressure kiss_pressure{};                  // Pa
   typename A::Pressure pressure_max{};                   // Pa
   typename A::Pressure vfs_pressure[kVfsTablePoints]{};  // Pa, strictly increasing

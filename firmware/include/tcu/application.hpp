@@ -49,8 +49,8 @@ using BuildArith = FloatArith;
 #endif
 
 inline constexpr std::uint64_t kClutchTaskPeriod_us = 1000;
-inline constexpr std::uint32_t kStrategyDivider = 10;    // 10 ms task every 10th 1 ms run
-inline constexpr std::size_t kMaxRxFramesPerRun = 16;    // bounded drain per 1 ms run
+inline constexpr std::uint32_t kStrategyDivider = 10;  // 10 ms task every 10th 1 ms run
+inline constexpr std::size_t kMaxRxFramesPerRun = 16;  // bounded drain per 1 ms run
 
 template <class Board, class Arith = BuildArith>
 class Application {
@@ -172,7 +172,8 @@ void Application<Board, Arith>::Poll() {
   const bool strategy_due = runs_ % kStrategyDivider == 0;
   DrainReceived(now);
   rx_.CheckTimeouts(now);
-  if (!initialised_ && !fault_latched_) Latch(static_cast<std::uint8_t>(Diagnostic::kNotInitialised));
+  if (!initialised_ && !fault_latched_)
+    Latch(static_cast<std::uint8_t>(Diagnostic::kNotInitialised));
   if (rx_.faulted() && !fault_latched_) Latch(rx_.first_fault_code());
   const SensorInputs<A>& in = rx_.inputs();
   if (strategy_due) ctl_.StrategyStep(in, params_);
@@ -199,9 +200,10 @@ void Application<Board, Arith>::WriteSolenoids() {
   constexpr hal::SolenoidChannel kChannels[2] = {hal::SolenoidChannel::kClutch1,
                                                  hal::SolenoidChannel::kClutch2};
   for (int k = 0; k < 2; ++k) {
-    current_uA_[k] = fault_latched_ ? 0U
-                                    : static_cast<std::uint32_t>(
-                                          ToScaled<MicroampScale>(ctl_.state().current[k]));
+    current_uA_[k] =
+        fault_latched_
+            ? 0U
+            : static_cast<std::uint32_t>(ToScaled<MicroampScale>(ctl_.state().current[k]));
     if (!hal::IsOk(board_.solenoids.SetCurrentCommand(kChannels[k], current_uA_[k]))) {
       ++send_failures_;
     }

@@ -29,40 +29,40 @@ namespace dct::tcu {
 
 struct FloatArith {
   static constexpr const char* kName = "float";
-  using Speed = float;              // rad/s
-  using Accel = float;              // rad/s^2
-  using Torque = float;             // Nm
-  using TorqueRate = float;         // Nm/s
-  using Pressure = float;           // Pa
-  using Current = float;            // A
-  using Ratio = float;              // 1 (pedal, throttle, shares, gains without unit)
-  using RatioRate = float;          // 1/s
-  using RatioPerSpeed = float;      // 1/(rad/s)
-  using Time = float;               // s
-  using Inertia = float;            // kg m^2
-  using SpeedGain = float;          // Nm/(rad/s)
-  using PressurePerTorque = float;  // Pa/Nm
-  using CurrentPerPressure = float; // A/Pa
+  using Speed = float;               // rad/s
+  using Accel = float;               // rad/s^2
+  using Torque = float;              // Nm
+  using TorqueRate = float;          // Nm/s
+  using Pressure = float;            // Pa
+  using Current = float;             // A
+  using Ratio = float;               // 1 (pedal, throttle, shares, gains without unit)
+  using RatioRate = float;           // 1/s
+  using RatioPerSpeed = float;       // 1/(rad/s)
+  using Time = float;                // s
+  using Inertia = float;             // kg m^2
+  using SpeedGain = float;           // Nm/(rad/s)
+  using PressurePerTorque = float;   // Pa/Nm
+  using CurrentPerPressure = float;  // A/Pa
 };
 
 // Q formats: range = +-2^(31-F) in the unit, resolution 2^-F.
 struct FixedArith {
   static constexpr const char* kName = "fixed";
-  using Speed = fx::Q<20>;              // +-2048 rad/s, 9.5e-7 rad/s
-  using Accel = fx::Q<16>;              // +-32768 rad/s^2
-  using Torque = fx::Q<19>;             // +-4096 Nm, 1.9e-6 Nm
-  using TorqueRate = fx::Q<14>;         // +-131072 Nm/s
-  using Pressure = fx::Q<7>;            // +-16.7 MPa, 7.8e-3 Pa
-  using Current = fx::Q<26>;            // +-32 A, 1.5e-8 A
-  using Ratio = fx::Q<28>;              // +-8, 3.7e-9
-  using RatioRate = fx::Q<24>;          // +-128 1/s
-  using RatioPerSpeed = fx::Q<28>;      // +-8 1/(rad/s)
-  using Time = fx::Q<24>;               // +-128 s, 6e-8 s
-  using Inertia = fx::Q<26>;            // +-32 kg m^2
-  using SpeedGain = fx::Q<20>;          // +-2048 Nm/(rad/s)
-  using PressurePerTorque = fx::Q<12>;  // +-524288 Pa/Nm
-  using CurrentPerPressure = fx::Q<30>; // +-2 A/Pa (slopes ~1e-7 A/Pa: 107 counts; tables
-                                        // interpolate by ratio instead, see interpolation.hpp)
+  using Speed = fx::Q<20>;               // +-2048 rad/s, 9.5e-7 rad/s
+  using Accel = fx::Q<16>;               // +-32768 rad/s^2
+  using Torque = fx::Q<19>;              // +-4096 Nm, 1.9e-6 Nm
+  using TorqueRate = fx::Q<14>;          // +-131072 Nm/s
+  using Pressure = fx::Q<7>;             // +-16.7 MPa, 7.8e-3 Pa
+  using Current = fx::Q<26>;             // +-32 A, 1.5e-8 A
+  using Ratio = fx::Q<28>;               // +-8, 3.7e-9
+  using RatioRate = fx::Q<24>;           // +-128 1/s
+  using RatioPerSpeed = fx::Q<28>;       // +-8 1/(rad/s)
+  using Time = fx::Q<24>;                // +-128 s, 6e-8 s
+  using Inertia = fx::Q<26>;             // +-32 kg m^2
+  using SpeedGain = fx::Q<20>;           // +-2048 Nm/(rad/s)
+  using PressurePerTorque = fx::Q<12>;   // +-524288 Pa/Nm
+  using CurrentPerPressure = fx::Q<30>;  // +-2 A/Pa (slopes ~1e-7 A/Pa: 107 counts; tables
+                                         // interpolate by ratio instead, see interpolation.hpp)
 };
 
 // ---------------------------------------------------------------------------------------
@@ -178,8 +178,7 @@ template <class T, class S>
     constexpr std::int64_t kScaleQ32 = detail::RoundToInt64(S::kScale * detail::Pow2(32));
     constexpr std::int64_t kOffsetQ32 = detail::RoundToInt64(S::kOffset * detail::Pow2(32));
     static_assert(kScaleQ32 > 0 && kScaleQ32 < (std::int64_t{1} << 42), "scale range");
-    return T::FromRaw(fx::Rescale32(std::int64_t{raw} * kScaleQ32 + kOffsetQ32, 32,
-                                    T::kFracBits));
+    return T::FromRaw(fx::Rescale32(std::int64_t{raw} * kScaleQ32 + kOffsetQ32, 32, T::kFracBits));
   }
 }
 

@@ -124,11 +124,11 @@ constexpr void SerialiseCalibration(const CalibrationBlock& block,
     }
     return true;
   };
-  const bool ordered = block.Get(Param::kPedalReleaseThreshold) <
-                           block.Get(Param::kPedalLaunchThreshold) &&
-                       block.Get(Param::kSyncTimeMin_s) <= block.Get(Param::kSyncTimeMax_s) &&
-                       // clutch 2 must be released before clutch 1 can lock
-                       block.Get(Param::kClutch2ReleaseTime_s) <= block.Get(Param::kSyncTimeMin_s);
+  const bool ordered =
+      block.Get(Param::kPedalReleaseThreshold) < block.Get(Param::kPedalLaunchThreshold) &&
+      block.Get(Param::kSyncTimeMin_s) <= block.Get(Param::kSyncTimeMax_s) &&
+      // clutch 2 must be released before clutch 1 can lock
+      block.Get(Param::kClutch2ReleaseTime_s) <= block.Get(Param::kSyncTimeMin_s);
   if (!increasing(Param::kTargetPedal0, 4) || !increasing(Param::kVfsPressure0_Pa, 8) ||
       !increasing(Param::kVfsCurrent0_A, 8) || !ordered) {
     return Diagnostic::kCalibrationTable;

@@ -30,20 +30,20 @@ struct ControllerParams {
   typename A::Torque creep_torque{};
   // fill
   typename A::Current fill_current{};
-  std::uint32_t fill_ticks = 0;        // 1 ms ticks
+  std::uint32_t fill_ticks = 0;  // 1 ms ticks
   std::uint32_t kiss_hold_ticks = 0;
   // slip
   typename A::Ratio target_pedal[kTargetTablePoints]{};
   typename A::Speed target_speed[kTargetTablePoints]{};
-  typename A::Accel target_rate{};          // rad/s^2
-  typename A::Speed target_step{};          // rad/s per 1 ms tick
+  typename A::Accel target_rate{};  // rad/s^2
+  typename A::Speed target_step{};  // rad/s per 1 ms tick
   typename A::Inertia engine_inertia{};
-  typename SpeedPi::Gains speed_pi{};       // slip phase; out_max = clutch torque ceiling
-  typename SpeedPi::Gains sync_pi{};        // synchronisation
-  typename A::Torque torque_rise_step{};    // Nm per 1 ms tick
+  typename SpeedPi::Gains speed_pi{};              // slip phase; out_max = clutch torque ceiling
+  typename SpeedPi::Gains sync_pi{};               // synchronisation
+  typename A::Torque torque_rise_step{};           // Nm per 1 ms tick
   typename A::Torque torque_rise_step_increase{};  // Nm per tick, per tick
   typename A::Ratio two_clutch_share{};
-  typename A::Ratio share_release_step{};   // share per 1 ms tick during synchronisation
+  typename A::Ratio share_release_step{};  // share per 1 ms tick during synchronisation
   // throttle
   typename A::Speed idle_speed{};
   typename A::Speed stall_margin{};
@@ -51,12 +51,12 @@ struct ControllerParams {
   typename A::Speed flare_band{};
   typename A::RatioPerSpeed flare_gain{};
   typename A::Ratio throttle_max{};
-  typename A::Ratio handback_step{};        // per 10 ms tick
+  typename A::Ratio handback_step{};  // per 10 ms tick
   typename A::Ratio handback_tolerance{};
   // synchronisation, lock-up, abort
-  typename A::Inertia vehicle_inertia{};       // kg m^2 at input shaft 1
+  typename A::Inertia vehicle_inertia{};  // kg m^2 at input shaft 1
   typename A::Ratio engine_over_vehicle_inertia{};
-  typename A::Ratio gear2_to_1{};               // i2 / i1
+  typename A::Ratio gear2_to_1{};  // i2 / i1
   typename A::Time sync_time{};
   typename A::Speed sync_entry_slip_max{};
   typename A::Time sync_time_min{};
@@ -65,8 +65,8 @@ struct ControllerParams {
   std::uint32_t lock_confirm_ticks = 0;
   typename A::Ratio hold_margin{};
   typename A::Torque hold_offset{};
-  typename A::Torque hold_step{};           // Nm per 1 ms tick
-  typename A::Torque abort_step{};          // Nm per 1 ms tick
+  typename A::Torque hold_step{};   // Nm per 1 ms tick
+  typename A::Torque abort_step{};  // Nm per 1 ms tick
   ClutchActuationParams<A> clutch[2]{};
 };
 
@@ -84,8 +84,8 @@ template <class A>
   using params_detail::Ticks;
   const auto get = [&c](Param p) { return c.Get(p); };
   ControllerParams<A> r;
-  r.default_mode = get(Param::kLaunchModeDefault) >= 1.5F ? LaunchMode::kTwoClutch
-                                                          : LaunchMode::kOneClutch;
+  r.default_mode =
+      get(Param::kLaunchModeDefault) >= 1.5F ? LaunchMode::kTwoClutch : LaunchMode::kOneClutch;
   r.pedal_launch = FromFloat<typename T::Ratio>(get(Param::kPedalLaunchThreshold));
   r.pedal_release = FromFloat<typename T::Ratio>(get(Param::kPedalReleaseThreshold));
   r.creep_torque = FromFloat<typename T::Torque>(get(Param::kCreepTorque_Nm));
@@ -114,9 +114,9 @@ template <class A>
       FromFloat<typename T::SpeedGain>(get(Param::kSyncKi_Nm_per_rad) * kClutchTaskPeriod_s);
   r.torque_rise_step =
       FromFloat<typename T::Torque>(get(Param::kTorqueRiseRate_Nm_s) * kClutchTaskPeriod_s);
-  r.torque_rise_step_increase = FromFloat<typename T::Torque>(
-      get(Param::kTorqueRiseRate_Nm_s) * kClutchTaskPeriod_s * kClutchTaskPeriod_s /
-      get(Param::kTorqueRiseBuildTime_s));
+  r.torque_rise_step_increase =
+      FromFloat<typename T::Torque>(get(Param::kTorqueRiseRate_Nm_s) * kClutchTaskPeriod_s *
+                                    kClutchTaskPeriod_s / get(Param::kTorqueRiseBuildTime_s));
   r.two_clutch_share = FromFloat<typename T::Ratio>(get(Param::kTwoClutchShare));
   r.share_release_step = FromFloat<typename T::Ratio>(
       get(Param::kTwoClutchShare) * kClutchTaskPeriod_s / get(Param::kClutch2ReleaseTime_s));
@@ -130,8 +130,8 @@ template <class A>
       FromFloat<typename T::Ratio>(get(Param::kHandbackRate_per_s) * kStrategyTaskPeriod_s);
   r.handback_tolerance = FromFloat<typename T::Ratio>(get(Param::kHandbackTolerance));
   r.vehicle_inertia = FromFloat<typename T::Inertia>(get(Param::kVehicleInertia_kg_m2));
-  r.engine_over_vehicle_inertia = FromFloat<typename T::Ratio>(
-      get(Param::kEngineInertia_kg_m2) / get(Param::kVehicleInertia_kg_m2));
+  r.engine_over_vehicle_inertia = FromFloat<typename T::Ratio>(get(Param::kEngineInertia_kg_m2) /
+                                                               get(Param::kVehicleInertia_kg_m2));
   r.gear2_to_1 = FromFloat<typename T::Ratio>(get(Param::kGear2To1Ratio));
   r.sync_time = FromFloat<typename T::Time>(get(Param::kSyncTime_s));
   r.sync_entry_slip_max = FromFloat<typename T::Speed>(get(Param::kSyncEntrySlipMax_rad_s));
@@ -141,8 +141,7 @@ template <class A>
   r.lock_confirm_ticks = Ticks(get(Param::kLockConfirmTime_s));
   r.hold_margin = FromFloat<typename T::Ratio>(get(Param::kHoldMargin));
   r.hold_offset = FromFloat<typename T::Torque>(get(Param::kHoldOffset_Nm));
-  r.hold_step =
-      FromFloat<typename T::Torque>(get(Param::kHoldRampRate_Nm_s) * kClutchTaskPeriod_s);
+  r.hold_step = FromFloat<typename T::Torque>(get(Param::kHoldRampRate_Nm_s) * kClutchTaskPeriod_s);
   r.abort_step =
       FromFloat<typename T::Torque>(get(Param::kAbortRampRate_Nm_s) * kClutchTaskPeriod_s);
 

@@ -39,16 +39,16 @@ struct ControllerState {
   LaunchMode mode = LaunchMode::kOneClutch;
   std::uint32_t phase_ticks = 0;  // 1 ms ticks since entering the phase
   // strategy (10 ms)
-  Speed target_final{};            // rad/s, from the pedal table
-  Torque engine_torque{};          // Nm, latest ECU estimate
+  Speed target_final{};    // rad/s, from the pedal table
+  Torque engine_torque{};  // Nm, latest ECU estimate
   // speed control (1 ms)
-  Speed target{};                  // rad/s, rate-limited engine speed target
-  typename A::Accel target_rate{}; // rad/s^2, its derivative (feed-forward)
-  Torque total_torque{};           // Nm, both clutches at the drum
-  Torque rise_step{};              // Nm per tick, present rise-rate limit (S-shaped rise)
-  Torque clutch_torque[2]{};       // Nm, targets
+  Speed target{};                   // rad/s, rate-limited engine speed target
+  typename A::Accel target_rate{};  // rad/s^2, its derivative (feed-forward)
+  Torque total_torque{};            // Nm, both clutches at the drum
+  Torque rise_step{};               // Nm per tick, present rise-rate limit (S-shaped rise)
+  Torque clutch_torque[2]{};        // Nm, targets
   bool engaged[2] = {false, false};
-  typename A::Ratio share{};       // clutch 2 fraction of the total
+  typename A::Ratio share{};  // clutch 2 fraction of the total
   typename ControllerParams<A>::SpeedPi speed_pi{};
   // synchronisation
   Speed sync_slip0{};

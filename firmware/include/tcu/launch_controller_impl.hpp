@@ -137,12 +137,23 @@ void LaunchController<A>::ClutchStep(const SensorInputs<A>& in, const Controller
       s_.total_torque = s_.clutch_torque[0];
       break;
     }
-    case Phase::kFill: StepFill(in, p); break;
-    case Phase::kSlip: StepSlip(in, p); break;
-    case Phase::kSync: StepSync(in, p); break;
-    case Phase::kLocked: StepLocked(in, p); break;
-    case Phase::kAbort: StepAbort(p); break;
-    case Phase::kSafe: break;
+    case Phase::kFill:
+      StepFill(in, p);
+      break;
+    case Phase::kSlip:
+      StepSlip(in, p);
+      break;
+    case Phase::kSync:
+      StepSync(in, p);
+      break;
+    case Phase::kLocked:
+      StepLocked(in, p);
+      break;
+    case Phase::kAbort:
+      StepAbort(p);
+      break;
+    case Phase::kSafe:
+      break;
   }
   Actuate(in, p);
 }
@@ -204,8 +215,8 @@ void LaunchController<A>::SpeedControl(const SensorInputs<A>& in, const Controll
       s_.phase == Phase::kSync ? p.sync_pi : p.speed_pi;
   // The rise-rate limit grows by torque_rise_step_increase per tick from the last increase,
   // up to torque_rise_step: jerk-limited (S-shaped) torque build-up.
-  const Torque limit = Min(p.torque_rise_step,
-                           Max(s_.rise_step, Torque{}) + p.torque_rise_step_increase);
+  const Torque limit =
+      Min(p.torque_rise_step, Max(s_.rise_step, Torque{}) + p.torque_rise_step_increase);
   gains.out_max = Min(gains.out_max, s_.total_torque + limit);
   const Torque previous = s_.total_torque;
   s_.total_torque = s_.speed_pi.Step(error, feedforward, gains);
@@ -295,8 +306,7 @@ void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerPa
 template <class A>
 void LaunchController<A>::StepLocked(const SensorInputs<A>& in, const ControllerParams<A>& p) {
   (void)in;
-  const Torque hold =
-      Cast<Torque>(p.hold_margin * Max(s_.engine_torque, Torque{})) + p.hold_offset;
+  const Torque hold = Cast<Torque>(p.hold_margin * Max(s_.engine_torque, Torque{})) + p.hold_offset;
   Torque& t1 = s_.clutch_torque[0];
   t1 += Clamp(hold - t1, -p.hold_step, p.hold_step);
   s_.clutch_torque[1] = Torque{};

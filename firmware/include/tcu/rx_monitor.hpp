@@ -57,7 +57,8 @@ class RxMonitor {
   FrameFault Fail(RxMessage m, FrameFault f);
 
   SensorInputs<A> inputs_{};
-  can::E2eReceiver e2e_[kRxMessageCount] = {can::E2eReceiver{}, can::E2eReceiver{}, can::E2eReceiver{}};
+  can::E2eReceiver e2e_[kRxMessageCount] = {can::E2eReceiver{}, can::E2eReceiver{},
+                                            can::E2eReceiver{}};
   RxHealth health_[kRxMessageCount]{};
   std::uint64_t start_us_ = 0;
   std::uint32_t ignored_ = 0;

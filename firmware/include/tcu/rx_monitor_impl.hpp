@@ -43,7 +43,8 @@ FrameFault RxMonitor<A>::Fail(RxMessage m, FrameFault f) {
   ++h.rejected;
   if (h.fault == FrameFault::kNone) h.fault = f;
   if (first_fault_code_ == 0) {
-    first_fault_code_ = FrameDiagnostic(rx_detail::kDiagnosticBase[static_cast<std::uint8_t>(m)], f);
+    first_fault_code_ =
+        FrameDiagnostic(rx_detail::kDiagnosticBase[static_cast<std::uint8_t>(m)], f);
   }
   return f;
 }

@@ -40,8 +40,7 @@ struct StatusFields {
 };
 
 template <class A>
-[[nodiscard]] constexpr hal::CanFrame PackStatus(const StatusFields<A>& v,
-                                                 can::E2eSender& sender) {
+[[nodiscard]] constexpr hal::CanFrame PackStatus(const StatusFields<A>& v, can::E2eSender& sender) {
   namespace s = can::tcu_status;
   constexpr std::uint32_t kOverrunMax = 255;
   hal::CanFrame f;

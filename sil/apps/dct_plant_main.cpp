@@ -30,6 +30,7 @@ int Run(int argc, char** argv) {
   double ack_timeout_ms = 50.0;
   int max_resends = 40;
   double startup_timeout_s = 15.0;
+  double max_speed = 0.0;
   cli.add_option("--bus", bus, "CAN address: socketcan:IFACE | udp[:GROUP:PORT] | default")
       ->capture_default_str();
   cli.add_option("--scenario", scenario_path, "scenario file (docs/sil.md)")->required();
@@ -48,6 +49,10 @@ int Run(int argc, char** argv) {
   cli.add_option("--startup-timeout", startup_timeout_s, "lockstep: seconds to wait for the TCU")
       ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
+  cli.add_option("--speed", max_speed,
+                 "lockstep: run no faster than this many times real time (0 = as fast as "
+                 "possible); results do not change")
+      ->check(CLI::Range(0.0, 1e6));
   CLI11_PARSE(cli, argc, argv);
 
   auto scenario = app::LoadScenarioOrReport(kProgram, scenario_path);
@@ -83,6 +88,7 @@ int Run(int argc, char** argv) {
     opt.ack_timeout = std::chrono::microseconds(static_cast<long>(ack_timeout_ms * 1000.0));
     opt.max_resends = max_resends;
     opt.startup_timeout = std::chrono::microseconds(static_cast<long>(startup_timeout_s * 1e6));
+    opt.max_speed = max_speed;
     r = RunPlantLockstep(*node, *t.transport, opt, {}, report);
   }
   printer.Done(r.ok);

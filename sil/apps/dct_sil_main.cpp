@@ -46,6 +46,7 @@ struct Options {
   bool corrupt_calibration = false;
   double timeout_s = 300.0;
   double ack_timeout_ms = 50.0;
+  double max_speed = 0.0;
 };
 
 pid_t Spawn(const std::vector<std::string>& args, std::string& error) {
@@ -124,6 +125,10 @@ int RunOverBus(const Options& o, const std::string& address) {
   }
   if (o.corrupt_calibration) tcu.emplace_back("--corrupt-calibration");
   if (o.progress) plant.emplace_back("--progress");
+  if (o.max_speed > 0.0) {
+    plant.emplace_back("--speed");
+    plant.push_back(std::to_string(o.max_speed));
+  }
   for (const std::string& f : o.faults) {
     plant.emplace_back("--fault");
     plant.push_back(f);
@@ -224,6 +229,7 @@ int RunInProcess(const Options& o, const Scenario& scenario, const plant::PlantP
     bool tcu_ok = true;
     const LockstepPlantLink::Pump pump = [&] { tcu_ok = ServiceTcuOnce(tcu_link, *fw.stepper) && tcu_ok; };
     LockstepOptions opt;
+    opt.max_speed = o.max_speed;
     r = RunPlantLockstep(*node, *plant_end, opt, pump, report);
     tcu_json = {{"mode", "lockstep"},
                 {"lockstep", {{"ticks", tcu_link.counters().ticks},
@@ -277,6 +283,9 @@ int Run(int argc, char** argv) {
   cli.add_option("--ack-timeout-ms", o.ack_timeout_ms, "lockstep over a bus: resend wait")
       ->check(CLI::Range(0.1, 10000.0))
       ->capture_default_str();
+  cli.add_option("--speed", o.max_speed,
+                 "lockstep: no faster than this many times real time (0 = as fast as possible)")
+      ->check(CLI::Range(0.0, 1e6));
   CLI11_PARSE(cli, argc, argv);
 
   // Everything is validated here first, so a bad input never starts a process.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -94,16 +95,33 @@ TEST(LaunchMetrics, CountsStickSlipAfterLockup) {
   EXPECT_EQ(m.clutch[0].stick_slip_transitions, 1 + 8);
 }
 
-TEST(BusLog, CandumpFormat) {
+TEST(BusLog, WritesCandumpLinesInOrder) {
+  const std::string path = testing::TempDir() + "/bus_log_test.log";
   hal::CanFrame f;
   f.id = 0x0A0;
   f.dlc = 3;
   f.data[0] = 0xDE;
   f.data[1] = 0x0A;
   f.data[2] = 0x01;
-  EXPECT_EQ(CandumpLine(f, 1'234'567, "can0"), "(1.234567) can0 0A0#DE0A01\n");
-  f.dlc = 0;
-  EXPECT_EQ(CandumpLine(f, 5, "vcan0"), "(0.000005) vcan0 0A0#\n");
+  {
+    BusLog log;
+    ASSERT_TRUE(log.Open(path, "can0"));
+    log.Write(f, 1'234'567);
+    f.dlc = 0;
+    log.Write(f, 5);
+    EXPECT_EQ(log.lines(), 2U);
+    ASSERT_TRUE(log.Close());
+  }
+  std::ifstream in(path);
+  std::string a, b;
+  std::getline(in, a);
+  std::getline(in, b);
+  EXPECT_EQ(a, "(0000000001.234567) can0 0A0#DE0A01");
+  EXPECT_EQ(b, "(0000000000.000005) can0 0A0#");
+  BusLog bad;
+  EXPECT_FALSE(bad.Open("/nonexistent/dir/bus.log", "can0"));
+  EXPECT_NE(bad.error().find("/nonexistent/dir/bus.log"), std::string::npos);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -100,7 +100,8 @@ LockstepPlantLink::Wait LockstepPlantLink::AwaitAck(std::uint64_t tick,
                                                     std::vector<hal::CanFrame>& tcu_frames,
                                                     const Pump& pump) {
   const std::uint16_t want = static_cast<std::uint16_t>(tick % kTickModulo);
-  const auto deadline = Clock::now() + options_.ack_timeout;
+  // In-process runs pace by pump rounds and never read the clock on the hot path.
+  const auto deadline = pump ? Clock::time_point{} : Clock::now() + options_.ack_timeout;
   int idle_pumps = 0;
   tcu_frames.clear();
   for (;;) {
@@ -149,7 +150,7 @@ LinkResult LockstepPlantLink::ExchangeTick(std::uint64_t tick,
                                            std::span<const hal::CanFrame> frames,
                                            std::vector<hal::CanFrame>& tcu_frames,
                                            const Pump& pump) {
-  const auto started = Clock::now();
+  Clock::time_point started{};  // read only once a resend is needed
   for (int attempt = 0;; ++attempt) {
     if (!SendTick(tick, frames, attempt == 0)) return LinkResult::kTransportError;
     const Wait w = AwaitAck(tick, tcu_frames, pump);
@@ -160,8 +161,9 @@ LinkResult LockstepPlantLink::ExchangeTick(std::uint64_t tick,
       return LinkResult::kOk;
     }
     ++counters_.ack_timeouts;
+    if (attempt == 0) started = Clock::now();
     const bool starting = !peer_seen_ && Clock::now() - started < options_.startup_timeout;
-    if (!starting && attempt >= options_.max_resends) {
+    if (!starting && (attempt >= options_.max_resends || !peer_seen_)) {
       error_ = peer_seen_
                    ? "lockstep: the TCU did not answer tick " + std::to_string(tick) + " after " +
                          std::to_string(attempt) + " resends; is dct-tcu still running?"

@@ -56,8 +56,8 @@ PlantNode::PlantNode(PlantNodeConfig config, plant::Plant plant)
   rows_.reserve(static_cast<std::size_t>(duration_ticks()) + 1);
 }
 
-void PlantNode::BeginTick(std::uint64_t tick, std::uint64_t stamp_us,
-                          std::vector<hal::CanFrame>& out, std::vector<std::uint32_t>& lose_once) {
+void PlantNode::BeginTick(std::uint64_t tick, std::vector<hal::CanFrame>& out,
+                          std::vector<std::uint32_t>& lose_once) {
   const double t = static_cast<double>(tick) * kSecondsPerTick;
   inputs_.pedal_position = config_.scenario.pedal.At(t);
   inputs_.brake_torque_Nm = config_.scenario.brake_torque_Nm.At(t);
@@ -67,11 +67,9 @@ void PlantNode::BeginTick(std::uint64_t tick, std::uint64_t stamp_us,
   out.assign(frames, frames + n);
   for (hal::CanFrame& f : out) f.timestamp_us = tick * kUsPerTick;
   lose_once = faults_.Apply(tick, out);
-  for (const hal::CanFrame& f : out) bus_log_.Write(f, stamp_us);
 }
 
-void PlantNode::OnTcuFrame(const hal::CanFrame& frame, std::uint64_t tick, std::uint64_t stamp_us) {
-  bus_log_.Write(frame, stamp_us);
+void PlantNode::OnTcuFrame(const hal::CanFrame& frame, std::uint64_t tick) {
   bridge_.ApplyTcuFrame(frame, tick * kUsPerTick);  // rejected frames are counted there
 }
 

@@ -1,6 +1,7 @@
 #include "sil/plant_runner.hpp"
 
 #include <chrono>
+#include <cerrno>
 #include <ctime>
 
 #include "sil/pacer.hpp"
@@ -14,6 +15,14 @@ constexpr std::uint64_t kTickPeriod_ns = 1'000'000;
 constexpr std::uint64_t kProgressEveryTicks = 100;
 constexpr double kSecondsPerTick = 1e-3;
 constexpr std::size_t kMaxFramesPerPeriod = 64;
+
+void SleepUntilNs(std::uint64_t monotonic_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(monotonic_ns / 1'000'000'000U);
+  ts.tv_nsec = static_cast<long>(monotonic_ns % 1'000'000'000U);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -53,10 +62,16 @@ PlantRunResult RunPlantLockstep(PlantNode& node, hal_host::CanTransport& bus,
   std::vector<std::uint32_t> lose;
   const std::uint64_t ticks = node.duration_ticks();
   const auto started = Clock::now();
+  const std::uint64_t paced_tick_ns =
+      options.max_speed > 0.0
+          ? static_cast<std::uint64_t>(static_cast<double>(kTickPeriod_ns) / options.max_speed)
+          : 0;
+  const std::uint64_t start_ns = Pacer::MonotonicNs();
   for (std::uint64_t tick = 0; tick < ticks; ++tick) {
     Report(progress, tick, ticks);
+    if (paced_tick_ns > 0) SleepUntilNs(start_ns + tick * paced_tick_ns);
     const std::uint64_t stamp_us = tick * kUsPerTick;
-    node.BeginTick(tick, stamp_us, out, lose);
+    node.BeginTick(tick, out, lose);
     for (std::uint32_t id : lose) link.LoseOnce(id, tick);
     const LinkResult r = link.ExchangeTick(tick, out, in, pump);
     if (r != LinkResult::kOk) {
@@ -64,7 +79,14 @@ PlantRunResult RunPlantLockstep(PlantNode& node, hal_host::CanTransport& bus,
       result.error = link.error();
       break;
     }
-    for (const hal::CanFrame& f : in) node.OnTcuFrame(f, tick, stamp_us);
+    // bus.log holds the tick as it went over the bus (once, without resends).
+    for (const hal::CanFrame& f : out) node.LogFrame(f, stamp_us);
+    node.LogFrame(MakeSync(tick, out.size()), stamp_us);
+    for (const hal::CanFrame& f : in) {
+      node.LogFrame(f, stamp_us);
+      node.OnTcuFrame(f, tick);
+    }
+    node.LogFrame(MakeAck(tick, in.size()), stamp_us);
     node.EndTick(tick);
   }
   if (result.ok) Report(progress, ticks, ticks);
@@ -99,11 +121,13 @@ PlantRunResult RunPlantRealtime(PlantNode& node, hal_host::CanTransport& bus,
       const hal_host::Status st = bus.TryReceive(f);
       if (st != hal_host::Status::kOk) break;
       ++received;
-      node.OnTcuFrame(f, tick, f.timestamp_us != 0 ? f.timestamp_us : WallClockUs());
+      node.LogFrame(f, WallClockUs());  // one clock for both directions
+      node.OnTcuFrame(f, tick);
     }
-    node.BeginTick(tick, WallClockUs(), out, lose);  // lose-once is a lockstep fault only
+    node.BeginTick(tick, out, lose);  // lose-once is a lockstep fault only
     for (const hal::CanFrame& frame : out) {
       if (bus.Send(frame) != hal_host::Status::kOk) ++send_errors;
+      node.LogFrame(frame, WallClockUs());
     }
     node.EndTick(tick);
     pacer.WaitNext();

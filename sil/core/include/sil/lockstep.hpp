@@ -30,6 +30,9 @@ struct LockstepOptions {
   std::chrono::microseconds ack_timeout{50'000};      // wall time before a tick is resent
   int max_resends = 40;                               // per tick once the TCU has answered
   std::chrono::microseconds startup_timeout{15'000'000};  // for the TCU's first answer
+  // > 0: no faster than this many times real time (for people watching the bus live);
+  // pacing only delays ticks, so results are the same at any speed.
+  double max_speed = 0.0;
 };
 
 struct LockstepCounters {

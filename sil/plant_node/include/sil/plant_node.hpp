@@ -37,12 +37,15 @@ class PlantNode {
   static std::unique_ptr<PlantNode> Create(PlantNodeConfig config, std::string& error);
 
   // The frames the plant sends for tick `tick` (state at tick * 1 ms), after fault
-  // injection, stamped with `stamp_us` in bus.log. lose_once: ids the fault injection
-  // wants kept off the wire once (lockstep link).
-  void BeginTick(std::uint64_t tick, std::uint64_t stamp_us, std::vector<hal::CanFrame>& out,
+  // injection. lose_once: ids the fault injection wants kept off the wire once (lockstep).
+  void BeginTick(std::uint64_t tick, std::vector<hal::CanFrame>& out,
                  std::vector<std::uint32_t>& lose_once);
-  // A TCU frame received during the tick (logged with stamp_us).
-  void OnTcuFrame(const hal::CanFrame& frame, std::uint64_t tick, std::uint64_t stamp_us);
+  // A TCU frame received during the tick.
+  void OnTcuFrame(const hal::CanFrame& frame, std::uint64_t tick);
+  // Appends a frame to bus.log (the loops log every frame of both directions, in bus order).
+  void LogFrame(const hal::CanFrame& frame, std::uint64_t stamp_us) {
+    bus_log_.Write(frame, stamp_us);
+  }
   // Applies the commands, records the trace row for the tick and integrates 1 ms.
   void EndTick(std::uint64_t tick);
 

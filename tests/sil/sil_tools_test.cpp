@@ -1,0 +1,142 @@
+// The SIL seen by the tools transmission engineers use: python-can's own udp_multicast
+// can.logger records a launch over the UDP bus (inside a private network namespace), and
+// the run's bus.log opens in python-can's CanutilsLogReader, can-utils log2asc and tshark.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "catalogue/messages.hpp"
+#include "hal_host/candump_log.hpp"
+#include "sil_test_util.hpp"
+
+namespace dct::sil {
+namespace {
+
+using test::Bin;
+using test::RunProgram;
+
+constexpr const char* kPython = "/usr/bin/python3";
+
+bool HavePythonCan() {
+  return std::system("/usr/bin/python3 -c 'import can, msgpack' >/dev/null 2>&1") == 0;
+}
+
+std::vector<hal_host::CandumpRecord> ReadLog(const std::string& path) {
+  hal_host::CandumpFile f = hal_host::ReadCandumpFile(path);
+  EXPECT_TRUE(f.ok) << f.error;
+  return f.records;
+}
+
+std::string Key(const hal::CanFrame& f) {
+  std::string k = std::to_string(f.id) + ":";
+  for (unsigned i = 0; i < f.dlc; ++i) k += std::to_string(f.data[i]) + ",";
+  return k;
+}
+
+TEST(SilTools, PythonCanLoggerRecordsALaunchOverUdp) {
+  if (!HavePythonCan()) GTEST_SKIP() << "Debian python3-can / python3-msgpack not installed";
+  if (!test::EnterPrivateNetworkNamespace()) {
+    GTEST_SKIP() << "cannot create a private network namespace (needs CAP_SYS_ADMIN)";
+  }
+  const std::string dir = test::OutDir("pycan_logger");
+  const std::string log = dir + "/python_can.log";
+  const pid_t logger = fork();
+  if (logger == 0) {
+    execl(kPython, kPython, "-m", "can.logger", "-i", "udp_multicast", "-c", "239.74.163.2",
+          "-f", log.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // python-can needs about a second to import and join the group.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // Paced to 2x real time (about 9000 frames/s) so python-can's receiver keeps up;
+  // lockstep results do not depend on the pace.
+  const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", test::ShortScenario(),
+                                     "--bus", "udp:239.74.163.2:43113", "--speed", "2",
+                                     "--out", dir});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(logger, SIGINT);
+  int status = 0;
+  waitpid(logger, &status, 0);
+  ASSERT_EQ(r.code, 0) << r.output;
+
+  const auto sil = ReadLog(dir + "/bus.log");
+  const auto logged = ReadLog(log);
+  std::set<std::string> sil_frames;
+  for (const auto& rec : sil) sil_frames.insert(Key(rec.frame));
+  std::set<std::uint32_t> ids;
+  std::size_t foreign = 0;
+  for (const auto& rec : logged) {
+    ids.insert(rec.frame.id);
+    if (sil_frames.count(Key(rec.frame)) == 0) ++foreign;
+  }
+  // Every message of the catalogue went over python-can's bus, and what it logged is what
+  // the SIL logged in bus.log.
+  for (const can::MessageSpec* m : can::kAllMessages) {
+    EXPECT_EQ(ids.count(m->id), 1U) << m->name << " not seen by python-can";
+  }
+  EXPECT_EQ(foreign, 0U);
+  // Paced, python-can should lose (almost) nothing; a little slack for a busy machine.
+  EXPECT_GE(logged.size(), sil.size() * 95 / 100) << logged.size() << " of " << sil.size();
+  EXPECT_LE(logged.size(), sil.size());
+  std::printf("python-can logged %zu frames; the SIL's bus.log has %zu\n",
+              logged.size(), sil.size());
+}
+
+TEST(SilTools, BusLogOpensInPythonCanLog2ascAndTshark) {
+  const std::string dir = test::OutDir("tools_buslog");
+  ASSERT_EQ(RunProgram({Bin("dct-sil"), "--scenario", test::ShortScenario(), "--inproc",
+                        "--out", dir}).code, 0);
+  const std::string log = dir + "/bus.log";
+  const std::size_t lines = ReadLog(log).size();
+  ASSERT_GT(lines, 2000U);  // 1 s: >= 1 frame each way per 1 ms
+
+  if (HavePythonCan()) {
+    const test::Result py = RunProgram(
+        {kPython, "-c",
+         "import can,sys\n"
+         "n=0\n"
+         "for m in can.CanutilsLogReader(sys.argv[1]):\n"
+         "  assert not m.is_extended_id and m.dlc == len(m.data)\n"
+         "  n+=1\n"
+         "print('frames', n)\n",
+         log});
+    EXPECT_EQ(py.code, 0) << py.output;
+    EXPECT_NE(py.output.find("frames " + std::to_string(lines)), std::string::npos) << py.output;
+  } else {
+    ADD_FAILURE() << "python3-can missing: tools/install-deps sil installs it";
+  }
+  if (std::system("command -v log2asc >/dev/null") == 0) {
+    const test::Result asc = RunProgram({"/usr/bin/log2asc", "-I", log, "can0"});
+    EXPECT_EQ(asc.code, 0) << asc.output;
+    std::istringstream s(asc.output);
+    std::string line;
+    std::size_t frames = 0;
+    while (std::getline(s, line)) frames += line.find(" Rx ") != std::string::npos ? 1U : 0U;
+    EXPECT_EQ(frames, lines) << asc.output.substr(0, 400);
+  } else {
+    ADD_FAILURE() << "can-utils log2asc missing: tools/install-deps sil installs it";
+  }
+  if (std::system("command -v tshark >/dev/null") == 0) {
+    const test::Result ts = RunProgram({"/usr/bin/tshark", "-r", log, "-T", "fields", "-e",
+                                        "can.id"});
+    EXPECT_EQ(ts.code, 0) << ts.output;
+    std::istringstream s(ts.output);
+    std::string line;
+    std::size_t frames = 0;
+    while (std::getline(s, line)) frames += !line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) != 0 ? 1U : 0U;
+    EXPECT_EQ(frames, lines) << ts.output.substr(0, 400);
+  } else {
+    std::printf("tshark not installed: skipped the tshark part (tools/install-deps sil)\n");
+  }
+}
+
+}  // namespace
+}  // namespace dct::sil

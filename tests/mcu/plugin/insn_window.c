@@ -1,13 +1,16 @@
 /* QEMU TCG plugin: counts guest instructions executed between two marker addresses.
  *
  *   qemu-system-arm ... -plugin libdct_insn_window.so,begin=0xADDR,end=0xADDR,out=FILE
+ *                      [,profile=PFILE]
  *
  * Every executed instruction adds one to a counter (an inline add, exact, per instruction).
  * When the instruction at `begin` executes, the counter is remembered; when the one at `end`
  * executes, the difference is one window. FILE gets one line per window, in order. The guest
  * calls dct_mark_begin() and dct_mark_end() around the code to measure; the markers' own few
  * instructions are in every window (tests/mcu subtracts an empty window measured first).
- * Single vCPU machines only (the Cortex-M boards). Exit status of QEMU is untouched. */
+ * With profile=PFILE, every instruction executed inside a window is also counted by address,
+ * and PFILE gets "0xADDR COUNT" lines at exit (tests/mcu/tools/profile.py maps them to
+ * functions). Single vCPU machines only (the Cortex-M boards). Exit status of QEMU is untouched. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,6 +26,16 @@ static int g_in_window;
 static uint64_t g_begin_addr, g_end_addr;
 static uint64_t g_windows, g_unbalanced;
 static FILE *g_out;
+
+/* Profile: counts per halfword address below kProfileLimit (code memory of the boards). */
+#define PROFILE_LIMIT_BYTES (1u << 20)
+static uint64_t *g_profile;
+static const char *g_profile_path;
+
+static void on_insn_profile(unsigned int vcpu, void *userdata) {
+  (void)vcpu;
+  if (g_in_window) ++g_profile[(uintptr_t)userdata];
+}
 
 static void on_begin(unsigned int vcpu, void *userdata) {
   (void)vcpu;
@@ -51,6 +64,10 @@ static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
     struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
     qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &g_executed, 1);
     const uint64_t addr = qemu_plugin_insn_vaddr(insn);
+    if (g_profile != NULL && addr < PROFILE_LIMIT_BYTES) {
+      qemu_plugin_register_vcpu_insn_exec_cb(insn, on_insn_profile, QEMU_PLUGIN_CB_NO_REGS,
+                                             (void *)(uintptr_t)(addr / 2));
+    }
     if (addr == g_begin_addr) {
       qemu_plugin_register_vcpu_insn_exec_cb(insn, on_begin, QEMU_PLUGIN_CB_NO_REGS, NULL);
     } else if (addr == g_end_addr) {
@@ -70,6 +87,17 @@ static void on_exit_cb(qemu_plugin_id_t id, void *userdata) {
   qemu_plugin_outs(line);
   if (g_out != NULL) fclose(g_out);
   g_out = NULL;
+  if (g_profile != NULL) {
+    FILE *p = fopen(g_profile_path, "w");
+    if (p != NULL) {
+      for (uint64_t i = 0; i < PROFILE_LIMIT_BYTES / 2; ++i) {
+        if (g_profile[i] != 0) fprintf(p, "0x%" PRIx64 " %" PRIu64 "\n", i * 2, g_profile[i]);
+      }
+      fclose(p);
+    }
+    free(g_profile);
+    g_profile = NULL;
+  }
 }
 
 /* Thumb function symbols carry bit 0 set; instruction addresses do not. */
@@ -96,8 +124,11 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
       have_end = parse_addr(argv[i] + 4, &g_end_addr);
     } else if (strncmp(argv[i], "out=", 4) == 0) {
       out_path = argv[i] + 4;
+    } else if (strncmp(argv[i], "profile=", 8) == 0) {
+      g_profile_path = argv[i] + 8;
     } else {
-      fprintf(stderr, "insn_window: unknown argument '%s' (begin=ADDR,end=ADDR,out=FILE)\n",
+      fprintf(stderr,
+              "insn_window: unknown argument '%s' (begin=ADDR,end=ADDR,out=FILE[,profile=FILE])\n",
               argv[i]);
       return -1;
     }
@@ -110,6 +141,13 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
   if (g_out == NULL) {
     fprintf(stderr, "insn_window: cannot write '%s'\n", out_path);
     return -1;
+  }
+  if (g_profile_path != NULL) {
+    g_profile = calloc(PROFILE_LIMIT_BYTES / 2, sizeof *g_profile);
+    if (g_profile == NULL) {
+      fprintf(stderr, "insn_window: no memory for the profile\n");
+      return -1;
+    }
   }
   qemu_plugin_register_vcpu_tb_trans_cb(id, on_translate);
   qemu_plugin_register_atexit_cb(id, on_exit_cb, NULL);

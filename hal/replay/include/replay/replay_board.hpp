@@ -52,15 +52,31 @@ class ReplaySession {
   void Begin(const Step& step) {
     step_ = &step;
     next_input_ = 0;
-    next_output_ = 0;
+    actual_count_ = 0;
+    overflow_ = false;
   }
 
+  // Compares what the firmware produced in the step with the recording. Outside the measured
+  // window: during the step the Board only stores outputs, as a real driver would.
   void End() {
     if (step_ == nullptr) return;
-    if (next_output_ < step_->output_count) {
-      Note(MismatchKind::kMissingOutput, next_output_, step_->outputs[next_output_], Output{});
+    const std::size_t expected_count = step_->output_count;
+    const std::size_t common = actual_count_ < expected_count ? actual_count_ : expected_count;
+    for (std::size_t i = 0; i < common; ++i) {
+      Output compared = actual_[i];
+      compared.status = step_->outputs[i].status;  // the firmware does not choose the status
+      if (!OutputsEqual(step_->outputs[i], compared)) {
+        Note(MismatchKind::kDifferent, i, step_->outputs[i], actual_[i]);
+      }
+    }
+    outputs_compared_ += common;
+    if (overflow_ || actual_count_ > expected_count) {
+      Note(MismatchKind::kExtraOutput, common, Output{},
+           actual_count_ > common ? actual_[common] : Output{});
+    } else if (actual_count_ < expected_count) {
+      Note(MismatchKind::kMissingOutput, common, step_->outputs[common], Output{});
     } else if (next_input_ < step_->input_count) {
-      Note(MismatchKind::kInputNotConsumed, next_output_, Output{}, Output{});
+      Note(MismatchKind::kInputNotConsumed, common, Output{}, Output{});
     }
     step_ = nullptr;
     ++step_index_;
@@ -74,19 +90,23 @@ class ReplaySession {
     return hal::Status::kOk;
   }
 
-  // Compares `actual` with the next recorded output; returns the recorded status.
-  hal::Status Produce(const Output& actual) {
-    if (step_ == nullptr || next_output_ >= step_->output_count) {
-      Note(MismatchKind::kExtraOutput, next_output_, Output{}, actual);
+  // The slot the Board fills for the firmware's next output, kept for End(). The Board sets
+  // the tag and the fields that tag compares (OutputsEqual), nothing else: the measured
+  // window holds a driver-like store, not the comparison.
+  Output& NextOutput() {
+    if (step_ == nullptr || actual_count_ >= kMaxOutputsPerStep) {
+      overflow_ = true;
+      return scratch_;
+    }
+    return actual_[actual_count_++];
+  }
+  // The status the recorded Board returned for the output just stored (kOk if none).
+  [[nodiscard]] hal::Status RecordedStatus() const {
+    if (step_ == nullptr || overflow_ || actual_count_ == 0 ||
+        actual_count_ > step_->output_count) {
       return hal::Status::kOk;
     }
-    const std::size_t index = next_output_++;
-    const Output& expected = step_->outputs[index];
-    ++outputs_compared_;
-    Output compared = actual;
-    compared.status = expected.status;  // the firmware does not choose the Board's status
-    if (!OutputsEqual(expected, compared)) Note(MismatchKind::kDifferent, index, expected, actual);
-    return expected.status;
+    return step_->outputs[actual_count_ - 1].status;
   }
 
   [[nodiscard]] std::uint64_t now_us() const { return step_ != nullptr ? step_->now_us : last_now_us_; }
@@ -114,7 +134,10 @@ class ReplaySession {
 
   const Step* step_ = nullptr;
   std::size_t next_input_ = 0;
-  std::size_t next_output_ = 0;
+  Output actual_[kMaxOutputsPerStep]{};
+  std::size_t actual_count_ = 0;
+  bool overflow_ = false;  // outputs beyond the buffer, or outside a step
+  Output scratch_{};       // written when overflowing (the step is already a mismatch)
   std::uint32_t step_index_ = 0;
   std::uint32_t steps_compared_ = 0;
   std::size_t outputs_compared_ = 0;
@@ -131,10 +154,10 @@ class ReplayCan {
  public:
   explicit ReplayCan(ReplaySession& s) : s_(s) {}
   hal::Status Send(const hal::CanFrame& frame) {
-    Output o;
+    Output& o = s_.NextOutput();
     o.tag = Tag::kSent;
     o.frame = frame;
-    return s_.Produce(o);
+    return s_.RecordedStatus();
   }
   hal::Status Receive(hal::CanFrame& out) { return s_.NextInput(out); }
   // Recorded frames already passed the recording Board's filters.
@@ -160,11 +183,11 @@ class ReplaySolenoids {
  public:
   explicit ReplaySolenoids(ReplaySession& s) : s_(s) {}
   hal::Status SetCurrentCommand(hal::SolenoidChannel channel, std::uint32_t current_uA) {
-    Output o;
+    Output& o = s_.NextOutput();
     o.tag = Tag::kSolenoid;
     o.channel = static_cast<std::uint8_t>(channel);
     o.value = current_uA;
-    return s_.Produce(o);
+    return s_.RecordedStatus();
   }
 
  private:
@@ -174,11 +197,7 @@ class ReplaySolenoids {
 class ReplayWatchdog {
  public:
   explicit ReplayWatchdog(ReplaySession& s) : s_(s) {}
-  void Kick() {
-    Output o;
-    o.tag = Tag::kWatchdogKick;
-    hal::IgnoreError(s_.Produce(o));
-  }
+  void Kick() { s_.NextOutput().tag = Tag::kWatchdogKick; }
 
  private:
   ReplaySession& s_;
@@ -194,12 +213,12 @@ class ReplayNv {
     return hal::Status::kOk;
   }
   hal::Status Write(std::size_t offset, const std::uint8_t* src, std::size_t length) {
-    Output o;
+    Output& o = s_.NextOutput();
     o.tag = Tag::kNvWrite;
     o.value = static_cast<std::uint32_t>(offset);
     o.length = static_cast<std::uint32_t>(length);
     o.crc = Crc32Of(src, length);
-    const hal::Status recorded = s_.Produce(o);
+    const hal::Status recorded = s_.RecordedStatus();
     if (recorded == hal::Status::kOk && offset <= s_.nv_size() &&
         length <= s_.nv_size() - offset) {
       for (std::size_t i = 0; i < length; ++i) s_.nv()[offset + i] = src[i];

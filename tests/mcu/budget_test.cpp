@@ -39,10 +39,18 @@ void ExpectWithinBudget(const std::string& elf) {
   EXPECT_GT(r.at("callgraph_files").get<int>(), 0);
 }
 
-TEST(McuBudget, SelftestM4f) { ExpectWithinBudget(M4fImage("dct-selftest")); }
-TEST(McuBudget, SelftestM3) { ExpectWithinBudget(M3Image("dct-selftest")); }
-TEST(McuBudget, FirmwareReplayM4fFloat) { ExpectWithinBudget(M4fImage("dct-replay")); }
-TEST(McuBudget, FirmwareReplayM3Fixed) { ExpectWithinBudget(M3Image("dct-replay")); }
+TEST(McuBudget, SelftestM4f) {
+  ExpectWithinBudget(M4fImage("dct-selftest"));
+}
+TEST(McuBudget, SelftestM3) {
+  ExpectWithinBudget(M3Image("dct-selftest"));
+}
+TEST(McuBudget, FirmwareReplayM4fFloat) {
+  ExpectWithinBudget(M4fImage("dct-replay"));
+}
+TEST(McuBudget, FirmwareReplayM3Fixed) {
+  ExpectWithinBudget(M3Image("dct-replay"));
+}
 
 }  // namespace
 }  // namespace dct::mcu_test

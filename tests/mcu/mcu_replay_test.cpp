@@ -87,18 +87,17 @@ class McuReplay : public ::testing::Test {
     const CountedRun r = RunCounted({machine, elf, {RecordPath(a)}, ""}, counts);
     EXPECT_TRUE(r.error.empty()) << r.error;
     EXPECT_EQ(r.run.exit_code, 0) << r.run.output;
-    const std::string expect = "replay steps " + std::to_string(record.steps.size()) +
-                               " outputs ";
+    const std::string expect = "replay steps " + std::to_string(record.steps.size()) + " outputs ";
     EXPECT_NE(r.run.output.find(expect), std::string::npos) << r.run.output;
     EXPECT_NE(r.run.output.find("mismatches 0 init ok"), std::string::npos) << r.run.output;
     EXPECT_EQ(r.windows.size(), record.steps.size()) << "one window per Poll() plus the empty one";
     stats = StepStats(r.windows);
-    std::printf("mcu figure: %s: %zu steps, instructions per step min %llu median %llu max %llu "
-                "(%zu steps over %llu)\n",
-                label, stats.steps, static_cast<unsigned long long>(stats.min),
-                static_cast<unsigned long long>(stats.median),
-                static_cast<unsigned long long>(stats.max), stats.over_budget,
-                static_cast<unsigned long long>(kInstructionBudgetPerStep));
+    std::printf(
+        "mcu figure: %s: %zu steps, instructions per step min %llu median %llu max %llu "
+        "(%zu steps over %llu)\n",
+        label, stats.steps, static_cast<unsigned long long>(stats.min),
+        static_cast<unsigned long long>(stats.median), static_cast<unsigned long long>(stats.max),
+        stats.over_budget, static_cast<unsigned long long>(kInstructionBudgetPerStep));
     return stats;
   }
 

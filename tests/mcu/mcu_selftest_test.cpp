@@ -32,7 +32,8 @@ void ExpectSelftestMatchesHost(const std::string& machine, const std::string& el
   const QemuRun run = RunQemu({machine, elf, {}, ""});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find(ExpectedLine()), std::string::npos)
-      << "host computes: " << ExpectedLine() << "\ntarget printed:\n" << run.output;
+      << "host computes: " << ExpectedLine() << "\ntarget printed:\n"
+      << run.output;
 }
 
 TEST(McuSelftest, HostDigestsAreTheKnownValues) {
@@ -61,7 +62,8 @@ TEST(McuSelftest, FmaContractionOnCortexM4fChangesTheFloatResults) {
   const board::selftest::Digests d = board::selftest::ComputeDigests();
   EXPECT_NE(run.output.find("selftest frames " + Hex(d.frames)), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("decoded " + Hex(d.decoded)), std::string::npos)
-      << "with FMA contraction the M4F still matched the host bit for bit:\n" << run.output;
+      << "with FMA contraction the M4F still matched the host bit for bit:\n"
+      << run.output;
 }
 
 TEST(McuSelftest, PluginCountsTheMarkedWindows) {
@@ -74,7 +76,7 @@ TEST(McuSelftest, PluginCountsTheMarkedWindows) {
   ASSERT_TRUE(r.error.empty()) << r.error;
   ASSERT_EQ(r.run.exit_code, 0) << r.run.output;
   ASSERT_EQ(r.windows.size(), 2U) << r.run.output;
-  EXPECT_GT(r.windows[0], 0U);    // the markers themselves
+  EXPECT_GT(r.windows[0], 0U);  // the markers themselves
   EXPECT_LT(r.windows[0], 20U);
   EXPECT_GT(r.windows[1], 100000U);  // 512 frames encoded, protected, decoded, CRC-32'd
   // Deterministic: a second run counts exactly the same.

@@ -42,7 +42,9 @@ Shell RunShell(const std::string& command) {
 
 }  // namespace
 
-bool FileExists(const std::string& path) { return std::ifstream(path).good(); }
+bool FileExists(const std::string& path) {
+  return std::ifstream(path).good();
+}
 
 std::string M4fImage(const std::string& name) {
   return std::string(DCT_MCU_M4F_DIR) + "/" + name + "-mps2-an386.elf";
@@ -53,8 +55,8 @@ std::string M3Image(const std::string& name) {
 
 std::string MissingForRun(const std::string& elf) {
   if (!DCT_MCU_HAVE_TOOLCHAIN) return "arm-none-eabi-gcc not found (tools/install-deps mcu)";
-  if (std::string(DCT_QEMU_ARM).empty() || std::string(DCT_QEMU_ARM).find("NOTFOUND") !=
-                                               std::string::npos) {
+  if (std::string(DCT_QEMU_ARM).empty() ||
+      std::string(DCT_QEMU_ARM).find("NOTFOUND") != std::string::npos) {
     return "qemu-system-arm not found (tools/install-deps mcu)";
   }
   if (std::string(DCT_TIMEOUT).find("NOTFOUND") != std::string::npos) return "timeout not found";

@@ -12,15 +12,15 @@ namespace dct::mcu_test {
 inline constexpr int kQemuTimeout_s = 120;
 
 struct QemuRun {
-  int exit_code = -1;   // the image's exit status (SYS_EXIT_EXTENDED), 124 on timeout
-  std::string output;   // semihosting console (qemu's stderr) and stdout
+  int exit_code = -1;  // the image's exit status (SYS_EXIT_EXTENDED), 124 on timeout
+  std::string output;  // semihosting console (qemu's stderr) and stdout
 };
 
 struct QemuOptions {
-  std::string machine;                     // mps2-an386 or lm3s6965evb
+  std::string machine;  // mps2-an386 or lm3s6965evb
   std::string elf;
-  std::vector<std::string> args;           // semihosting command line after the image name
-  std::string plugin;                      // "" or "PATH,arg=...,arg=..."
+  std::vector<std::string> args;  // semihosting command line after the image name
+  std::string plugin;             // "" or "PATH,arg=...,arg=..."
 };
 
 [[nodiscard]] QemuRun RunQemu(const QemuOptions& options);

@@ -8,8 +8,8 @@ namespace dct::board {
 
 // Exit statuses of every image (qemu passes them through SYS_EXIT_EXTENDED).
 inline constexpr int kExitPass = 0;
-inline constexpr int kExitMismatch = 1;  // a comparison failed
-inline constexpr int kExitBadInput = 2;  // the record or the command line is unusable
+inline constexpr int kExitMismatch = 1;         // a comparison failed
+inline constexpr int kExitBadInput = 2;         // the record or the command line is unusable
 inline constexpr std::uint32_t kExitFault = 3;  // a CPU fault or a failed firmware assert
 
 // Prints "FATAL: what" and ends the emulation with kExitFault.

@@ -23,7 +23,9 @@ std::size_t Length(const char* s) {
 
 }  // namespace
 
-void Write0(const char* text) { Call(Op::kWrite0, text); }
+void Write0(const char* text) {
+  Call(Op::kWrite0, text);
+}
 
 void Exit(std::uint32_t status) {
   const std::uint32_t block[2] = {kApplicationExit, status};

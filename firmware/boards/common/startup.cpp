@@ -1,6 +1,7 @@
 // Reset and exception entry for the Cortex-M example targets: the vector table, .data copy,
-// .bss clear, FPU enable (hard-float builds), static constructors, then the image's dct_image_main(). Faults end the
-// emulation with a message and exit status 3 (kExitFault) instead of hanging.
+// .bss clear, FPU enable (hard-float builds), static constructors, then the image's
+// dct_image_main(). Faults end the emulation with a message and exit status 3 (kExitFault) instead
+// of hanging.
 
 #include <cstddef>
 #include <cstdint>
@@ -36,16 +37,20 @@ void Unexpected_Handler();
 // Static objects are never destroyed on a target: registering their destructors is a no-op,
 // so nothing pulls newlib's atexit machinery in.
 void* __dso_handle = nullptr;
-int __cxa_atexit(void (*)(void*), void*, void*) { return 0; }
-void __cxa_pure_virtual() { dct::board::Fail("pure virtual call"); }
+int __cxa_atexit(void (*)(void*), void*, void*) {
+  return 0;
+}
+void __cxa_pure_virtual() {
+  dct::board::Fail("pure virtual call");
+}
 }
 
 namespace {
 
-constexpr std::uintptr_t kCpacr = 0xE000ED88;        // Coprocessor Access Control Register
+constexpr std::uintptr_t kCpacr = 0xE000ED88;             // Coprocessor Access Control Register
 constexpr std::uint32_t kCpacrCp10Cp11Full = 0xFU << 20;  // CP10 + CP11 full access
-constexpr std::uint32_t kStackPaint = 0xC0FFEE00U;   // high-water pattern
-constexpr std::size_t kCoreExceptionCount = 15;      // entries after the initial SP
+constexpr std::uint32_t kStackPaint = 0xC0FFEE00U;        // high-water pattern
+constexpr std::size_t kCoreExceptionCount = 15;           // entries after the initial SP
 
 using Handler = void (*)();
 struct VectorTable {
@@ -95,12 +100,24 @@ extern "C" void Reset_Handler() {
   dct::board::semihosting::Exit(static_cast<std::uint32_t>(status));
 }
 
-extern "C" void NMI_Handler() { dct::board::Fail("NMI"); }
-extern "C" void HardFault_Handler() { dct::board::Fail("HardFault"); }
-extern "C" void MemManage_Handler() { dct::board::Fail("MemManage fault"); }
-extern "C" void BusFault_Handler() { dct::board::Fail("BusFault"); }
-extern "C" void UsageFault_Handler() { dct::board::Fail("UsageFault"); }
-extern "C" void Unexpected_Handler() { dct::board::Fail("unexpected exception"); }
+extern "C" void NMI_Handler() {
+  dct::board::Fail("NMI");
+}
+extern "C" void HardFault_Handler() {
+  dct::board::Fail("HardFault");
+}
+extern "C" void MemManage_Handler() {
+  dct::board::Fail("MemManage fault");
+}
+extern "C" void BusFault_Handler() {
+  dct::board::Fail("BusFault");
+}
+extern "C" void UsageFault_Handler() {
+  dct::board::Fail("UsageFault");
+}
+extern "C" void Unexpected_Handler() {
+  dct::board::Fail("unexpected exception");
+}
 
 namespace dct::board {
 
@@ -129,6 +146,10 @@ std::size_t StackReservedBytes() {
 extern "C" {
 volatile std::uint32_t g_dct_marks_begun = 0;
 volatile std::uint32_t g_dct_marks_ended = 0;
-__attribute__((noinline, used)) void dct_mark_begin() { g_dct_marks_begun = g_dct_marks_begun + 1U; }
-__attribute__((noinline, used)) void dct_mark_end() { g_dct_marks_ended = g_dct_marks_ended + 1U; }
+__attribute__((noinline, used)) void dct_mark_begin() {
+  g_dct_marks_begun = g_dct_marks_begun + 1U;
+}
+__attribute__((noinline, used)) void dct_mark_end() {
+  g_dct_marks_ended = g_dct_marks_ended + 1U;
+}
 }

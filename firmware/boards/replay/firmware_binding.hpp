@@ -26,6 +26,8 @@ using ReplayApplication = tcu::Application<replay::ReplayBoard, BuildArith>;
 
 // Init() may legitimately fail (a bad calibration block puts the firmware in its safe state);
 // the replay compares what it does either way and reports the status.
-inline bool InitApplication(ReplayApplication& app) { return hal::IsOk(app.Init()); }
+inline bool InitApplication(ReplayApplication& app) {
+  return hal::IsOk(app.Init());
+}
 
 }  // namespace dct::board

@@ -58,11 +58,20 @@ void PrintOutput(const char* what, const replay::Output& o) {
     case replay::Tag::kSolenoid:
       line.Text("solenoid ").Dec(o.channel).Text(" current_uA ").Dec(o.value);
       break;
-    case replay::Tag::kWatchdogKick: line.Text("watchdog kick"); break;
-    case replay::Tag::kNvWrite:
-      line.Text("nv write at ").Dec(o.value).Text(" length ").Dec(o.length).Text(" crc ").Hex(o.crc);
+    case replay::Tag::kWatchdogKick:
+      line.Text("watchdog kick");
       break;
-    default: line.Text("(none)"); break;
+    case replay::Tag::kNvWrite:
+      line.Text("nv write at ")
+          .Dec(o.value)
+          .Text(" length ")
+          .Dec(o.length)
+          .Text(" crc ")
+          .Hex(o.crc);
+      break;
+    default:
+      line.Text("(none)");
+      break;
   }
   line.End();
 }

@@ -23,9 +23,9 @@ inline constexpr std::uint32_t kRounds = 64;  // frames per message
 inline constexpr std::uint32_t kSeed = 0x2545F491U;
 
 struct Digests {
-  std::uint32_t frames = 0;     // CRC-32 over every protected frame payload
-  std::uint32_t decoded = 0;    // CRC-32 over the bit patterns of the decoded floats
-  std::uint32_t crc8_check = 0; // CRC-8 J1850 of "123456789" (0x4B)
+  std::uint32_t frames = 0;      // CRC-32 over every protected frame payload
+  std::uint32_t decoded = 0;     // CRC-32 over the bit patterns of the decoded floats
+  std::uint32_t crc8_check = 0;  // CRC-8 J1850 of "123456789" (0x4B)
   std::uint32_t frame_count = 0;
 };
 
@@ -65,8 +65,8 @@ inline Digests ComputeDigests() {
       frame.dlc = m->dlc;
       for (std::size_t i = 0; i < m->signal_count; ++i) {
         const can::SignalSpec& s = *m->signals[i];
-        if (m->has_e2e && (s.start_bit == can::kE2eCrcStartBit ||
-                           s.start_bit == can::kE2eCounterStartBit)) {
+        if (m->has_e2e &&
+            (s.start_bit == can::kE2eCrcStartBit || s.start_bit == can::kE2eCounterStartBit)) {
           continue;
         }
         (void)can::EncodeInto(frame.data, s, RandomIn(state, s.minimum, s.maximum));

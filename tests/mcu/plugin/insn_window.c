@@ -20,24 +20,24 @@
 
 QEMU_PLUGIN_EXPORT int qemu_plugin_version = DCT_QEMU_PLUGIN_API_VERSION;
 
-static uint64_t g_executed;   /* instructions executed so far */
+static uint64_t g_executed; /* instructions executed so far */
 static uint64_t g_window_start;
 static int g_in_window;
 static uint64_t g_begin_addr, g_end_addr;
 static uint64_t g_windows, g_unbalanced;
-static FILE *g_out;
+static FILE* g_out;
 
 /* Profile: counts per halfword address below kProfileLimit (code memory of the boards). */
 #define PROFILE_LIMIT_BYTES (1u << 20)
-static uint64_t *g_profile;
-static const char *g_profile_path;
+static uint64_t* g_profile;
+static const char* g_profile_path;
 
-static void on_insn_profile(unsigned int vcpu, void *userdata) {
+static void on_insn_profile(unsigned int vcpu, void* userdata) {
   (void)vcpu;
   if (g_in_window) ++g_profile[(uintptr_t)userdata];
 }
 
-static void on_begin(unsigned int vcpu, void *userdata) {
+static void on_begin(unsigned int vcpu, void* userdata) {
   (void)vcpu;
   (void)userdata;
   if (g_in_window) ++g_unbalanced;
@@ -45,7 +45,7 @@ static void on_begin(unsigned int vcpu, void *userdata) {
   g_window_start = g_executed;
 }
 
-static void on_end(unsigned int vcpu, void *userdata) {
+static void on_end(unsigned int vcpu, void* userdata) {
   (void)vcpu;
   (void)userdata;
   if (!g_in_window) {
@@ -57,16 +57,16 @@ static void on_end(unsigned int vcpu, void *userdata) {
   fprintf(g_out, "%" PRIu64 "\n", g_executed - g_window_start);
 }
 
-static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
+static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
   (void)id;
   const size_t n = qemu_plugin_tb_n_insns(tb);
   for (size_t i = 0; i < n; ++i) {
-    struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
+    struct qemu_plugin_insn* insn = qemu_plugin_tb_get_insn(tb, i);
     qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &g_executed, 1);
     const uint64_t addr = qemu_plugin_insn_vaddr(insn);
     if (g_profile != NULL && addr < PROFILE_LIMIT_BYTES) {
       qemu_plugin_register_vcpu_insn_exec_cb(insn, on_insn_profile, QEMU_PLUGIN_CB_NO_REGS,
-                                             (void *)(uintptr_t)(addr / 2));
+                                             (void*)(uintptr_t)(addr / 2));
     }
     if (addr == g_begin_addr) {
       qemu_plugin_register_vcpu_insn_exec_cb(insn, on_begin, QEMU_PLUGIN_CB_NO_REGS, NULL);
@@ -76,7 +76,7 @@ static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
   }
 }
 
-static void on_exit_cb(qemu_plugin_id_t id, void *userdata) {
+static void on_exit_cb(qemu_plugin_id_t id, void* userdata) {
   (void)id;
   (void)userdata;
   char line[160];
@@ -88,7 +88,7 @@ static void on_exit_cb(qemu_plugin_id_t id, void *userdata) {
   if (g_out != NULL) fclose(g_out);
   g_out = NULL;
   if (g_profile != NULL) {
-    FILE *p = fopen(g_profile_path, "w");
+    FILE* p = fopen(g_profile_path, "w");
     if (p != NULL) {
       for (uint64_t i = 0; i < PROFILE_LIMIT_BYTES / 2; ++i) {
         if (g_profile[i] != 0) fprintf(p, "0x%" PRIx64 " %" PRIu64 "\n", i * 2, g_profile[i]);
@@ -101,17 +101,17 @@ static void on_exit_cb(qemu_plugin_id_t id, void *userdata) {
 }
 
 /* Thumb function symbols carry bit 0 set; instruction addresses do not. */
-static int parse_addr(const char *text, uint64_t *out) {
-  char *end = NULL;
+static int parse_addr(const char* text, uint64_t* out) {
+  char* end = NULL;
   const unsigned long long v = strtoull(text, &end, 0);
   if (end == text || *end != '\0') return 0;
   *out = (uint64_t)v & ~(uint64_t)1;
   return 1;
 }
 
-QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info,
-                                           int argc, char **argv) {
-  const char *out_path = NULL;
+QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t* info, int argc,
+                                           char** argv) {
+  const char* out_path = NULL;
   int have_begin = 0, have_end = 0;
   if (info->system_emulation && info->system.max_vcpus > 1) {
     fprintf(stderr, "insn_window: single-vCPU machines only\n");

@@ -113,9 +113,12 @@ RecordResult RecordLaunch(const RecordOptions& options) {
     return result;
   }
   switch (options.arithmetic) {
-    case replay::Arithmetic::kFloat: return Run<tcu::FloatArith>(scenario, params.value(), options);
-    case replay::Arithmetic::kFixed: return Run<tcu::FixedArith>(scenario, params.value(), options);
-    case replay::Arithmetic::kUnknown: break;
+    case replay::Arithmetic::kFloat:
+      return Run<tcu::FloatArith>(scenario, params.value(), options);
+    case replay::Arithmetic::kFixed:
+      return Run<tcu::FixedArith>(scenario, params.value(), options);
+    case replay::Arithmetic::kUnknown:
+      break;
   }
   result.error = "arithmetic must be float or fixed";
   return result;

@@ -18,15 +18,15 @@ namespace dct::mcu {
 struct RecordOptions {
   std::string scenario_path;  // a SIL scenario (sil/scenarios/*.toml)
   replay::Arithmetic arithmetic = replay::Arithmetic::kFloat;
-  std::string out_path;       // the record file
-  double duration_s = 0.0;    // 0: the scenario's duration
+  std::string out_path;     // the record file
+  double duration_s = 0.0;  // 0: the scenario's duration
 };
 
 struct RecordResult {
   bool ok = false;
-  std::string error;            // what went wrong, naming the file or the field
-  std::uint32_t steps = 0;      // Poll() steps recorded (plus the Init step)
-  std::uint8_t final_phase = 0; // tcu::Phase at the end
+  std::string error;             // what went wrong, naming the file or the field
+  std::uint32_t steps = 0;       // Poll() steps recorded (plus the Init step)
+  std::uint8_t final_phase = 0;  // tcu::Phase at the end
   bool fault_latched = false;
   double clutch1_lock_time_s = -1.0;  // plant truth: first time clutch 1 locked, -1 never
   std::uint64_t frames_received = 0;

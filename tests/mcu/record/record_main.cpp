@@ -30,10 +30,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dct-mcu-record: %s\n", r.error.c_str());
     return 1;
   }
-  std::printf("%s: %u steps (%s), %llu frames in, %llu out, final phase %u%s, clutch 1 locked at %.3f s\n",
-              options.out_path.c_str(), r.steps, arithmetic.c_str(),
-              static_cast<unsigned long long>(r.frames_received),
-              static_cast<unsigned long long>(r.frames_sent), r.final_phase,
-              r.fault_latched ? " (fault latched)" : "", r.clutch1_lock_time_s);
+  std::printf(
+      "%s: %u steps (%s), %llu frames in, %llu out, final phase %u%s, clutch 1 locked at %.3f s\n",
+      options.out_path.c_str(), r.steps, arithmetic.c_str(),
+      static_cast<unsigned long long>(r.frames_received),
+      static_cast<unsigned long long>(r.frames_sent), r.final_phase,
+      r.fault_latched ? " (fault latched)" : "", r.clutch1_lock_time_s);
   return 0;
 }

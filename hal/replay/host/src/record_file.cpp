@@ -28,9 +28,12 @@ class MemorySource {
 
 const char* ArithmeticName(Arithmetic a) {
   switch (a) {
-    case Arithmetic::kFloat: return "float";
-    case Arithmetic::kFixed: return "fixed";
-    case Arithmetic::kUnknown: break;
+    case Arithmetic::kFloat:
+      return "float";
+    case Arithmetic::kFixed:
+      return "fixed";
+    case Arithmetic::kUnknown:
+      break;
   }
   return "unknown";
 }
@@ -42,7 +45,8 @@ bool ParseRecord(const std::vector<std::uint8_t>& bytes, Record& out, std::strin
   ReadError e = reader.Open(nv);
   if (e != ReadError::kNone) {
     error = std::string("replay record: ") + ReadErrorText(e);
-    if (e == ReadError::kBadHeader) error += std::string(": ") + HeaderErrorText(reader.header_error());
+    if (e == ReadError::kBadHeader)
+      error += std::string(": ") + HeaderErrorText(reader.header_error());
     return false;
   }
   out = Record{};

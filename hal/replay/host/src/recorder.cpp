@@ -77,7 +77,9 @@ void Recorder::Solenoid(hal::SolenoidChannel channel, std::uint32_t current_uA,
   o.status = status;
 }
 
-void Recorder::WatchdogKick() { NextOutput().tag = Tag::kWatchdogKick; }
+void Recorder::WatchdogKick() {
+  NextOutput().tag = Tag::kWatchdogKick;
+}
 
 void Recorder::NvWrite(std::size_t offset, const std::uint8_t* bytes, std::size_t length,
                        hal::Status status) {

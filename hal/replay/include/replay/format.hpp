@@ -159,11 +159,16 @@ enum class HeaderError : std::uint8_t { kNone, kBadMagic, kBadVersion, kBadSize,
 
 [[nodiscard]] constexpr const char* HeaderErrorText(HeaderError e) {
   switch (e) {
-    case HeaderError::kNone: return "ok";
-    case HeaderError::kBadMagic: return "not a replay record (magic is not DCTRPLAY)";
-    case HeaderError::kBadVersion: return "unsupported replay format version (expected 1)";
-    case HeaderError::kBadSize: return "replay header size is not 32";
-    case HeaderError::kNvTooLarge: return "NV image larger than the replay limit (2048 bytes)";
+    case HeaderError::kNone:
+      return "ok";
+    case HeaderError::kBadMagic:
+      return "not a replay record (magic is not DCTRPLAY)";
+    case HeaderError::kBadVersion:
+      return "unsupported replay format version (expected 1)";
+    case HeaderError::kBadSize:
+      return "replay header size is not 32";
+    case HeaderError::kNvTooLarge:
+      return "NV image larger than the replay limit (2048 bytes)";
   }
   return "unknown header error";
 }

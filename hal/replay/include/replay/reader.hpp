@@ -14,27 +14,36 @@ namespace dct::replay {
 
 enum class ReadError : std::uint8_t {
   kNone,
-  kTruncated,        // the file ended inside the header, a step or the trailer
-  kBadHeader,        // see header_error()
-  kUnexpectedTag,    // a tag that is not allowed here
-  kTooManyInputs,    // a step holds more than kMaxInputsPerStep received frames
-  kTooManyOutputs,   // a step holds more than kMaxOutputsPerStep outputs
-  kBadFrame,         // a frame with dlc > 8 or id > 0x7FF
-  kStepCountMismatch,// the trailer came before / after header.step_count steps
-  kCrcMismatch,      // the trailer CRC does not match the bytes read
+  kTruncated,          // the file ended inside the header, a step or the trailer
+  kBadHeader,          // see header_error()
+  kUnexpectedTag,      // a tag that is not allowed here
+  kTooManyInputs,      // a step holds more than kMaxInputsPerStep received frames
+  kTooManyOutputs,     // a step holds more than kMaxOutputsPerStep outputs
+  kBadFrame,           // a frame with dlc > 8 or id > 0x7FF
+  kStepCountMismatch,  // the trailer came before / after header.step_count steps
+  kCrcMismatch,        // the trailer CRC does not match the bytes read
 };
 
 [[nodiscard]] constexpr const char* ReadErrorText(ReadError e) {
   switch (e) {
-    case ReadError::kNone: return "ok";
-    case ReadError::kTruncated: return "record truncated";
-    case ReadError::kBadHeader: return "bad record header";
-    case ReadError::kUnexpectedTag: return "unexpected event tag";
-    case ReadError::kTooManyInputs: return "step has more received frames than the replay holds (16)";
-    case ReadError::kTooManyOutputs: return "step has more outputs than the replay holds (16)";
-    case ReadError::kBadFrame: return "malformed CAN frame in record";
-    case ReadError::kStepCountMismatch: return "step count differs from the header";
-    case ReadError::kCrcMismatch: return "record CRC-32 mismatch (corrupted file)";
+    case ReadError::kNone:
+      return "ok";
+    case ReadError::kTruncated:
+      return "record truncated";
+    case ReadError::kBadHeader:
+      return "bad record header";
+    case ReadError::kUnexpectedTag:
+      return "unexpected event tag";
+    case ReadError::kTooManyInputs:
+      return "step has more received frames than the replay holds (16)";
+    case ReadError::kTooManyOutputs:
+      return "step has more outputs than the replay holds (16)";
+    case ReadError::kBadFrame:
+      return "malformed CAN frame in record";
+    case ReadError::kStepCountMismatch:
+      return "step count differs from the header";
+    case ReadError::kCrcMismatch:
+      return "record CRC-32 mismatch (corrupted file)";
   }
   return "unknown read error";
 }

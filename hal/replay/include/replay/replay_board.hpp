@@ -25,10 +25,10 @@ namespace dct::replay {
 
 enum class MismatchKind : std::uint8_t {
   kNone,
-  kDifferent,        // the firmware produced another output than recorded
-  kExtraOutput,      // more outputs than recorded in this step
-  kMissingOutput,    // fewer outputs than recorded
-  kInputNotConsumed, // the firmware did not read every frame it read in the recording
+  kDifferent,         // the firmware produced another output than recorded
+  kExtraOutput,       // more outputs than recorded in this step
+  kMissingOutput,     // fewer outputs than recorded
+  kInputNotConsumed,  // the firmware did not read every frame it read in the recording
 };
 
 struct Mismatch {
@@ -109,7 +109,9 @@ class ReplaySession {
     return step_->outputs[actual_count_ - 1].status;
   }
 
-  [[nodiscard]] std::uint64_t now_us() const { return step_ != nullptr ? step_->now_us : last_now_us_; }
+  [[nodiscard]] std::uint64_t now_us() const {
+    return step_ != nullptr ? step_->now_us : last_now_us_;
+  }
   [[nodiscard]] const std::uint8_t* nv() const { return nv_; }
   [[nodiscard]] std::uint8_t* nv() { return nv_; }
   [[nodiscard]] std::size_t nv_size() const { return nv_size_; }
@@ -219,8 +221,7 @@ class ReplayNv {
     o.length = static_cast<std::uint32_t>(length);
     o.crc = Crc32Of(src, length);
     const hal::Status recorded = s_.RecordedStatus();
-    if (recorded == hal::Status::kOk && offset <= s_.nv_size() &&
-        length <= s_.nv_size() - offset) {
+    if (recorded == hal::Status::kOk && offset <= s_.nv_size() && length <= s_.nv_size() - offset) {
       for (std::size_t i = 0; i < length; ++i) s_.nv()[offset + i] = src[i];
     }
     return recorded;
@@ -231,8 +232,7 @@ class ReplayNv {
 };
 
 struct ReplayBoard {
-  explicit ReplayBoard(ReplaySession& s)
-      : can(s), tick(s), solenoids(s), watchdog(s), nv(s) {}
+  explicit ReplayBoard(ReplaySession& s) : can(s), tick(s), solenoids(s), watchdog(s), nv(s) {}
   ReplayCan can;
   ReplayTick tick;
   ReplaySolenoids solenoids;

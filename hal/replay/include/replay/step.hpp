@@ -12,12 +12,12 @@ namespace dct::replay {
 
 // One thing the firmware did to its Board in a step, in call order.
 struct Output {
-  Tag tag = Tag::kNone;     // kSent, kSolenoid, kWatchdogKick or kNvWrite
-  hal::CanFrame frame{};    // kSent
-  std::uint8_t channel = 0;       // kSolenoid
-  std::uint32_t value = 0;        // kSolenoid: current_uA; kNvWrite: offset
-  std::uint32_t length = 0;       // kNvWrite
-  std::uint32_t crc = 0;          // kNvWrite: CRC-32 of the bytes written
+  Tag tag = Tag::kNone;                   // kSent, kSolenoid, kWatchdogKick or kNvWrite
+  hal::CanFrame frame{};                  // kSent
+  std::uint8_t channel = 0;               // kSolenoid
+  std::uint32_t value = 0;                // kSolenoid: current_uA; kNvWrite: offset
+  std::uint32_t length = 0;               // kNvWrite
+  std::uint32_t crc = 0;                  // kNvWrite: CRC-32 of the bytes written
   hal::Status status = hal::Status::kOk;  // what the Board returned
 };
 
@@ -46,11 +46,16 @@ struct Step {
 [[nodiscard]] constexpr bool OutputsEqual(const Output& a, const Output& b) {
   if (a.tag != b.tag || a.status != b.status) return false;
   switch (a.tag) {
-    case Tag::kSent: return FramesEqual(a.frame, b.frame);
-    case Tag::kSolenoid: return a.channel == b.channel && a.value == b.value;
-    case Tag::kWatchdogKick: return true;
-    case Tag::kNvWrite: return a.value == b.value && a.length == b.length && a.crc == b.crc;
-    default: return false;
+    case Tag::kSent:
+      return FramesEqual(a.frame, b.frame);
+    case Tag::kSolenoid:
+      return a.channel == b.channel && a.value == b.value;
+    case Tag::kWatchdogKick:
+      return true;
+    case Tag::kNvWrite:
+      return a.value == b.value && a.length == b.length && a.crc == b.crc;
+    default:
+      return false;
   }
 }
 

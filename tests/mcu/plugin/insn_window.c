@@ -10,7 +10,8 @@
  * instructions are in every window (tests/mcu subtracts an empty window measured first).
  * With profile=PFILE, every instruction executed inside a window is also counted by address,
  * and PFILE gets "0xADDR COUNT" lines at exit (tests/mcu/tools/profile.py maps them to
- * functions). Single vCPU machines only (the Cortex-M boards). Exit status of QEMU is untouched. */
+ * functions); profile_mod=N,profile_rem=R restricts it to windows whose index % N == R
+ * (window 0 is the empty one, so mod=10,rem=1 is the replay's 10 ms runs). Single vCPU machines only (the Cortex-M boards). Exit status of QEMU is untouched. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,15 +27,17 @@ static int g_in_window;
 static uint64_t g_begin_addr, g_end_addr;
 static uint64_t g_windows, g_unbalanced;
 static FILE* g_out;
+static uint64_t g_profile_mod = 1, g_profile_rem; /* profile windows with index % mod == rem */
+static int g_profile_this_window = 1;
 
-/* Profile: counts per halfword address below kProfileLimit (code memory of the boards). */
+/* Profile: counts per halfword address below PROFILE_LIMIT_BYTES (code memory of the boards). */
 #define PROFILE_LIMIT_BYTES (1u << 20)
 static uint64_t* g_profile;
 static const char* g_profile_path;
 
 static void on_insn_profile(unsigned int vcpu, void* userdata) {
   (void)vcpu;
-  if (g_in_window) ++g_profile[(uintptr_t)userdata];
+  if (g_in_window && g_profile_this_window) ++g_profile[(uintptr_t)userdata];
 }
 
 static void on_begin(unsigned int vcpu, void* userdata) {
@@ -42,6 +45,7 @@ static void on_begin(unsigned int vcpu, void* userdata) {
   (void)userdata;
   if (g_in_window) ++g_unbalanced;
   g_in_window = 1;
+  g_profile_this_window = (g_windows % g_profile_mod) == g_profile_rem;
   g_window_start = g_executed;
 }
 
@@ -126,6 +130,11 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
       out_path = argv[i] + 4;
     } else if (strncmp(argv[i], "profile=", 8) == 0) {
       g_profile_path = argv[i] + 8;
+    } else if (strncmp(argv[i], "profile_mod=", 12) == 0) {
+      g_profile_mod = strtoull(argv[i] + 12, NULL, 0);
+      if (g_profile_mod == 0) g_profile_mod = 1;
+    } else if (strncmp(argv[i], "profile_rem=", 12) == 0) {
+      g_profile_rem = strtoull(argv[i] + 12, NULL, 0);
     } else {
       fprintf(stderr,
               "insn_window: unknown argument '%s' (begin=ADDR,end=ADDR,out=FILE[,profile=FILE])\n",

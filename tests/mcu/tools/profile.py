@@ -46,6 +46,9 @@ def main():
     ap.add_argument("--nm", default="arm-none-eabi-nm")
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--top", type=int, default=25)
+    ap.add_argument("--every", type=int, default=1,
+                    help="profile only every N-th step (10 with --phase 0: the 10 ms runs)")
+    ap.add_argument("--phase", type=int, default=0, help="which step of each --every group")
     args = ap.parse_args()
 
     begin = address_of(args.nm, args.elf, "dct_mark_begin")
@@ -54,7 +57,8 @@ def main():
         windows_path = os.path.join(tmp, "windows.txt")
         profile_path = os.path.join(tmp, "profile.txt")
         plugin = (f"{args.plugin},begin={begin},end={end},out={windows_path},"
-                  f"profile={profile_path}")
+                  f"profile={profile_path},profile_mod={args.every},"
+                  f"profile_rem={(args.phase + 1) % args.every}")
         run = subprocess.run(["timeout", "300", args.qemu, "-M", args.machine, "-nographic",
                               "-monitor", "none", "-serial", "none", "-semihosting-config",
                               f"enable=on,target=native,arg=replay,arg={args.record}",
@@ -75,7 +79,7 @@ def main():
         i = bisect.bisect_right(starts, addr) - 1
         name = syms[i][2] if i >= 0 else f"0x{addr:x}"
         per_fn[name] = per_fn.get(name, 0) + c
-    steps = max(len(windows) - 1, 1)
+    steps = max(sum(1 for k in range(len(windows) - 1) if k % args.every == args.phase), 1)
     total = sum(per_fn.values())
     print(f"{steps} steps, {total} instructions in windows, {total / steps:.0f} per step")
     print(f"{'per step':>9} {'share':>6}  function")

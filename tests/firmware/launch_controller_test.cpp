@@ -74,6 +74,22 @@ TYPED_TEST(LaunchTest, ReadyHoldsWithTheBrakeAndKeepsClutchesOpen) {
   EXPECT_FALSE(this->ctl.state().throttle_active);
 }
 
+TYPED_TEST(LaunchTest, OptionalCreepEngagesClutchOneOnlyWithTheBrakeReleased) {
+  CalibrationBlock c = DefaultCalibration();
+  c.Set(Param::kCreepTorque_Nm, 20.0F);
+  this->p = DeriveParams<TypeParam>(c);
+  this->ctl.Reset(this->p);
+  this->Set(84, 0, 84, 10, 0.0, true);
+  this->Run(20);
+  EXPECT_EQ(this->current(0), 0.0);  // brake held: no creep
+  this->in.brake_pressed = false;
+  this->Run(20);
+  EXPECT_EQ(this->phase(), Phase::kReady);
+  EXPECT_NEAR(this->torque(0), 20.0, 1e-4);
+  EXPECT_GT(this->current(0), 0.2);  // above the kiss current
+  EXPECT_EQ(this->current(1), 0.0);
+}
+
 TYPED_TEST(LaunchTest, ReadyToFillPulseThenKissPointThenSlip) {
   this->Set(84, 0, 84, 10, 0.5, false);
   this->Run(1);

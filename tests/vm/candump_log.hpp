@@ -17,7 +17,7 @@ struct LoggedFrame {
   bool remote = false;             // `ID#R`
   std::vector<std::uint8_t> data;  // payload bytes
   std::string iface;
-  std::string timestamp;           // as written, seconds with a fraction
+  std::string timestamp;  // as written, seconds with a fraction
 
   // Same frame on the bus: identifier, kind and payload; interface and time do not count.
   [[nodiscard]] bool same_frame(const LoggedFrame& other) const {

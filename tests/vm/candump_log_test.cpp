@@ -41,11 +41,11 @@ TEST(CandumpLine, SameFrameIgnoresTimeAndInterface) {
 }
 
 TEST(CandumpLine, RejectsWhatIsNotAClassicFrameLine) {
-  for (const char* bad : {"", "garbage", "(1.0) vcan0", "1.000000 vcan0 123#00",
-                          "(1.000000) vcan0 123#0", "(1.000000) vcan0 800#00",
-                          "(1.000000) vcan0 12#00", "(1.000000) vcan0 123#001122334455667788",
-                          "(1.000000) vcan0 123##100", "(1.000000) vcan0 123#XY",
-                          "(1.000000) vcan0 123#00 R", "(1.000000)  vcan0 123#00"}) {
+  for (const char* bad :
+       {"", "garbage", "(1.0) vcan0", "1.000000 vcan0 123#00", "(1.000000) vcan0 123#0",
+        "(1.000000) vcan0 800#00", "(1.000000) vcan0 12#00",
+        "(1.000000) vcan0 123#001122334455667788", "(1.000000) vcan0 123##100",
+        "(1.000000) vcan0 123#XY", "(1.000000) vcan0 123#00 R", "(1.000000)  vcan0 123#00"}) {
     EXPECT_FALSE(parse_candump_line(bad).has_value()) << "accepted: '" << bad << "'";
   }
 }

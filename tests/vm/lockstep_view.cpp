@@ -71,11 +71,24 @@ LockstepView ReduceToLockstepView(const std::vector<LoggedFrame>& bus) {
   return view;
 }
 
+std::vector<LoggedFrame> WithoutProtocolFrames(const std::vector<LoggedFrame>& frames) {
+  std::vector<LoggedFrame> out;
+  for (const LoggedFrame& f : frames) {
+    const bool protocol =
+        !f.extended && !f.remote && (f.id == can::kSilSync.id || f.id == can::kSilAck.id);
+    if (!protocol) {
+      out.push_back(f);
+    }
+  }
+  return out;
+}
+
 std::vector<LoggedFrame> SentBy(const std::vector<LoggedFrame>& frames, can::Node sender) {
   std::vector<LoggedFrame> out;
   for (const LoggedFrame& f : frames) {
     const can::MessageSpec* spec = f.extended || f.remote ? nullptr : can::FindMessage(f.id);
-    const bool protocol = spec != nullptr && (spec->id == can::kSilSync.id || spec->id == can::kSilAck.id);
+    const bool protocol =
+        spec != nullptr && (spec->id == can::kSilSync.id || spec->id == can::kSilAck.id);
     if (spec != nullptr && !protocol && spec->sender == sender) {
       out.push_back(f);
     }

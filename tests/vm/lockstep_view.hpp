@@ -22,11 +22,16 @@ struct LockstepView {
   std::size_t acks = 0;             // SIL_ACK frames seen
   std::size_t resent_plant_blocks = 0;
   std::size_t resent_tcu_blocks = 0;
-  std::size_t unknown_frames = 0;        // identifiers the catalogue does not know
-  std::size_t unterminated_frames = 0;   // frames after the last SYNC/ACK of their sender
+  std::size_t unknown_frames = 0;       // identifiers the catalogue does not know
+  std::size_t unterminated_frames = 0;  // frames after the last SYNC/ACK of their sender
 };
 
 [[nodiscard]] LockstepView ReduceToLockstepView(const std::vector<LoggedFrame>& bus);
+
+// The frames without SIL_SYNC/SIL_ACK (bus.log leaves them out today; this keeps the
+// comparison right if it ever records them).
+[[nodiscard]] std::vector<LoggedFrame> WithoutProtocolFrames(
+    const std::vector<LoggedFrame>& frames);
 
 // The frames of one sender, in order, without SIL_SYNC/SIL_ACK (catalogue sender; unknown
 // identifiers belong to none).

@@ -52,16 +52,16 @@ TEST(LockstepView, DropsOnlyTheProtocolFramesOfACleanRun) {
 }
 
 TEST(LockstepView, KeepsTheFirstCopyOfAResentStartupTick) {
-  const auto v = ReduceToLockstepView(
-      Frames({"100#01", Sync(0), "100#01", Sync(0), "0A0#03", Ack(0)}));
+  const auto v =
+      ReduceToLockstepView(Frames({"100#01", Sync(0), "100#01", Sync(0), "0A0#03", Ack(0)}));
   EXPECT_EQ(Joined(v.frames), "100#01 0A0#03");
   EXPECT_EQ(v.resent_plant_blocks, 1U);
 }
 
 TEST(LockstepView, DropsATcuAnswerResentForADuplicateSyncEvenWhenInterleaved) {
-  const auto v = ReduceToLockstepView(Frames({"100#01", Sync(0), "0A0#02", Ack(0), "100#01",
-                                              Sync(0), "100#03", Sync(1), "0A0#02", Ack(0),
-                                              "0A0#04", Ack(1)}));
+  const auto v =
+      ReduceToLockstepView(Frames({"100#01", Sync(0), "0A0#02", Ack(0), "100#01", Sync(0), "100#03",
+                                   Sync(1), "0A0#02", Ack(0), "0A0#04", Ack(1)}));
   EXPECT_EQ(Joined(v.frames), "100#01 0A0#02 100#03 0A0#04");
   EXPECT_EQ(v.resent_plant_blocks, 1U);
   EXPECT_EQ(v.resent_tcu_blocks, 1U);
@@ -79,6 +79,11 @@ TEST(LockstepView, KeepsUnknownAndUnterminatedFramesSoTheyCannotHide) {
   EXPECT_EQ(Joined(v.frames), "123#AA 100#01 100#02");
   EXPECT_EQ(v.unknown_frames, 1U);
   EXPECT_EQ(v.unterminated_frames, 1U);
+}
+
+TEST(LockstepView, WithoutProtocolFramesKeepsEverythingElseInOrder) {
+  const auto all = Frames({"100#01", Sync(0), "0A0#02", Ack(0), "123#AA", "7E1#00"});
+  EXPECT_EQ(Joined(WithoutProtocolFrames(all)), "100#01 0A0#02 123#AA 7E1#00");
 }
 
 TEST(LockstepView, SentBySplitsBySenderWithoutProtocolFrames) {

@@ -30,7 +30,9 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-bool exists(const std::string& path) { return std::ifstream(path).good(); }
+bool exists(const std::string& path) {
+  return std::ifstream(path).good();
+}
 
 // `name value` lines (the share's `steps` and the run's `timings`).
 std::map<std::string, std::string> read_pairs(const std::string& path) {
@@ -87,7 +89,6 @@ class VmCheck : public ::testing::Test {
   }
 
  public:
-
   static std::string step_status(const std::string& step) {
     const auto steps = read_pairs(kShare + "/steps");
     const auto it = steps.find(step);
@@ -103,8 +104,8 @@ TEST_F(VmCheck, GuestBootedRanItsJobAndReportedThroughQemu) {
   ASSERT_TRUE(exists(kOut + "/vm-status"))
       << "vm-check never started the VM (exit " << script_status_
       << "): qemu or Debian's kernel package missing? Its message is printed above.";
-  EXPECT_EQ(read_file(kOut + "/vm-status"), "0\n")
-      << "run-vm failed; guest console:\n" << read_file(kShare + "/console.log");
+  EXPECT_EQ(read_file(kOut + "/vm-status"), "0\n") << "run-vm failed; guest console:\n"
+                                                   << read_file(kShare + "/console.log");
   EXPECT_TRUE(exists(kShare + "/boot-seconds")) << "the guest never mounted the 9p share";
 }
 
@@ -120,13 +121,14 @@ TEST_F(VmCheck, SocketcanTransportTestsPassedInsideTheGuest) {
   EXPECT_EQ(xml_root_attribute(xml, "failures"), "0") << xml;
   EXPECT_EQ(xml_root_attribute(xml, "errors"), "0") << xml;
   EXPECT_EQ(xml.find("result=\"skipped\""), std::string::npos)
-      << "socketcan_test skipped tests where AF_CAN exists:\n" << xml;
+      << "socketcan_test skipped tests where AF_CAN exists:\n"
+      << xml;
 }
 
 void expect_sil_run_succeeded(const std::string& name) {
   const std::string dir = kShare + "/" + name;
-  EXPECT_EQ(VmCheck::step_status(name), "0")
-      << "dct-sil " << name << " failed in the guest:\n" << read_file(kShare + "/" + name + ".log");
+  EXPECT_EQ(VmCheck::step_status(name), "0") << "dct-sil " << name << " failed in the guest:\n"
+                                             << read_file(kShare + "/" + name + ".log");
   const std::string metrics = read_file(dir + "/metrics.json");
   ASSERT_FALSE(metrics.empty()) << dir << "/metrics.json missing";
   const auto parsed = nlohmann::json::parse(metrics, nullptr, false);
@@ -137,8 +139,10 @@ void expect_sil_run_succeeded(const std::string& name) {
 
 TEST_F(VmCheck, LockstepSilSucceededOverSocketcan) {
   expect_sil_run_succeeded("lockstep");
-  const auto vm = nlohmann::json::parse(read_file(kShare + "/lockstep/metrics.json"), nullptr, false);
-  const auto host = nlohmann::json::parse(read_file(kOut + "/host-udp/metrics.json"), nullptr, false);
+  const auto vm =
+      nlohmann::json::parse(read_file(kShare + "/lockstep/metrics.json"), nullptr, false);
+  const auto host =
+      nlohmann::json::parse(read_file(kOut + "/host-udp/metrics.json"), nullptr, false);
   ASSERT_FALSE(vm.is_discarded() || host.is_discarded());
   const auto ticks = nlohmann::json::json_pointer("/run/lockstep/ticks");
   ASSERT_TRUE(vm.contains(ticks) && host.contains(ticks)) << vm.dump(2);
@@ -149,7 +153,8 @@ TEST_F(VmCheck, LockstepSilSucceededOverSocketcan) {
 TEST_F(VmCheck, RealtimeSilSucceededOverSocketcan) {
   expect_sil_run_succeeded("realtime");
   // Under TCG emulation the guest cannot keep 1 kHz: report how far it got, do not judge it.
-  const auto m = nlohmann::json::parse(read_file(kShare + "/realtime/metrics.json"), nullptr, false);
+  const auto m =
+      nlohmann::json::parse(read_file(kShare + "/realtime/metrics.json"), nullptr, false);
   if (!m.is_discarded() && m.contains("run")) {
     std::cout << "vm_check: realtime in the guest: " << m["run"].dump() << std::endl;
   }
@@ -157,7 +162,8 @@ TEST_F(VmCheck, RealtimeSilSucceededOverSocketcan) {
 
 TEST_F(VmCheck, LockstepTraceInGuestIsBitIdenticalToHostUdpRun) {
   ASSERT_EQ(read_file(kOut + "/host-udp-status"), "0\n")
-      << "the host reference run over UDP failed:\n" << read_file(kOut + "/host-udp.log");
+      << "the host reference run over UDP failed:\n"
+      << read_file(kOut + "/host-udp.log");
   const std::string vm = read_file(kShare + "/lockstep/trace.csv");
   const std::string host = read_file(kOut + "/host-udp/trace.csv");
   ASSERT_FALSE(vm.empty());
@@ -171,8 +177,8 @@ TEST_F(VmCheck, LockstepTraceInGuestIsBitIdenticalToHostUdpRun) {
     ADD_FAILURE() << "trace.csv differs (vm " << vm.size() << " bytes, host " << host.size()
                   << " bytes), first at byte " << i << ", line " << line;
   }
-  std::cout << "vm_check: lockstep trace.csv " << vm.size() << " bytes, identical: "
-            << (vm == host ? "yes" : "no") << std::endl;
+  std::cout << "vm_check: lockstep trace.csv " << vm.size()
+            << " bytes, identical: " << (vm == host ? "yes" : "no") << std::endl;
 }
 
 struct Logs {
@@ -208,13 +214,13 @@ TEST_F(VmCheck, RealCandumpAndBusLogHoldTheSameLockstepFrames) {
   const Logs logs = read_logs("lockstep");
   const LockstepView view = ReduceToLockstepView(logs.candump.frames);
   std::cout << "vm_check: lockstep: candump saw " << logs.candump.frames.size() << " frames ("
-            << view.syncs << " SIL_SYNC, " << view.acks << " SIL_ACK, "
-            << view.resent_plant_blocks << " resent plant ticks, " << view.resent_tcu_blocks
+            << view.syncs << " SIL_SYNC, " << view.acks << " SIL_ACK, " << view.resent_plant_blocks
+            << " resent plant ticks, " << view.resent_tcu_blocks
             << " resent TCU answers); bus.log holds " << logs.bus.frames.size() << std::endl;
   EXPECT_EQ(view.unknown_frames, 0U) << "frames of neither side on vcan0";
   EXPECT_EQ(view.unterminated_frames, 0U) << "frames after the last SIL_SYNC/SIL_ACK";
   EXPECT_GT(view.syncs, 0U) << "no SIL_SYNC on vcan0: not a lockstep run?";
-  const auto& bus = logs.bus.frames;
+  const auto bus = WithoutProtocolFrames(logs.bus.frames);
   const std::size_t i = first_difference(view.frames, bus);
   EXPECT_EQ(view.frames.size(), bus.size()) << "frame counts differ";
   EXPECT_TRUE(i == view.frames.size() && i == bus.size())
@@ -242,8 +248,8 @@ TEST_F(VmCheck, RealCandumpAndBusLogAgreeOnTheRealtimeRun) {
       << "plant frames differ at " << p << ": candump " << frame_at(wire_plant, p) << ", bus.log "
       << frame_at(log_plant, p);
   const std::size_t t = first_difference(log_tcu, wire_tcu);
-  EXPECT_EQ(t, log_tcu.size()) << "bus.log's TCU frames are not what was on the wire, from "
-                               << t << ": bus.log " << frame_at(log_tcu, t) << ", candump "
+  EXPECT_EQ(t, log_tcu.size()) << "bus.log's TCU frames are not what was on the wire, from " << t
+                               << ": bus.log " << frame_at(log_tcu, t) << ", candump "
                                << frame_at(wire_tcu, t);
   EXPECT_FALSE(log_tcu.empty()) << "the plant received no TCU frame in real time";
 }

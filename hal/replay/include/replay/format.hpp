@@ -47,7 +47,7 @@ inline constexpr std::uint32_t kNominalTickPeriod_us = 1000;
 // a message, never truncated.
 inline constexpr std::size_t kMaxInputsPerStep = 16;
 inline constexpr std::size_t kMaxOutputsPerStep = 16;
-inline constexpr std::size_t kMaxNvBytes = 2048;
+inline constexpr std::size_t kMaxNvBytes = 1024;  // the calibration block is 308 B
 
 enum class Arithmetic : std::uint8_t { kUnknown = 0, kFloat = 1, kFixed = 2 };
 
@@ -168,7 +168,7 @@ enum class HeaderError : std::uint8_t { kNone, kBadMagic, kBadVersion, kBadSize,
     case HeaderError::kBadSize:
       return "replay header size is not 32";
     case HeaderError::kNvTooLarge:
-      return "NV image larger than the replay limit (2048 bytes)";
+      return "NV image larger than the replay limit (1024 bytes)";
   }
   return "unknown header error";
 }

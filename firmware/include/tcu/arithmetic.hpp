@@ -40,6 +40,8 @@ struct FloatArith {
   using RatioPerSpeed = float;       // 1/(rad/s)
   using Time = float;                // s
   using Inertia = float;             // kg m^2
+  using InverseInertia = float;      // 1/(kg m^2)
+  using InverseTime = float;         // 1/s
   using SpeedGain = float;           // Nm/(rad/s)
   using PressurePerTorque = float;   // Pa/Nm
   using CurrentPerPressure = float;  // A/Pa
@@ -59,6 +61,8 @@ struct FixedArith {
   using RatioPerSpeed = fx::Q<28>;       // +-8 1/(rad/s)
   using Time = fx::Q<24>;                // +-128 s, 6e-8 s
   using Inertia = fx::Q<26>;             // +-32 kg m^2
+  using InverseInertia = fx::Q<26>;      // +-32 1/(kg m^2)
+  using InverseTime = fx::Q<26>;         // +-32 1/s
   using SpeedGain = fx::Q<20>;           // +-2048 Nm/(rad/s)
   using PressurePerTorque = fx::Q<12>;   // +-524288 Pa/Nm
   using CurrentPerPressure = fx::Q<30>;  // +-2 A/Pa (slopes ~1e-7 A/Pa: 107 counts; tables
@@ -91,17 +95,17 @@ template <class T>
 }
 
 template <class To, class From>
-[[nodiscard]] constexpr To Cast(From x) {
+[[nodiscard]] constexpr DCT_TCU_INLINE To Cast(From x) {
   if constexpr (std::is_same_v<To, float>) {
     static_assert(std::is_same_v<From, float>, "Cast<float>: from float only");
     return x;
   } else {
     static_assert(fx::IsQ<To>::value, "Cast<T>: float or fx::Q<F>");
     if constexpr (fx::IsQ<From>::value) {
-      return To::FromRaw(fx::Rescale32(x.raw(), From::kFracBits, To::kFracBits));
+      return To::FromRaw(fx::Rescale32<From::kFracBits, To::kFracBits>(x.raw()));
     } else {
       static_assert(std::is_same_v<From, fx::Wide<From::kFracBits>>, "Cast: Q or Wide");
-      return To::FromRaw(fx::Rescale32(x.raw, From::kFracBits, To::kFracBits));
+      return To::FromRaw(fx::Rescale32<From::kFracBits, To::kFracBits>(x.raw));
     }
   }
 }
@@ -178,7 +182,7 @@ template <class T, class S>
     constexpr std::int64_t kScaleQ32 = detail::RoundToInt64(S::kScale * detail::Pow2(32));
     constexpr std::int64_t kOffsetQ32 = detail::RoundToInt64(S::kOffset * detail::Pow2(32));
     static_assert(kScaleQ32 > 0 && kScaleQ32 < (std::int64_t{1} << 42), "scale range");
-    return T::FromRaw(fx::Rescale32(std::int64_t{raw} * kScaleQ32 + kOffsetQ32, 32, T::kFracBits));
+    return T::FromRaw(fx::Rescale32<32, T::kFracBits>(std::int64_t{raw} * kScaleQ32 + kOffsetQ32));
   }
 }
 
@@ -202,7 +206,8 @@ template <class S, class T>
     const float r = (x - kOffset) * kInv;
     if (r <= static_cast<float>(S::kRawMin)) return static_cast<std::int32_t>(S::kRawMin);
     if (r >= static_cast<float>(S::kRawMax)) return static_cast<std::int32_t>(S::kRawMax);
-    raw = static_cast<std::int64_t>(r >= 0.0F ? r + 0.5F : r - 0.5F);
+    // Clamped above, so the rounded value fits an int32: one vcvt, no soft-double f2lz.
+    raw = static_cast<std::int32_t>(r >= 0.0F ? r + 0.5F : r - 0.5F);
   } else {
     constexpr int kK = detail::InverseFracBits(kInverse);
     constexpr std::int64_t kInvQ = detail::RoundToInt64(kInverse * detail::Pow2(kK));

@@ -54,7 +54,9 @@ struct ControllerParams {
   typename A::Ratio handback_step{};  // per 10 ms tick
   typename A::Ratio handback_tolerance{};
   // synchronisation, lock-up, abort
-  typename A::Inertia vehicle_inertia{};  // kg m^2 at input shaft 1
+  typename A::Inertia vehicle_inertia{};             // kg m^2 at input shaft 1
+  typename A::InverseInertia inv_engine_inertia{};   // 1/(kg m^2)
+  typename A::InverseInertia inv_vehicle_inertia{};  // 1/(kg m^2)
   typename A::Ratio engine_over_vehicle_inertia{};
   typename A::Ratio gear2_to_1{};  // i2 / i1
   typename A::Time sync_time{};
@@ -130,6 +132,10 @@ template <class A>
       FromFloat<typename T::Ratio>(get(Param::kHandbackRate_per_s) * kStrategyTaskPeriod_s);
   r.handback_tolerance = FromFloat<typename T::Ratio>(get(Param::kHandbackTolerance));
   r.vehicle_inertia = FromFloat<typename T::Inertia>(get(Param::kVehicleInertia_kg_m2));
+  r.inv_engine_inertia =
+      FromFloat<typename T::InverseInertia>(1.0F / get(Param::kEngineInertia_kg_m2));
+  r.inv_vehicle_inertia =
+      FromFloat<typename T::InverseInertia>(1.0F / get(Param::kVehicleInertia_kg_m2));
   r.engine_over_vehicle_inertia = FromFloat<typename T::Ratio>(get(Param::kEngineInertia_kg_m2) /
                                                                get(Param::kVehicleInertia_kg_m2));
   r.gear2_to_1 = FromFloat<typename T::Ratio>(get(Param::kGear2To1Ratio));

@@ -27,21 +27,28 @@ namespace dct::tcu::fx {
 inline constexpr std::int32_t kRawMax = std::numeric_limits<std::int32_t>::max();
 inline constexpr std::int32_t kRawMin = -kRawMax;  // symmetric range
 
-[[nodiscard]] constexpr std::int32_t Saturate32(std::int64_t v) {
+// The helpers below are tiny and on every path: always inlined, so that shift amounts are
+// constants and nothing calls a 64-bit division routine (__aeabi_ldivmod on a Cortex-M).
+#define DCT_TCU_INLINE inline __attribute__((always_inline))
+
+[[nodiscard]] constexpr DCT_TCU_INLINE std::int32_t Saturate32(std::int64_t v) {
   if (v > kRawMax) return kRawMax;
   if (v < kRawMin) return kRawMin;
   return static_cast<std::int32_t>(v);
 }
 
-// v / 2^n rounded half away from zero, for 0 <= n <= 62 and |v| < 2^63 - 2^62.
-[[nodiscard]] constexpr std::int64_t ShiftRightRound(std::int64_t v, int n) {
+// v / 2^n rounded half away from zero, for |v| < 2^62: shifts of non-negative values only
+// (no division, no implementation-defined shift of a negative value).
+[[nodiscard]] constexpr DCT_TCU_INLINE std::int64_t ShiftRightRound(std::int64_t v, int n) {
   if (n <= 0) return v;
-  const std::int64_t half = std::int64_t{1} << (n - 1);
-  return v >= 0 ? (v + half) / (std::int64_t{1} << n) : -((-v + half) / (std::int64_t{1} << n));
+  if (n >= 63) return 0;
+  const std::uint64_t half = std::uint64_t{1} << (n - 1);
+  if (v >= 0) return static_cast<std::int64_t>((static_cast<std::uint64_t>(v) + half) >> n);
+  return -static_cast<std::int64_t>((static_cast<std::uint64_t>(-v) + half) >> n);
 }
 
 // v * 2^n saturated to the int32 range, for 0 <= n <= 62 (no shift of negative values).
-[[nodiscard]] constexpr std::int32_t ShiftLeftSaturate32(std::int64_t v, int n) {
+[[nodiscard]] constexpr DCT_TCU_INLINE std::int32_t ShiftLeftSaturate32(std::int64_t v, int n) {
   if (v == 0 || n <= 0) return Saturate32(v);
   const std::int64_t limit = std::int64_t{kRawMax} >> (n > 31 ? 31 : n);
   if (v > limit) return kRawMax;
@@ -49,10 +56,14 @@ inline constexpr std::int32_t kRawMin = -kRawMax;  // symmetric range
   return Saturate32(v * (std::int64_t{1} << n));
 }
 
-// Rescale a raw value from 2^-from to 2^-to fractional bits, saturating to int32.
-[[nodiscard]] constexpr std::int32_t Rescale32(std::int64_t raw, int from, int to) {
-  return from >= to ? Saturate32(ShiftRightRound(raw, from - to))
-                    : ShiftLeftSaturate32(raw, to - from);
+// Rescale a raw value from 2^-kFrom to 2^-kTo fractional bits, saturating to int32.
+template <int kFrom, int kTo>
+[[nodiscard]] constexpr DCT_TCU_INLINE std::int32_t Rescale32(std::int64_t raw) {
+  if constexpr (kFrom >= kTo) {
+    return Saturate32(ShiftRightRound(raw, kFrom - kTo));
+  } else {
+    return ShiftLeftSaturate32(raw, kTo - kFrom);
+  }
 }
 
 template <int kFrac>
@@ -62,7 +73,7 @@ class Q {
   static constexpr int kFracBits = kFrac;
 
   constexpr Q() = default;
-  [[nodiscard]] static constexpr Q FromRaw(std::int32_t raw) {
+  [[nodiscard]] static constexpr DCT_TCU_INLINE Q FromRaw(std::int32_t raw) {
     Q q;
     q.raw_ = raw < kRawMin ? kRawMin : raw;
     return q;
@@ -71,13 +82,13 @@ class Q {
   [[nodiscard]] static constexpr Q Lowest() { return FromRaw(kRawMin); }
   [[nodiscard]] constexpr std::int32_t raw() const { return raw_; }
 
-  friend constexpr Q operator+(Q a, Q b) {
+  friend constexpr DCT_TCU_INLINE Q operator+(Q a, Q b) {
     return FromRaw(Saturate32(std::int64_t{a.raw_} + b.raw_));
   }
-  friend constexpr Q operator-(Q a, Q b) {
+  friend constexpr DCT_TCU_INLINE Q operator-(Q a, Q b) {
     return FromRaw(Saturate32(std::int64_t{a.raw_} - b.raw_));
   }
-  friend constexpr Q operator-(Q a) { return FromRaw(-a.raw_); }
+  friend constexpr DCT_TCU_INLINE Q operator-(Q a) { return FromRaw(-a.raw_); }
   constexpr Q& operator+=(Q b) { return *this = *this + b; }
   constexpr Q& operator-=(Q b) { return *this = *this - b; }
   friend constexpr bool operator==(Q a, Q b) { return a.raw_ == b.raw_; }
@@ -103,7 +114,7 @@ struct Wide {
 };
 
 template <int kA, int kB>
-[[nodiscard]] constexpr Wide<kA + kB> operator*(Q<kA> a, Q<kB> b) {
+[[nodiscard]] constexpr DCT_TCU_INLINE Wide<kA + kB> operator*(Q<kA> a, Q<kB> b) {
   return Wide<kA + kB>{std::int64_t{a.raw()} * std::int64_t{b.raw()}};
 }
 

@@ -53,6 +53,7 @@ struct ControllerState {
   // synchronisation
   Speed sync_slip0{};
   typename A::Time sync_duration{};
+  typename A::InverseTime sync_inv_duration{};  // 1 / sync_duration, once at entry
   typename A::Time sync_elapsed{};
   std::uint32_t lock_ticks = 0;
   // rate estimation rings (clutch 1 slip and hub 1 speed)

@@ -201,8 +201,8 @@ template <class A>
 typename A::Accel LaunchController<A>::ModelSlipRate(const ControllerParams<A>& p) const {
   using Accel = typename A::Accel;
   const Torque hub_torque = Cast<Torque>(HubTorqueFactor(p) * s_.total_torque);
-  return Div<Accel>(s_.engine_torque - s_.total_torque, p.engine_inertia) -
-         Div<Accel>(hub_torque, p.vehicle_inertia);
+  return Cast<Accel>((s_.engine_torque - s_.total_torque) * p.inv_engine_inertia) -
+         Cast<Accel>(hub_torque * p.inv_vehicle_inertia);
 }
 
 // Total clutch torque from a speed error (positive: the drum side is too fast, so more clutch
@@ -262,6 +262,8 @@ void LaunchController<A>::StepSlip(const SensorInputs<A>& in, const ControllerPa
   s_.sync_slip0 = slip0;
   s_.sync_duration =
       Clamp(Div<typename A::Time>(slip0 + slip0, decel), p.sync_time_min, p.sync_time_max);
+  constexpr typename A::Time kOneSecond = Lit<typename A::Time>(1.0);
+  s_.sync_inv_duration = Div<typename A::InverseTime>(kOneSecond, s_.sync_duration);
   s_.sync_elapsed = typename A::Time{};
   // The model feed-forward reproduces the present torque at tau = 0 by construction, so the
   // slip-phase integrator (a bias in engine-speed terms) starts again from zero.
@@ -280,11 +282,11 @@ void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerPa
   constexpr Time kPeriod = Lit<Time>(lc_detail::kClutchTaskPeriod_s);
   constexpr Ratio kOne = Lit<Ratio>(1.0);
   s_.sync_elapsed = Min(s_.sync_elapsed + kPeriod, s_.sync_duration);
-  const Ratio r = Max(kOne - Div<Ratio>(s_.sync_elapsed, s_.sync_duration), Ratio{});
+  const Ratio r = Max(kOne - Cast<Ratio>(s_.sync_elapsed * s_.sync_inv_duration), Ratio{});
   const Speed slip_target = Cast<Speed>(Cast<Ratio>(r * r) * s_.sync_slip0);
   const Speed r_slip0 = Cast<Speed>(r * s_.sync_slip0);
   const typename A::Accel slip_target_rate =
-      -Div<typename A::Accel>(r_slip0 + r_slip0, s_.sync_duration);
+      -Cast<typename A::Accel>((r_slip0 + r_slip0) * s_.sync_inv_duration);
   s_.share = Max(s_.share - p.share_release_step, Ratio{});
   const Speed slip = RingMean(s_.slip_ring);
   s_.target = RingMean(s_.hub_ring) + slip_target;

@@ -17,6 +17,7 @@ struct SignalScale {
   static constexpr std::int64_t kRawMin = can::RawMinimum(kSpec);
   static constexpr std::int64_t kRawMax = can::RawMaximum(kSpec);
   static_assert(kRawMin >= 0 || kSpec.is_signed, "unsigned field with a negative raw minimum");
+  static_assert(kRawMin >= -2147483647 && kRawMax <= 2147483647, "raw range fits an int32");
 };
 
 // The raw field of a received payload, and whether it lies in the declared range.

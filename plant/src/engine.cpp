@@ -29,7 +29,7 @@ double Filling(const EngineParams& e, double throttle, double w) {
 
 double Drag_Nm(const EngineParams& e, double w) {
   return (e.drag_torque_Nm + e.drag_coefficient_Nm_s_rad * std::abs(w)) *
-         std::tanh(w / e.drag_smoothing_rad_s);
+         SmoothSign(w / e.drag_smoothing_rad_s);
 }
 
 double MeanTorque_Nm(const EngineParams& e, double throttle, double w) {

@@ -2,6 +2,18 @@
 // Engine torque model (docs/plant-model.md section "Engine"). Internal to the plant.
 #include "plant/params.hpp"
 
+#include <cmath>
+
+namespace dct::plant {
+// tanh(x), skipping the call where tanh is exactly +-1 in double precision (|x| > 19.1).
+inline double SmoothSign(double x) {
+  constexpr double kSaturated = 20.0;
+  if (x > kSaturated) return 1.0;
+  if (x < -kSaturated) return -1.0;
+  return std::tanh(x);
+}
+}  // namespace dct::plant
+
 namespace dct::plant::engine {
 
 // Closed-throttle drag (friction + pumping), signed with the speed (Nm, positive opposes).

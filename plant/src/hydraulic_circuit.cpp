@@ -13,12 +13,23 @@ HydraulicCircuit::HydraulicCircuit(const HydraulicParams& h, const ClutchParams&
       preload_N_(c.return_spring_preload_N),
       spring_rate_(c.return_spring_rate_N_m),
       pack_rate_(c.pack_stiffness_N_m),
+      clearance_m_(c.clearance_m),
       step_s_(step_s),
       driver_factor_(1.0 - std::exp(-step_s / h.driver_time_constant_s)),
       orifice_k_(h.discharge_coefficient * std::sqrt(2.0 / h.oil_density_kg_m3)) {
-  for (int i = 0; i < kTablePoints; ++i) {
-    fluid_table_[static_cast<std::size_t>(i)] =
-        FluidCompliance_m3_Pa(kTableMax_Pa * i / (kTablePoints - 1));
+  // Stored volume V(p) = integral of the compliance: oil + air numerically (smooth), piston
+  // and damper exactly (piecewise linear). Pressure steps through V, so a compliance jump
+  // (kiss point, damper stops) cannot create or destroy oil.
+  constexpr int kSubSamples = 4;  // midpoint rule per cell for the smooth oil + air part
+  double fluid = 0.0;
+  volume_[0] = 0.0;
+  for (int i = 1; i < kTablePoints; ++i) {
+    const double p0 = kCell_Pa * (i - 1);
+    for (int k = 0; k < kSubSamples; ++k) {
+      fluid +=
+          FluidCompliance_m3_Pa(p0 + kCell_Pa * (k + 0.5) / kSubSamples) * kCell_Pa / kSubSamples;
+    }
+    volume_[static_cast<std::size_t>(i)] = fluid + MechanicalVolume_m3(kCell_Pa * i);
   }
 }
 
@@ -34,6 +45,26 @@ double HydraulicCircuit::FluidCompliance_m3_Pa(double p) const {
   return h_.control_volume_m3 / beta_eff;
 }
 
+double HydraulicCircuit::PistonTravel_m(double p) const {
+  const double force = area_ * p;
+  if (force <= preload_N_) return 0.0;
+  if (force <= kiss_force_N_) {
+    return spring_rate_ > 0.0 ? (force - preload_N_) / spring_rate_ : clearance_m_;
+  }
+  return clearance_m_ + (force - kiss_force_N_) / (spring_rate_ + pack_rate_);
+}
+
+double HydraulicCircuit::MechanicalVolume_m3(double p) const {
+  double v = area_ * PistonTravel_m(p);
+  if (h_.damper_enabled) {
+    const double travel =
+        std::clamp((p - h_.damper_preload_Pa) * h_.damper_area_m2 / h_.damper_spring_rate_N_m, 0.0,
+                   h_.damper_travel_m);
+    v += h_.damper_area_m2 * travel;
+  }
+  return v;
+}
+
 double HydraulicCircuit::ClampForce_N(double p) const {
   const double excess = area_ * p - kiss_force_N_;
   if (excess <= 0.0) return 0.0;
@@ -41,27 +72,32 @@ double HydraulicCircuit::ClampForce_N(double p) const {
   return excess * pack_rate_ / (pack_rate_ + spring_rate_);
 }
 
+std::size_t HydraulicCircuit::Cell(double p) const {
+  const double u = std::clamp(p, 0.0, kTableMax_Pa) / kCell_Pa;
+  return std::min(static_cast<std::size_t>(u), std::size_t{kTablePoints - 2});
+}
+
 double HydraulicCircuit::Compliance_m3_Pa(double p) const {
-  // Oil and air: linear interpolation in the table (0.06 % error at 15.6 kPa spacing).
-  const double u = std::clamp(p, 0.0, kTableMax_Pa) * ((kTablePoints - 1) / kTableMax_Pa);
-  const auto i = std::min(static_cast<std::size_t>(u), std::size_t{kTablePoints - 2});
-  const double f = u - static_cast<double>(i);
-  double c = fluid_table_[i] + f * (fluid_table_[i + 1] - fluid_table_[i]);
-  // Piston: between preload and kiss on the return spring, then on spring + pack.
-  const double force = area_ * p;
-  if (force > preload_N_) {
-    c += area_ * area_ /
-         (force < kiss_force_N_ ? std::max(spring_rate_, 1e-9) : spring_rate_ + pack_rate_);
-  }
-  // Damper piston between its preload and its stop.
-  if (h_.damper_enabled) {
-    const double full =
-        h_.damper_preload_Pa + h_.damper_spring_rate_N_m * h_.damper_travel_m / h_.damper_area_m2;
-    if (p > h_.damper_preload_Pa && p < full) {
-      c += h_.damper_area_m2 * h_.damper_area_m2 / h_.damper_spring_rate_N_m;
-    }
-  }
-  return c;
+  const std::size_t i = Cell(p);
+  return (volume_[i + 1] - volume_[i]) / kCell_Pa;
+}
+
+double HydraulicCircuit::StoredVolume_m3(double p) const {
+  const std::size_t i = Cell(p);
+  return volume_[i] + (p - kCell_Pa * static_cast<double>(i)) * Compliance_m3_Pa(p);
+}
+
+double HydraulicCircuit::PressureAt_Pa(double v) const {
+  return PressureNear_Pa(v, kTablePoints / 2);
+}
+
+// Inverse of StoredVolume_m3, walking from a nearby cell (pressure moves little per step).
+double HydraulicCircuit::PressureNear_Pa(double v, std::size_t i) const {
+  if (v <= 0.0) return 0.0;
+  if (v >= volume_.back()) return kTableMax_Pa;
+  while (i > 0 && v < volume_[i]) --i;
+  while (i + 2 < kTablePoints && v >= volume_[i + 1]) ++i;
+  return kCell_Pa * (static_cast<double>(i) + (v - volume_[i]) / (volume_[i + 1] - volume_[i]));
 }
 
 namespace {
@@ -113,8 +149,9 @@ void HydraulicCircuit::Step(HydraulicState& s, double current_cmd_A, double supp
   double dq_dp = 0.0;
   const double q = NetFlow_m3_s(x_new, s.pressure_Pa, supply_Pa, &dq_dp);
   const double cp = Compliance_m3_Pa(s.pressure_Pa);
-  const double p_new = s.pressure_Pa + h * q / (cp - h * dq_dp);
-  s.pressure_Pa = std::clamp(p_new, 0.0, supply_Pa);  // no cavitation model: gauge >= 0
+  const double dv = h * q / (1.0 - h * dq_dp / cp);
+  const double p_new = PressureNear_Pa(StoredVolume_m3(s.pressure_Pa) + dv, Cell(s.pressure_Pa));
+  s.pressure_Pa = std::min(p_new, supply_Pa);  // >= 0: no cavitation model
 }
 
 double SteadyStatePressure_Pa(const PlantParams& p, double current_A) {

@@ -7,6 +7,29 @@
 #include "plant/plant.hpp"
 
 namespace dct::plant {
+namespace {
+
+// Contact k slips as w[kPos[k]] - w[kNeg[k]] (kNeg = -1: ground), the columns of g_ sparsely.
+constexpr int kPos[kNumContacts] = {kDrum, kDrum, kWheelHubLeft, kWheelHubRight};
+constexpr int kNeg[kNumContacts] = {kHub1, kHub2, -1, -1};
+
+template <class V>
+Eigen::Matrix<double, kNumContacts, 1> Slips(const V& w) {
+  Eigen::Matrix<double, kNumContacts, 1> s;
+  for (int k = 0; k < kNumContacts; ++k) s[k] = w[kPos[k]] - (kNeg[k] >= 0 ? w[kNeg[k]] : 0.0);
+  return s;
+}
+
+// f -= g t: contact torque t[k] decelerates the positive side, drives the negative side.
+template <class V>
+void ApplyContacts(V& f, const Eigen::Matrix<double, kNumContacts, 1>& t) {
+  for (int k = 0; k < kNumContacts; ++k) {
+    f[kPos[k]] -= t[k];
+    if (kNeg[k] >= 0) f[kNeg[k]] += t[k];
+  }
+}
+
+}  // namespace
 
 double Plant::SupplyPressure_Pa() const {
   const HydraulicParams& h = p_.hydraulics;
@@ -74,7 +97,7 @@ void Plant::Derivative(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Ve
     const double force =
         0.5 *
         (v.mass_kg * v.gravity_m_s2 *
-             (v.rolling_resistance * c.grade_cos * std::tanh(speed / v.rolling_smoothing_m_s) +
+             (v.rolling_resistance * c.grade_cos * SmoothSign(speed / v.rolling_smoothing_m_s) +
               c.grade_sin) +
          0.5 * v.air_density_kg_m3 * v.drag_area_m2 * speed * std::abs(speed));
     f[b] -= force * v.tyre_radius_m;
@@ -82,7 +105,7 @@ void Plant::Derivative(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Ve
   }
   power[kPowerRoad] = p_road;
   // Slipping contacts: kinetic friction, sign of the slip direction
-  const Eigen::Matrix<double, kNumContacts, 1> slip = g_.transpose() * w;
+  const Eigen::Matrix<double, kNumContacts, 1> slip = Slips(w);
   Eigen::Matrix<double, kNumContacts, 1> t = Eigen::Matrix<double, kNumContacts, 1>::Zero();
   for (int k = 0; k < kNumContacts; ++k) {
     if (c.mask >> k & 1U) continue;
@@ -90,12 +113,13 @@ void Plant::Derivative(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Ve
     const double mu = c.mu[i] != nullptr ? c.mu[i]->Eval(std::abs(slip[k])) : 1.0;
     t[k] = c.dir[i] * c.capacity[i] * mu;
   }
-  f -= g_ * t;
+  ApplyContacts(f, t);
   // Locked contacts: constraint torques from the equations of motion (W_LL lambda = b)
   if (c.mask != 0) {
-    const Eigen::Matrix<double, kNumContacts, 1> b = g_.transpose() * inv_inertia_.cwiseProduct(f);
+    const Vec acc = inv_inertia_.cwiseProduct(f);
+    const Eigen::Matrix<double, kNumContacts, 1> b = Slips(acc);
     const Eigen::Matrix<double, kNumContacts, 1> lambda = w_inv_[c.mask] * b;
-    f -= g_ * lambda;
+    ApplyContacts(f, lambda);
     t += lambda;
   }
   a = inv_inertia_.cwiseProduct(f);
@@ -117,7 +141,7 @@ std::array<double, kNumContacts> Plant::ContactTorques(const Ctx& c) const {
 
 double Plant::ContactSlip(int k) const {
   const Eigen::Map<const Vec> w(s_.speed_rad_s.data());
-  return g_.col(k).dot(w);
+  return w[kPos[k]] - (kNeg[k] >= 0 ? w[kNeg[k]] : 0.0);
 }
 
 void Plant::SetLocked(Ctx& c, int k, bool locked) {
@@ -193,8 +217,10 @@ void Plant::DetectLocks(Ctx& c) {
 void Plant::ProjectLocked(unsigned mask, int charged) {
   Eigen::Map<Vec> w(s_.speed_rad_s.data());
   const double before = KineticEnergy();
-  const Eigen::Matrix<double, kNumContacts, 1> impulse = w_inv_[mask] * (g_.transpose() * w);
-  w -= inv_inertia_.cwiseProduct(g_ * impulse);
+  const Eigen::Matrix<double, kNumContacts, 1> impulse = w_inv_[mask] * Slips(w);
+  Vec dw = Vec::Zero();
+  ApplyContacts(dw, impulse);
+  w += inv_inertia_.cwiseProduct(dw);
   if (charged < 0) {
     for (int k = 0; k < kNumContacts; ++k) {
       if (mask >> k & 1U) {

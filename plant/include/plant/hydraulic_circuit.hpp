@@ -29,23 +29,33 @@ class HydraulicCircuit {
   double ClampForce_N(double pressure_Pa) const;
   // Pressure at which the piston reaches the kiss point (Pa).
   double KissPressure_Pa() const { return kiss_force_N_ / area_; }
-  // Oil volume stored per pascal: oil + air, piston, damper (m^3/Pa).
+  // Oil volume stored per pascal: oil + air, piston, damper (m^3/Pa), over the table cell.
   double Compliance_m3_Pa(double pressure_Pa) const;
+  // Oil stored above zero gauge pressure (m^3) and its inverse.
+  double StoredVolume_m3(double pressure_Pa) const;
+  double PressureAt_Pa(double volume_m3) const;
+  // Piston travel from its rest position (m), quasi-static.
+  double PistonTravel_m(double pressure_Pa) const;
   // Net flow into the chamber and its derivative w.r.t. chamber pressure.
   double NetFlow_m3_s(double x_m, double p_Pa, double supply_Pa, double* dq_dp) const;
 
  private:
-  // Oil + entrained air compliance V / beta_eff(p), tabulated (the formula needs pow()).
-  static constexpr int kTablePoints = 257;
+  // Stored volume V(p) tabulated at 977 Pa spacing, linear in between (exactly invertible).
+  static constexpr int kTablePoints = 4097;
   static constexpr double kTableMax_Pa = 4.0e6;
+  static constexpr double kCell_Pa = kTableMax_Pa / (kTablePoints - 1);
   double FluidCompliance_m3_Pa(double p) const;
-  std::array<double, kTablePoints> fluid_table_{};
+  double MechanicalVolume_m3(double p) const;
+  std::size_t Cell(double p) const;
+  double PressureNear_Pa(double v, std::size_t cell) const;
+  std::array<double, kTablePoints> volume_{};
   HydraulicParams h_{};
   double area_ = 1.0;          // piston area
   double kiss_force_N_ = 0.0;  // return spring force at the kiss point
   double preload_N_ = 0.0;
   double spring_rate_ = 0.0;
   double pack_rate_ = 1.0;
+  double clearance_m_ = 0.0;
   double step_s_ = 1e-4;
   double driver_factor_ = 0.0;  // 1 - exp(-h / tau)
   double orifice_k_ = 0.0;      // Cd sqrt(2 / rho)

@@ -43,13 +43,13 @@ endif()
 
 # The firmware on the SIL board, both arithmetics in one library (chosen at run time by
 # dct-tcu --arithmetic; each is its own compile-time build of the same sources).
-if(TARGET dct_firmware_float AND TARGET dct_firmware_fixed)
+if(TARGET dct_firmware_float AND TARGET dct_firmware_fixed AND TARGET dct_replay_host)
   add_library(dct_sil_tcu_node STATIC
     tcu/src/calibration_choice.cpp
     tcu/src/firmware_stepper.cpp)
   target_include_directories(dct_sil_tcu_node PUBLIC tcu/include)
   target_link_libraries(dct_sil_tcu_node PUBLIC dct_sil_core dct_sil_board dct_firmware_float
-                        dct_firmware_fixed)
+                        dct_firmware_fixed dct_replay_host)
   dct_set_warnings(dct_sil_tcu_node)
 endif()
 

@@ -1,7 +1,12 @@
 // dct-sil: runs one scenario as a SIL. Starts dct-tcu and dct-plant on a CAN bus (or both in
 // this process with --inproc), waits for the plant to finish the scenario, stops the TCU and
 // collects the results in --out: trace.csv, bus.log, metrics.json (plant and TCU figures).
+// GCC 12 at -O3 reports a false -Wnull-dereference inside libstdc++ as inlined from
+// CLI11's string splitting; the region covers those headers only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
 
 #include <signal.h>
 #include <spawn.h>
@@ -47,6 +52,7 @@ struct Options {
   double timeout_s = 300.0;
   double ack_timeout_ms = 50.0;
   double max_speed = 0.0;
+  std::string record_path;
 };
 
 pid_t Spawn(const std::vector<std::string>& args, std::string& error) {
@@ -124,6 +130,10 @@ int RunOverBus(const Options& o, const std::string& address) {
     plant.emplace_back("--realtime");
   }
   if (o.corrupt_calibration) tcu.emplace_back("--corrupt-calibration");
+  if (!o.record_path.empty()) {
+    tcu.emplace_back("--record-io");
+    tcu.push_back(o.record_path);
+  }
   if (o.progress) plant.emplace_back("--progress");
   if (o.max_speed > 0.0) {
     plant.emplace_back("--speed");
@@ -211,7 +221,7 @@ int RunInProcess(const Options& o, const Scenario& scenario, const plant::PlantP
     return 3;
   }
   FirmwareInit fw = MakeFirmware(o.arithmetic == "fixed" ? Arithmetic::kFixed : Arithmetic::kFloat,
-                                 calibration, o.corrupt_calibration);
+                                 calibration, o.corrupt_calibration, o.record_path);
   ProgressPrinter printer(scenario.name, o.progress);
   const ProgressFn report = [&](double t_s, double total_s) { printer.Update(t_s, total_s); };
   PlantRunResult r;
@@ -239,6 +249,11 @@ int RunInProcess(const Options& o, const Scenario& scenario, const plant::PlantP
   }
   printer.Done(r.ok);
   tcu_json["calibration_ok"] = fw.calibration_ok;
+  std::string record_error;
+  if (!fw.stepper->Finish(record_error)) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, record_error.c_str());
+    return 4;
+  }
   if (!node->Finish(r.run)) {
     std::fprintf(stderr, "%s: %s\n", kProgram, node->error().c_str());
     return 4;
@@ -283,6 +298,8 @@ int Run(int argc, char** argv) {
   cli.add_option("--ack-timeout-ms", o.ack_timeout_ms, "lockstep over a bus: resend wait")
       ->check(CLI::Range(0.1, 10000.0))
       ->capture_default_str();
+  cli.add_option("--record-io", o.record_path,
+                 "the TCU records its HAL inputs and outputs to FILE (hal/replay format)");
   cli.add_option("--speed", o.max_speed,
                  "lockstep: no faster than this many times real time (0 = as fast as possible)")
       ->check(CLI::Range(0.0, 1e6));

@@ -26,6 +26,7 @@ int Run(int argc, char** argv) {
   std::string scenario_path;
   std::string calibration = "default";
   std::string metrics_path;
+  std::string record_path;
   bool realtime = false;
   bool corrupt_calibration = false;
   double idle_exit_s = 0.0;
@@ -45,6 +46,9 @@ int Run(int argc, char** argv) {
                  "exit after this many seconds without plant traffic once started (0 = never)")
       ->check(CLI::Range(0.0, 3600.0));
   cli.add_option("--metrics", metrics_path, "write the TCU's run figures (JSON) to this file");
+  cli.add_option("--record-io", record_path,
+                 "record every HAL input and output of the firmware, step by step, to FILE "
+                 "(hal/replay format: replayed on the microcontroller target, docs/porting.md)");
   cli.add_flag("--corrupt-calibration", corrupt_calibration,
                "test: flip a byte of the stored calibration block (the CRC check must catch it)");
   CLI11_PARSE(cli, argc, argv);
@@ -70,7 +74,7 @@ int Run(int argc, char** argv) {
     return 3;
   }
   FirmwareInit fw = MakeFirmware(arithmetic == "fixed" ? Arithmetic::kFixed : Arithmetic::kFloat,
-                                 cal.block, corrupt_calibration);
+                                 cal.block, corrupt_calibration, record_path);
   if (!fw.calibration_ok) {
     std::fprintf(stderr, "%s: calibration block rejected by the firmware: running in its safe "
                          "state (diagnostic latched)\n", kProgram);
@@ -79,6 +83,8 @@ int Run(int argc, char** argv) {
   const auto idle = std::chrono::milliseconds(static_cast<long>(idle_exit_s * 1000.0));
   const TcuRunResult r = realtime ? RunTcuRealtime(*t.transport, *fw.stepper, app::g_stop, idle)
                                   : RunTcuLockstep(*t.transport, *fw.stepper, app::g_stop, idle);
+  std::string record_error;
+  const bool recorded = fw.stepper->Finish(record_error);
   nlohmann::json m = r.metrics;
   m["transport"] = t.transport->name();
   m["calibration_ok"] = fw.calibration_ok;
@@ -95,6 +101,10 @@ int Run(int argc, char** argv) {
   if (!r.ok) {
     std::fprintf(stderr, "%s: %s\n", kProgram, r.error.c_str());
     return 1;
+  }
+  if (!recorded) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, record_error.c_str());
+    return 4;
   }
   return 0;
 }

@@ -1,20 +1,52 @@
 #include "sil/firmware_stepper.hpp"
 
+#include <type_traits>
+
+#include "replay_host/recorder.hpp"
 #include "sil/sil_board.hpp"
 #include "tcu/application.hpp"
 
 namespace dct::sil {
 namespace {
 
-template <class Arith>
+// kRecord: the firmware sees the board through hal/replay's RecordingBoard, which reports
+// every HAL call to a Recorder (dct-tcu --record-io; replayed on the MCU target).
+template <class Arith, bool kRecord>
 class FirmwareStepper final : public TcuStepper {
+  struct NoWrapper {
+    NoWrapper(SilBoard&, replay::Recorder&) {}
+  };
+  using Wrapper = std::conditional_t<kRecord, replay::RecordingBoard<SilBoard>, NoWrapper>;
+  using AppBoard = std::conditional_t<kRecord, replay::RecordingBoard<SilBoard>, SilBoard>;
+
  public:
+  explicit FirmwareStepper(std::string record_path) : record_path_(std::move(record_path)) {}
+
   bool Init(const tcu::CalibrationBlock& calibration, bool corrupt_nv) {
     std::uint8_t bytes[tcu::kCalibrationBlockBytes] = {};
     tcu::SerialiseCalibration(calibration, bytes);
     if (corrupt_nv) bytes[tcu::kCalibrationHeaderBytes] ^= 0x01U;
     hal::IgnoreError(board_.nv.Write(0, bytes, sizeof bytes));
-    return hal::IsOk(app_.Init());
+    if constexpr (kRecord) {
+      rec_.Open(std::is_same_v<Arith, tcu::FixedArith> ? replay::Arithmetic::kFixed
+                                                       : replay::Arithmetic::kFloat,
+                bytes, sizeof bytes);
+      rec_.BeginStep(board_.tick.NowUs());
+    }
+    const bool ok = hal::IsOk(app_.Init());
+    if constexpr (kRecord) rec_.EndStep();
+    return ok;
+  }
+
+  bool Finish(std::string& error) override {
+    if constexpr (kRecord) {
+      if (!rec_.Close(record_path_)) {
+        error = "--record-io " + record_path_ + ": " + rec_.error();
+        return false;
+      }
+    }
+    (void)error;
+    return true;
   }
 
   void Step(std::uint64_t now_us, std::span<const hal::CanFrame> rx,
@@ -24,7 +56,9 @@ class FirmwareStepper final : public TcuStepper {
       board_.can.Push(f);
     }
     board_.tick.Set(now_us);
+    if constexpr (kRecord) rec_.BeginStep(now_us);
     app_.Poll();
+    if constexpr (kRecord) rec_.EndStep();
     hal::CanFrame solenoid;
     if (board_.solenoids.PackFrame(solenoid)) {
       solenoid.timestamp_us = now_us;
@@ -47,27 +81,48 @@ class FirmwareStepper final : public TcuStepper {
             {"tx_overflow", board_.can.tx_overflow()},
             {"final_phase", static_cast<int>(app_.phase())},
             {"fault_latched", app_.fault_latched()},
-            {"diagnostic_code", app_.diagnostic()}};
+            {"diagnostic_code", app_.diagnostic()},
+            {"recorded_steps", kRecord ? rec_.step_count() : 0U}};
   }
 
  private:
+  AppBoard& app_board() {
+    if constexpr (kRecord) {
+      return wrapper_;
+    } else {
+      return board_;
+    }
+  }
+
+  std::string record_path_;
   SilBoard board_;
-  tcu::Application<SilBoard, Arith> app_{board_};
+  replay::Recorder rec_;
+  Wrapper wrapper_{board_, rec_};
+  tcu::Application<AppBoard, Arith> app_{app_board()};
 };
 
-template <class Arith>
-FirmwareInit Make(const tcu::CalibrationBlock& calibration, bool corrupt_nv) {
-  auto stepper = std::make_unique<FirmwareStepper<Arith>>();
+template <class Arith, bool kRecord>
+FirmwareInit Make(const tcu::CalibrationBlock& calibration, bool corrupt_nv,
+                  const std::string& record_path) {
+  auto stepper = std::make_unique<FirmwareStepper<Arith, kRecord>>(record_path);
   const bool ok = stepper->Init(calibration, corrupt_nv);
   return {std::move(stepper), ok};
+}
+
+template <class Arith>
+FirmwareInit MakeFor(const tcu::CalibrationBlock& calibration, bool corrupt_nv,
+                     const std::string& record_path) {
+  return record_path.empty() ? Make<Arith, false>(calibration, corrupt_nv, record_path)
+                             : Make<Arith, true>(calibration, corrupt_nv, record_path);
 }
 
 }  // namespace
 
 FirmwareInit MakeFirmware(Arithmetic arithmetic, const tcu::CalibrationBlock& calibration,
-                          bool corrupt_nv) {
-  return arithmetic == Arithmetic::kFixed ? Make<tcu::FixedArith>(calibration, corrupt_nv)
-                                          : Make<tcu::FloatArith>(calibration, corrupt_nv);
+                          bool corrupt_nv, const std::string& record_path) {
+  return arithmetic == Arithmetic::kFixed
+             ? MakeFor<tcu::FixedArith>(calibration, corrupt_nv, record_path)
+             : MakeFor<tcu::FloatArith>(calibration, corrupt_nv, record_path);
 }
 
 }  // namespace dct::sil

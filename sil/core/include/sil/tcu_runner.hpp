@@ -27,6 +27,11 @@ class TcuStepper {
                     std::vector<hal::CanFrame>& tx) = 0;
   // Board counters for metrics (watchdog kicks, queue overflows, last phase, ...).
   [[nodiscard]] virtual nlohmann::json Stats() const = 0;
+  // End of the run: writes what the stepper records, if anything. False + error on failure.
+  virtual bool Finish(std::string& error) {
+    (void)error;
+    return true;
+  }
 };
 
 // One in-process service round: steps a tick if a complete one has arrived (no waiting).

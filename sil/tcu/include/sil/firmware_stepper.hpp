@@ -19,8 +19,11 @@ struct FirmwareInit {
 
 // Writes `calibration` into NV (serialised with its CRC) and runs Init().
 // corrupt_nv flips one byte of the stored block first (tests the firmware's CRC check).
+// record_path non-empty: every HAL call of Init() and each Poll() is recorded (hal/replay
+// format, docs/porting.md) and written by TcuStepper::Finish().
 [[nodiscard]] FirmwareInit MakeFirmware(Arithmetic arithmetic,
                                         const tcu::CalibrationBlock& calibration,
-                                        bool corrupt_nv = false);
+                                        bool corrupt_nv = false,
+                                        const std::string& record_path = "");
 
 }  // namespace dct::sil

@@ -26,8 +26,8 @@ bool HaveCanmatrix(std::string& why) {
     why = "/usr/bin/canconvert missing (tools/install-deps sil installs canmatrix-utils)";
     return false;
   }
-  if (test::RunProcess({"/usr/bin/python3", "-c", "import canmatrix.formats"}, out,
-                       kToolTimeout) != 0) {
+  if (test::RunProcess({"/usr/bin/python3", "-c", "import canmatrix.formats"}, out, kToolTimeout) !=
+      0) {
     why = "python3-canmatrix missing: " + out;
     return false;
   }

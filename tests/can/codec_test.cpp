@@ -59,9 +59,9 @@ void CheckSignalLimits(const MessageSpec& m, const SignalSpec& s) {
       {lo + step, true, lo + step},
       {hi - step, true, hi - step},
       {lo + span / Real(3), true, lo + span / Real(3)},
-      {lo - step, false, lo},                       // beyond the minimum: saturates
-      {hi + step, false, hi},                       // beyond the maximum: saturates
-      {hi + Real(1000) * span, false, hi},          // far beyond
+      {lo - step, false, lo},               // beyond the minimum: saturates
+      {hi + step, false, hi},               // beyond the maximum: saturates
+      {hi + Real(1000) * span, false, hi},  // far beyond
       {lo - Real(1000) * span, false, lo},
       {std::numeric_limits<Real>::infinity(), false, hi},
       {-std::numeric_limits<Real>::infinity(), false, lo},

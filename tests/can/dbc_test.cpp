@@ -2,9 +2,9 @@
 // every message and signal line says what the catalogue says.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -45,7 +45,9 @@ TEST(Dbc, CanBusDocTablesEqualTheGeneratedOnes) {
       << path << " tables are stale: replace the generated section with `dct-dbc --markdown`";
 }
 
-TEST(Dbc, IsDeterministic) { EXPECT_EQ(GenerateDbc(), GenerateDbc()); }
+TEST(Dbc, IsDeterministic) {
+  EXPECT_EQ(GenerateDbc(), GenerateDbc());
+}
 
 TEST(Dbc, EveryMessageAndSignalLineMatchesTheCatalogue) {
   const std::string dbc = GenerateDbc();

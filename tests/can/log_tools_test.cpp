@@ -24,7 +24,8 @@ std::vector<hal::CanFrame> SampleFrames() {
     hal::CanFrame f{};
     f.id = static_cast<std::uint32_t>((0x0A0 + 91 * i) & 0x7FF);
     f.dlc = static_cast<std::uint8_t>(i % 9);
-    for (std::uint8_t b = 0; b < f.dlc; ++b) f.data[b] = static_cast<std::uint8_t>(0xF0 - 7 * i + b);
+    for (std::uint8_t b = 0; b < f.dlc; ++b)
+      f.data[b] = static_cast<std::uint8_t>(0xF0 - 7 * i + b);
     f.timestamp_us = 1000U * static_cast<std::uint64_t>(i) + 7U;  // lockstep-style sim time
     v.push_back(f);
   }
@@ -116,8 +117,8 @@ TEST_F(LogTools, CanUtilsLog2Asc) {
 TEST_F(LogTools, TsharkOpensItAsLinuxCandumpFile) {
   SkipUnless("/usr/bin/tshark");
   std::string out;
-  const int rc = test::RunProcess({"/usr/bin/tshark", "-r", path_, "-T", "fields", "-e",
-                                   "can.id", "-e", "can.len", "-e", "data.data"},
+  const int rc = test::RunProcess({"/usr/bin/tshark", "-r", path_, "-T", "fields", "-e", "can.id",
+                                   "-e", "can.len", "-e", "data.data"},
                                   out, kToolTimeout);
   ASSERT_EQ(rc, 0) << out;
   std::istringstream lines(out);

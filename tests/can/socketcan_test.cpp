@@ -4,10 +4,10 @@
 // file, interpreter or second interface at run time.
 #include <gtest/gtest.h>
 
+#include <sys/time.h>
 #include <chrono>
 #include <cstdlib>
 #include <string>
-#include <sys/time.h>
 #include <vector>
 
 #include "hal_host/address.hpp"
@@ -45,7 +45,8 @@ std::string Unavailable() {
 std::uint64_t WallNow_us() {
   timeval tv{};
   gettimeofday(&tv, nullptr);
-  return static_cast<std::uint64_t>(tv.tv_sec) * 1'000'000U + static_cast<std::uint64_t>(tv.tv_usec);
+  return static_cast<std::uint64_t>(tv.tv_sec) * 1'000'000U +
+         static_cast<std::uint64_t>(tv.tv_usec);
 }
 
 hal::CanFrame Frame(std::uint32_t id, std::vector<std::uint8_t> data) {
@@ -217,8 +218,9 @@ TEST(SocketCan, BurstOf1000FramesArrivesInOrder) {
   hal::CanFrame f;
   for (int i = 0; i < kBurst; ++i) {
     // Request/response pacing, as lockstep traffic is: one frame, then its reception.
-    ASSERT_EQ(tx.Send(Frame(0x200, {static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(i >> 8)})),
-              Status::kOk)
+    ASSERT_EQ(
+        tx.Send(Frame(0x200, {static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(i >> 8)})),
+        Status::kOk)
         << tx.last_error();
     if (rx.Receive(f, microseconds{1'000'000}) != Status::kOk) break;
     in_order = in_order && (f.data[0] | (f.data[1] << 8)) == i;

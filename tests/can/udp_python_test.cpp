@@ -37,8 +37,8 @@ class UdpPythonTest : public testing::Test {
     std::string out;
     if (test::RunProcess({kPython, "-c", "import can, msgpack; print(can.__version__)"}, out,
                          kPeerTimeout) != 0) {
-      GTEST_SKIP() << "python-can not usable via " << kPython << " (tools/install-deps sil): "
-                   << out;
+      GTEST_SKIP() << "python-can not usable via " << kPython
+                   << " (tools/install-deps sil): " << out;
     }
   }
 
@@ -148,8 +148,7 @@ for _ in range(20):
     const std::string ours = line.substr(0, sp);
     EXPECT_EQ(ours, line.substr(sp + 1)) << "python-can re-packs our datagram differently";
     const hal::CanFrame f = TestFrame(i);
-    const EncodedDatagram d =
-        EncodeDatagram(f, static_cast<double>(f.timestamp_us) * 1e-6);
+    const EncodedDatagram d = EncodeDatagram(f, static_cast<double>(f.timestamp_us) * 1e-6);
     EXPECT_EQ(ours, Hex(d.bytes, d.size));
   }
   EXPECT_EQ(peer.Wait(kPeerTimeout), 0);
@@ -270,15 +269,15 @@ TEST_F(UdpPythonTest, TwoOfOurTransportsSeeEachOtherButNotThemselves) {
 }
 
 TEST_F(UdpPythonTest, PythonCanLoggerRecordsOurFrames) {
-  const std::string log = testing::TempDir() + "/dct_can_logger_" + std::to_string(getpid()) + ".log";
+  const std::string log =
+      testing::TempDir() + "/dct_can_logger_" + std::to_string(getpid()) + ".log";
   std::remove(log.c_str());
   UdpTransport udp{UdpOptions{}};
   ASSERT_EQ(udp.open_status(), Status::kOk) << udp.last_error();
   ChildProcess logger;
   std::string why;
-  ASSERT_TRUE(logger.Start({kPython, "-m", "can.logger", "-i", "udp_multicast", "-c",
-                            "239.74.163.2", "-f", log},
-                           why))
+  ASSERT_TRUE(logger.Start(
+      {kPython, "-m", "can.logger", "-i", "udp_multicast", "-c", "239.74.163.2", "-f", log}, why))
       << why;
   // can.logger prints its "Connected to ..." banner once the bus is open.
   std::string line;

@@ -52,7 +52,8 @@ std::string ParseUdpOptions(std::string_view opts, UdpOptions& udp) {
         eq == std::string_view::npos ? std::string_view{} : item.substr(eq + 1);
     if (key == "ttl") {
       unsigned long ttl = 0;
-      if (!ParseUnsigned(value, kMaxTtl, ttl)) return "ttl must be 0..255, got '" + std::string(value) + "'";
+      if (!ParseUnsigned(value, kMaxTtl, ttl))
+        return "ttl must be 0..255, got '" + std::string(value) + "'";
       udp.ttl = static_cast<int>(ttl);
     } else if (key == "iface") {
       if (!IsValidInterfaceName(value)) return "bad interface name '" + std::string(value) + "'";
@@ -99,8 +100,10 @@ ParsedAddress ParseUdp(std::string_view text, std::string_view rest) {
 
 std::string Address::ToString() const {
   switch (kind) {
-    case TransportKind::kSocketCan: return "socketcan:" + interface;
-    case TransportKind::kInproc: return "inproc:" + bus_name;
+    case TransportKind::kSocketCan:
+      return "socketcan:" + interface;
+    case TransportKind::kInproc:
+      return "inproc:" + bus_name;
     case TransportKind::kUdp: {
       std::string s = "udp:" + udp.group + ":" + std::to_string(udp.port);
       const UdpOptions defaults;
@@ -119,7 +122,8 @@ ParsedAddress ParseAddress(std::string_view text) {
   const std::string_view rest =
       colon == std::string_view::npos ? std::string_view{} : text.substr(colon + 1);
   if (scheme == "udp") {
-    if (colon != std::string_view::npos && rest.empty()) return Error(text, "expected udp:GROUP:PORT");
+    if (colon != std::string_view::npos && rest.empty())
+      return Error(text, "expected udp:GROUP:PORT");
     return ParseUdp(text, rest);
   }
   if (scheme == "socketcan") {

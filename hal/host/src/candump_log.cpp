@@ -106,7 +106,8 @@ ParsedCandumpLine ParseCandumpLine(std::string_view line) {
   const std::string_view id_text = frame.substr(0, hash);
   std::string_view data = frame.substr(hash + 1);
   if (id_text.size() != 3 && id_text.size() != 8) {
-    return Bad("id '" + std::string(id_text) + "' must have 3 (standard) or 8 (extended) hex digits");
+    return Bad("id '" + std::string(id_text) +
+               "' must have 3 (standard) or 8 (extended) hex digits");
   }
   std::uint32_t id = 0;
   for (char c : id_text) {
@@ -160,7 +161,9 @@ CandumpFile ReadCandumpFile(const std::string& path) {
   return result;
 }
 
-CandumpWriter::~CandumpWriter() { (void)Close(); }
+CandumpWriter::~CandumpWriter() {
+  (void)Close();
+}
 
 Status CandumpWriter::Open(const std::string& path, std::string iface) {
   (void)Close();

@@ -17,7 +17,8 @@ inline WaitResult WaitReadable(int fd, std::chrono::microseconds timeout, int& e
   using Clock = std::chrono::steady_clock;
   const Clock::time_point deadline = Clock::now() + timeout;
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
     if (left.count() <= 0) return WaitResult::kTimeout;
     constexpr long kMicrosPerSecond = 1'000'000;
     constexpr long kNanosPerMicro = 1'000;

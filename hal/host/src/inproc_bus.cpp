@@ -95,7 +95,9 @@ InprocEndpoint::InprocEndpoint(std::shared_ptr<InprocBus> bus, std::string name,
   bus_->Attach(&port_);
 }
 
-InprocEndpoint::~InprocEndpoint() { bus_->Detach(&port_); }
+InprocEndpoint::~InprocEndpoint() {
+  bus_->Detach(&port_);
+}
 
 Status InprocEndpoint::Send(const hal::CanFrame& frame) {
   if (!IsSendable(frame)) {

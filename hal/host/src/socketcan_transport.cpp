@@ -18,6 +18,10 @@ namespace dct::hal_host {
 
 namespace {
 
+// Receive keeps skipping unusable input while it lasts, but returns kTimeout once the deadline
+// has passed and at least this many were skipped in the call.
+constexpr int kMaxSkipsPastDeadline = 256;
+
 // A full transmit queue (ENOBUFS/EAGAIN) is retried this often, this far apart, before the
 // send is reported as failed: at most 2 ms of waiting, about 2 frame times at 1 Mbit/s x 16.
 constexpr int kSendRetries = 100;
@@ -83,9 +87,8 @@ Status SocketCanTransport::Open() {
     close(fd_);
     fd_ = -1;
     return Fail(Status::kNoSuchInterface,
-                "CAN interface '" + interface_ +
-                    "' does not exist (create it: ip link add dev " + interface_ +
-                    " type vcan && ip link set up " + interface_ + ")");
+                "CAN interface '" + interface_ + "' does not exist (create it: ip link add dev " +
+                    interface_ + " type vcan && ip link set up " + interface_ + ")");
   }
   const int on = 1;
   if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0) {
@@ -172,16 +175,22 @@ Status SocketCanTransport::Receive(hal::CanFrame& out, std::chrono::microseconds
   if (fd_ < 0) return Fail(open_status_, "not open");
   using Clock = std::chrono::steady_clock;
   const Clock::time_point deadline = Clock::now() + timeout;
+  int skipped = 0;
   for (;;) {
-    bool skipped = false;
-    const Status s = ReadOne(out, skipped);
-    if (s == Status::kOk && !skipped) {
+    bool was_skipped = false;
+    const Status s = ReadOne(out, was_skipped);
+    if (s == Status::kOk && !was_skipped) {
       ++stats_.received;
       return Status::kOk;
     }
     if (s != Status::kOk && s != Status::kTimeout) return s;
-    if (s == Status::kOk) continue;  // skipped one; look for the next without waiting
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    if (s == Status::kOk) {  // skipped one (own, junk, filtered); the next may be queued
+      // A flood of skipped input must not hold the caller past its deadline forever.
+      if (++skipped >= kMaxSkipsPastDeadline && Clock::now() >= deadline) return Status::kTimeout;
+      continue;
+    }
+    const auto left =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
     if (left.count() <= 0) return Status::kTimeout;
     int err = 0;
     const detail::WaitResult w = detail::WaitReadable(fd_, left, err);

@@ -11,14 +11,22 @@ constexpr std::size_t kMaxFilters = 64;
 
 const char* ToString(Status status) {
   switch (status) {
-    case Status::kOk: return "ok";
-    case Status::kTimeout: return "timeout";
-    case Status::kInvalidFrame: return "invalid frame";
-    case Status::kInvalidArgument: return "invalid argument";
-    case Status::kUnsupported: return "unsupported";
-    case Status::kNoSuchInterface: return "no such interface";
-    case Status::kIoError: return "I/O error";
-    case Status::kClosed: return "closed";
+    case Status::kOk:
+      return "ok";
+    case Status::kTimeout:
+      return "timeout";
+    case Status::kInvalidFrame:
+      return "invalid frame";
+    case Status::kInvalidArgument:
+      return "invalid argument";
+    case Status::kUnsupported:
+      return "unsupported";
+    case Status::kNoSuchInterface:
+      return "no such interface";
+    case Status::kIoError:
+      return "I/O error";
+    case Status::kClosed:
+      return "closed";
   }
   return "unknown status";
 }

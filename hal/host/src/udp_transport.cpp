@@ -17,6 +17,10 @@ namespace dct::hal_host {
 
 namespace {
 
+// Receive keeps skipping unusable input while it lasts, but returns kTimeout once the deadline
+// has passed and at least this many were skipped in the call.
+constexpr int kMaxSkipsPastDeadline = 256;
+
 // Asked for, not guaranteed: the kernel caps it at net.core.rmem_max. Bursts of a lockstep
 // tick are a handful of frames; this covers the unpaced benchmark bursts too.
 constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;
@@ -90,8 +94,8 @@ Status UdpTransport::Open() {
   bind_addr.sin_port = htons(options_.port);
   bind_addr.sin_addr = group;
   if (bind(recv_fd_, reinterpret_cast<const sockaddr*>(&bind_addr), sizeof bind_addr) != 0) {
-    return FailErrno(Status::kIoError, "bind " + options_.group + ":" + std::to_string(options_.port),
-                     errno);
+    return FailErrno(Status::kIoError,
+                     "bind " + options_.group + ":" + std::to_string(options_.port), errno);
   }
   if (setsockopt(recv_fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) {
     const int err = errno;
@@ -199,16 +203,22 @@ Status UdpTransport::Receive(hal::CanFrame& out, std::chrono::microseconds timeo
   if (recv_fd_ < 0) return Fail(open_status_, "not open");
   using Clock = std::chrono::steady_clock;
   const Clock::time_point deadline = Clock::now() + timeout;
+  int skipped = 0;
   for (;;) {
-    bool skipped = false;
-    const Status s = ReadOne(out, skipped);
-    if (s == Status::kOk && !skipped) {
+    bool was_skipped = false;
+    const Status s = ReadOne(out, was_skipped);
+    if (s == Status::kOk && !was_skipped) {
       ++stats_.received;
       return Status::kOk;
     }
-    if (s == Status::kOk) continue;  // skipped a datagram; the next may be there already
+    if (s == Status::kOk) {  // skipped one (own, junk, filtered); the next may be queued
+      // A flood of skipped input must not hold the caller past its deadline forever.
+      if (++skipped >= kMaxSkipsPastDeadline && Clock::now() >= deadline) return Status::kTimeout;
+      continue;
+    }
     if (s != Status::kTimeout) return s;
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
     if (left.count() <= 0) return Status::kTimeout;
     int err = 0;
     const detail::WaitResult w = detail::WaitReadable(recv_fd_, left, err);

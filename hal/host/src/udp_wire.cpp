@@ -11,6 +11,18 @@ namespace dct::hal_host {
 namespace {
 
 constexpr std::uint32_t kMapSize = 11;
+
+// A datagram claiming a 4-billion-element array would make msgpack allocate it before
+// finding the bytes missing; python-can's map needs none of these beyond these sizes.
+msgpack::unpack_limit WireLimits() {
+  constexpr std::size_t kMaxArray = 16;
+  constexpr std::size_t kMaxMap = 32;
+  constexpr std::size_t kMaxStr = 256;
+  constexpr std::size_t kMaxBin = 256;
+  constexpr std::size_t kMaxExt = 0;
+  constexpr std::size_t kMaxDepth = 4;
+  return msgpack::unpack_limit(kMaxArray, kMaxMap, kMaxStr, kMaxBin, kMaxExt, kMaxDepth);
+}
 constexpr std::uint64_t kExtendedIdLimit = 1ULL << 29;
 
 // A msgpack-cxx output stream over a fixed array (no heap per frame).
@@ -35,13 +47,30 @@ void PackKey(msgpack::packer<FixedStream>& pk, std::string_view key) {
 }
 
 enum Key : unsigned {
-  kTimestamp, kArbitrationId, kIsExtendedId, kIsRemoteFrame, kIsErrorFrame, kChannel, kDlc,
-  kData, kIsFd, kBitrateSwitch, kErrorStateIndicator, kKeyCount
+  kTimestamp,
+  kArbitrationId,
+  kIsExtendedId,
+  kIsRemoteFrame,
+  kIsErrorFrame,
+  kChannel,
+  kDlc,
+  kData,
+  kIsFd,
+  kBitrateSwitch,
+  kErrorStateIndicator,
+  kKeyCount
 };
-constexpr std::string_view kKeys[kKeyCount] = {
-    "timestamp",      "arbitration_id", "is_extended_id", "is_remote_frame",
-    "is_error_frame", "channel",        "dlc",            "data",
-    "is_fd",          "bitrate_switch", "error_state_indicator"};
+constexpr std::string_view kKeys[kKeyCount] = {"timestamp",
+                                               "arbitration_id",
+                                               "is_extended_id",
+                                               "is_remote_frame",
+                                               "is_error_frame",
+                                               "channel",
+                                               "dlc",
+                                               "data",
+                                               "is_fd",
+                                               "bitrate_switch",
+                                               "error_state_indicator"};
 
 // The fields python-can's Message would be built from, with its defaults for missing keys.
 struct Fields {
@@ -72,10 +101,17 @@ bool AsUnsigned(const msgpack::object& o, std::uint64_t& out) {
 bool AsNumber(const msgpack::object& o, double& out) {
   switch (o.type) {
     case msgpack::type::FLOAT32:
-    case msgpack::type::FLOAT64: out = o.via.f64; return std::isfinite(out);
-    case msgpack::type::POSITIVE_INTEGER: out = static_cast<double>(o.via.u64); return true;
-    case msgpack::type::NEGATIVE_INTEGER: out = static_cast<double>(o.via.i64); return true;
-    default: return false;
+    case msgpack::type::FLOAT64:
+      out = o.via.f64;
+      return std::isfinite(out);
+    case msgpack::type::POSITIVE_INTEGER:
+      out = static_cast<double>(o.via.u64);
+      return true;
+    case msgpack::type::NEGATIVE_INTEGER:
+      out = static_cast<double>(o.via.i64);
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -83,11 +119,21 @@ WireError ReadField(unsigned key, const msgpack::object& v, Fields& f) {
   bool ok = true;
   bool ignored = false;
   switch (key) {
-    case kTimestamp: ok = AsNumber(v, f.timestamp); break;
-    case kArbitrationId: ok = AsUnsigned(v, f.id); break;
-    case kIsExtendedId: ok = AsBool(v, f.extended); break;
-    case kIsRemoteFrame: ok = AsBool(v, f.remote); break;
-    case kIsErrorFrame: ok = AsBool(v, f.error); break;
+    case kTimestamp:
+      ok = AsNumber(v, f.timestamp);
+      break;
+    case kArbitrationId:
+      ok = AsUnsigned(v, f.id);
+      break;
+    case kIsExtendedId:
+      ok = AsBool(v, f.extended);
+      break;
+    case kIsRemoteFrame:
+      ok = AsBool(v, f.remote);
+      break;
+    case kIsErrorFrame:
+      ok = AsBool(v, f.error);
+      break;
     case kChannel:
       ok = v.type == msgpack::type::NIL || v.type == msgpack::type::STR ||
            v.type == msgpack::type::POSITIVE_INTEGER;
@@ -105,10 +151,15 @@ WireError ReadField(unsigned key, const msgpack::object& v, Fields& f) {
         f.data_size = v.via.bin.size;
       }
       break;
-    case kIsFd: ok = AsBool(v, f.fd); break;
+    case kIsFd:
+      ok = AsBool(v, f.fd);
+      break;
     case kBitrateSwitch:
-    case kErrorStateIndicator: ok = AsBool(v, ignored); break;
-    default: return WireError::kUnknownKey;
+    case kErrorStateIndicator:
+      ok = AsBool(v, ignored);
+      break;
+    default:
+      return WireError::kUnknownKey;
   }
   return ok ? WireError::kNone : WireError::kWrongType;
 }
@@ -153,20 +204,34 @@ WireError Classify(const Fields& f) {
 
 const char* ToString(WireError error) {
   switch (error) {
-    case WireError::kNone: return "none";
-    case WireError::kMalformed: return "malformed or truncated msgpack";
-    case WireError::kTrailingBytes: return "bytes after the msgpack map";
-    case WireError::kNotMap: return "not a msgpack map";
-    case WireError::kUnknownKey: return "unknown key";
-    case WireError::kDuplicateKey: return "duplicate key";
-    case WireError::kWrongType: return "value of the wrong type";
-    case WireError::kDlcMismatch: return "dlc differs from len(data)";
-    case WireError::kIdOutOfRange: return "arbitration id out of range";
-    case WireError::kExtended: return "extended (29-bit) frame";
-    case WireError::kRemote: return "remote frame";
-    case WireError::kErrorFrame: return "error frame";
-    case WireError::kFd: return "CAN FD frame";
-    case WireError::kTooLong: return "more than 8 data bytes";
+    case WireError::kNone:
+      return "none";
+    case WireError::kMalformed:
+      return "malformed or truncated msgpack";
+    case WireError::kTrailingBytes:
+      return "bytes after the msgpack map";
+    case WireError::kNotMap:
+      return "not a msgpack map";
+    case WireError::kUnknownKey:
+      return "unknown key";
+    case WireError::kDuplicateKey:
+      return "duplicate key";
+    case WireError::kWrongType:
+      return "value of the wrong type";
+    case WireError::kDlcMismatch:
+      return "dlc differs from len(data)";
+    case WireError::kIdOutOfRange:
+      return "arbitration id out of range";
+    case WireError::kExtended:
+      return "extended (29-bit) frame";
+    case WireError::kRemote:
+      return "remote frame";
+    case WireError::kErrorFrame:
+      return "error frame";
+    case WireError::kFd:
+      return "CAN FD frame";
+    case WireError::kTooLong:
+      return "more than 8 data bytes";
   }
   return "unknown wire error";
 }
@@ -209,7 +274,8 @@ DecodedDatagram DecodeDatagram(std::span<const std::uint8_t> datagram) {
   try {
     std::size_t offset = 0;
     const msgpack::object_handle handle =
-        msgpack::unpack(reinterpret_cast<const char*>(datagram.data()), datagram.size(), offset);
+        msgpack::unpack(reinterpret_cast<const char*>(datagram.data()), datagram.size(), offset,
+                        nullptr, nullptr, WireLimits());
     if (offset != datagram.size()) {
       result.error = WireError::kTrailingBytes;
       return result;

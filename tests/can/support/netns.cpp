@@ -16,7 +16,9 @@ namespace dct::test {
 
 namespace {
 
-std::string Errno(const std::string& what) { return what + ": " + std::strerror(errno); }
+std::string Errno(const std::string& what) {
+  return what + ": " + std::strerror(errno);
+}
 
 bool BringLoopbackUp(int fd, std::string& why) {
   ifreq ifr{};

@@ -36,7 +36,8 @@ inline constexpr double kMaxBusLoad = 0.50;  // design limit: half the bus stays
 
 // Fraction of the bus all catalogue messages (the SIL-only SIL_SYNC and SIL_ACK included)
 // take at their nominal cycles, worst case.
-[[nodiscard]] constexpr double WorstCaseBusLoad(std::uint32_t bitrate_bit_s = kNominalBitrate_bit_s) {
+[[nodiscard]] constexpr double WorstCaseBusLoad(
+    std::uint32_t bitrate_bit_s = kNominalBitrate_bit_s) {
   double bits_per_second = 0.0;
   for (const MessageSpec* m : kAllMessages) bits_per_second += WorstCaseBitsPerSecond(*m);
   return bits_per_second / static_cast<double>(bitrate_bit_s);

@@ -43,13 +43,13 @@ namespace dct::hal_host {
 
 enum class Status : std::uint8_t {
   kOk,
-  kTimeout,           // no frame within the timeout (or none pending, for a poll)
-  kInvalidFrame,      // Send: id > 0x7FF or dlc > 8
-  kInvalidArgument,   // bad option, bad filter, bad address
-  kUnsupported,       // the kernel lacks the protocol (AF_CAN: EAFNOSUPPORT)
-  kNoSuchInterface,   // the named network interface does not exist
-  kIoError,           // a system call failed; last_error() has errno text
-  kClosed,            // the transport or its bus is gone
+  kTimeout,          // no frame within the timeout (or none pending, for a poll)
+  kInvalidFrame,     // Send: id > 0x7FF or dlc > 8
+  kInvalidArgument,  // bad option, bad filter, bad address
+  kUnsupported,      // the kernel lacks the protocol (AF_CAN: EAFNOSUPPORT)
+  kNoSuchInterface,  // the named network interface does not exist
+  kIoError,          // a system call failed; last_error() has errno text
+  kClosed,           // the transport or its bus is gone
 };
 
 [[nodiscard]] const char* ToString(Status status);

@@ -21,7 +21,7 @@ struct UdpOptions {
 
   std::string group = kDefaultGroup;  // IPv4 multicast group, 224.0.0.0/4
   std::uint16_t port = kDefaultPort;
-  int ttl = 0;                  // 0 = never leaves this host; python-can's own default is 1
+  int ttl = 0;                   // 0 = never leaves this host; python-can's own default is 1
   std::string interface = "lo";  // IP_MULTICAST_IF and the membership's interface
 };
 

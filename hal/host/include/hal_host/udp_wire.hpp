@@ -27,14 +27,14 @@ enum class WireError : std::uint8_t {
   kNotMap,         // top-level object is not a map
   kUnknownKey,     // key not among python-can's Message arguments, or not a string
   kDuplicateKey,
-  kWrongType,      // a value of the wrong msgpack type
-  kDlcMismatch,    // dlc != len(data)
-  kIdOutOfRange,   // standard id >= 0x800 (or extended id >= 2^29)
-  kExtended,       // a valid extended (29-bit) frame: not on this bus
-  kRemote,         // remote (RTR) frame
+  kWrongType,     // a value of the wrong msgpack type
+  kDlcMismatch,   // dlc != len(data)
+  kIdOutOfRange,  // standard id >= 0x800 (or extended id >= 2^29)
+  kExtended,      // a valid extended (29-bit) frame: not on this bus
+  kRemote,        // remote (RTR) frame
   kErrorFrame,
-  kFd,             // CAN FD frame
-  kTooLong,        // more than 8 data bytes on a classic frame
+  kFd,       // CAN FD frame
+  kTooLong,  // more than 8 data bytes on a classic frame
 };
 
 [[nodiscard]] const char* ToString(WireError error);
@@ -49,8 +49,8 @@ struct EncodedDatagram {
 
 struct DecodedDatagram {
   WireError error = WireError::kNone;
-  hal::CanFrame frame;        // valid when error == kNone (timestamp_us left 0)
-  double timestamp_s = 0.0;   // the sender's timestamp field
+  hal::CanFrame frame;       // valid when error == kNone (timestamp_us left 0)
+  double timestamp_s = 0.0;  // the sender's timestamp field
 };
 
 [[nodiscard]] DecodedDatagram DecodeDatagram(std::span<const std::uint8_t> datagram);

@@ -16,8 +16,12 @@ using can::MessageSpec;
 using can::Node;
 using can::SignalSpec;
 
-const char* NodeName(Node n) { return n == Node::kTcu ? "TCU" : "Plant"; }
-const char* OtherNode(Node n) { return n == Node::kTcu ? "Plant" : "TCU"; }
+const char* NodeName(Node n) {
+  return n == Node::kTcu ? "TCU" : "Plant";
+}
+const char* OtherNode(Node n) {
+  return n == Node::kTcu ? "Plant" : "TCU";
+}
 
 // Shortest decimal that reads back as the same double, never in exponent form.
 std::string Number(double v) {
@@ -36,16 +40,25 @@ std::string Quoted(const std::string& text) {
 
 std::vector<const MessageSpec*> ById() {
   std::vector<const MessageSpec*> v(std::begin(can::kAllMessages), std::end(can::kAllMessages));
-  std::sort(v.begin(), v.end(), [](const MessageSpec* a, const MessageSpec* b) { return a->id < b->id; });
+  std::sort(v.begin(), v.end(),
+            [](const MessageSpec* a, const MessageSpec* b) { return a->id < b->id; });
   return v;
 }
 
-constexpr const char* kNewSymbols[] = {
-    "NS_DESC_", "CM_", "BA_DEF_", "BA_", "VAL_", "CAT_DEF_", "CAT_", "FILTER", "BA_DEF_DEF_",
-    "EV_DATA_", "ENVVAR_DATA_", "SGTYPE_", "SGTYPE_VAL_", "BA_DEF_SGTYPE_", "BA_SGTYPE_",
-    "SIG_TYPE_REF_", "VAL_TABLE_", "SIG_GROUP_", "SIG_VALTYPE_", "SIGTYPE_VALTYPE_",
-    "BO_TX_BU_", "BA_DEF_REL_", "BA_REL_", "BA_DEF_DEF_REL_", "BU_SG_REL_", "BU_EV_REL_",
-    "BU_BO_REL_", "SG_MUL_VAL_"};
+constexpr const char* kNewSymbols[] = {"NS_DESC_",     "CM_",
+                                       "BA_DEF_",      "BA_",
+                                       "VAL_",         "CAT_DEF_",
+                                       "CAT_",         "FILTER",
+                                       "BA_DEF_DEF_",  "EV_DATA_",
+                                       "ENVVAR_DATA_", "SGTYPE_",
+                                       "SGTYPE_VAL_",  "BA_DEF_SGTYPE_",
+                                       "BA_SGTYPE_",   "SIG_TYPE_REF_",
+                                       "VAL_TABLE_",   "SIG_GROUP_",
+                                       "SIG_VALTYPE_", "SIGTYPE_VALTYPE_",
+                                       "BO_TX_BU_",    "BA_DEF_REL_",
+                                       "BA_REL_",      "BA_DEF_DEF_REL_",
+                                       "BU_SG_REL_",   "BU_EV_REL_",
+                                       "BU_BO_REL_",   "SG_MUL_VAL_"};
 
 void WriteHeader(std::ostringstream& out) {
   out << "VERSION \"\"\n\n\nNS_ :\n";
@@ -87,7 +100,8 @@ void WriteComments(std::ostringstream& out, const std::vector<const MessageSpec*
     out << "CM_ BO_ " << m->id << " " << Quoted(text) << ";\n";
     for (std::size_t i = 0; i < m->signal_count; ++i) {
       const std::string c = SignalComment(*m, *m->signals[i]);
-      if (!c.empty()) out << "CM_ SG_ " << m->id << " " << m->signals[i]->name << " " << Quoted(c) << ";\n";
+      if (!c.empty())
+        out << "CM_ SG_ " << m->id << " " << m->signals[i]->name << " " << Quoted(c) << ";\n";
     }
   }
 }

@@ -34,12 +34,17 @@ std::string Percent(double fraction) {
   return buf;
 }
 
-const char* NodeName(can::Node n) { return n == can::Node::kTcu ? "TCU" : "Plant"; }
-const char* OtherNode(can::Node n) { return n == can::Node::kTcu ? "Plant" : "TCU"; }
+const char* NodeName(can::Node n) {
+  return n == can::Node::kTcu ? "TCU" : "Plant";
+}
+const char* OtherNode(can::Node n) {
+  return n == can::Node::kTcu ? "Plant" : "TCU";
+}
 
 std::vector<const MessageSpec*> ById() {
   std::vector<const MessageSpec*> v(std::begin(can::kAllMessages), std::end(can::kAllMessages));
-  std::sort(v.begin(), v.end(), [](const MessageSpec* a, const MessageSpec* b) { return a->id < b->id; });
+  std::sort(v.begin(), v.end(),
+            [](const MessageSpec* a, const MessageSpec* b) { return a->id < b->id; });
   return v;
 }
 
@@ -47,9 +52,9 @@ void MessageTable(std::ostringstream& out, const std::vector<const MessageSpec*>
   out << "| id | message | dlc | cycle | timeout | sender -> receiver | E2E Data ID | content |\n"
       << "|---|---|---|---|---|---|---|---|\n";
   for (const MessageSpec* m : messages) {
-    out << "| " << Hex(m->id, 3) << " | " << m->name << " | " << int{m->dlc} << " | "
-        << m->cycle_ms << " ms | " << (m->timeout_ms > 0 ? std::to_string(m->timeout_ms) + " ms" : "-")
-        << " | " << NodeName(m->sender) << " -> " << OtherNode(m->sender) << " | "
+    out << "| " << Hex(m->id, 3) << " | " << m->name << " | " << int{m->dlc} << " | " << m->cycle_ms
+        << " ms | " << (m->timeout_ms > 0 ? std::to_string(m->timeout_ms) + " ms" : "-") << " | "
+        << NodeName(m->sender) << " -> " << OtherNode(m->sender) << " | "
         << (m->has_e2e ? Hex(m->e2e_data_id, 4) : std::string("none")) << " | " << m->comment
         << " |\n";
   }
@@ -70,8 +75,8 @@ void SignalTable(std::ostringstream& out, const std::vector<const MessageSpec*>&
 }
 
 void LoadTable(std::ostringstream& out, const std::vector<const MessageSpec*>& messages) {
-  out << "| message | dlc | worst-case bits | cycle | bit/s | share of " << can::kNominalBitrate_bit_s / 1000
-      << " kbit/s |\n|---|---|---|---|---|---|\n";
+  out << "| message | dlc | worst-case bits | cycle | bit/s | share of "
+      << can::kNominalBitrate_bit_s / 1000 << " kbit/s |\n|---|---|---|---|---|---|\n";
   for (const MessageSpec* m : messages) {
     const double bps = can::WorstCaseBitsPerSecond(*m);
     out << "| " << m->name << " | " << int{m->dlc} << " | " << can::WorstCaseFrameBits(m->dlc)

@@ -68,7 +68,7 @@ ROWS = [
     ("time to 20 km/h", "s", lambda m: launch(m, "time_to_20_kmh_s"), True),
     ("time to 50 km/h", "s", lambda m: launch(m, "time_to_50_kmh_s"), True),
     ("slip time to lock-up (clutch 1)", "s", lambda m: launch(m, "slip_time_s"), True),
-    ("engine flare (peak - speed at lock-up)", "rpm",
+    ("engine flare (peak before lock-up - speed at the bite)", "rpm",
      lambda m: scaled(launch(m, "engine_flare_rad_s"), RAD_S_TO_RPM), True),
     ("peak engine speed before lock-up", "rpm",
      lambda m: launch(m, "peak_engine_speed_rad_s") * RAD_S_TO_RPM, True),
@@ -183,17 +183,33 @@ def findings(rows):
 # Plots: the paper's figures 3..10 for both modes side by side, plus jerk
 # ---------------------------------------------------------------------------------------
 
-def plot_pair(path, title, runs, series, ylabel):
+def plot_pair(path, title, runs, series, ylabel, right=None):
+    """right: optional (column, label, scale, ylabel) on a second y axis."""
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True)
+    right_axes = []
     for ax, mode in zip(axes, MODES):
         cols = runs[mode][1]
         t = cols["time_s"]
         for column, label, scale in series:
             ax.plot(t, [v * scale for v in cols[column]], label=label, linewidth=1.2)
+        handles, labels = ax.get_legend_handles_labels()
+        if right is not None:
+            column, label, scale, right_label = right
+            ax2 = ax.twinx()
+            line = ax2.plot(t, [v * scale for v in cols[column]], "k--", label=label,
+                            linewidth=1.2)
+            ax2.set_ylabel(right_label)
+            right_axes.append(ax2)
+            handles += line
+            labels.append(label)
         ax.set_title(MODE_TITLE[mode])
         ax.set_xlabel("time (s)")
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="best", fontsize=8)
+        ax.legend(handles, labels, loc="upper left", fontsize=8)
+    if len(right_axes) == 2:
+        top = max(a.get_ylim()[1] for a in right_axes)
+        for a in right_axes:
+            a.set_ylim(0, top)
     axes[0].set_ylabel(ylabel)
     fig.suptitle(title)
     fig.tight_layout()
@@ -231,7 +247,9 @@ def plot_figures(out_dir, runs, standard):
     ]
     written = []
     for name, title, series, ylabel in figures:
-        plot_pair(os.path.join(out_dir, name), title, runs, series, ylabel)
+        right = (("vehicle_speed_m_s", "vehicle speed", 3.6, "vehicle speed (km/h)")
+                 if name.startswith("fig07") else None)
+        plot_pair(os.path.join(out_dir, name), title, runs, series, ylabel, right)
         written.append(name)
     return written
 
@@ -307,7 +325,7 @@ def main():
     md.append("## Every scenario pair")
     md.append("")
     keys = ["time to 20 km/h", "slip time to lock-up (clutch 1)",
-            "engine flare (peak - speed at lock-up)", "peak jerk", "jerk at lock-up",
+            "engine flare (peak before lock-up - speed at the bite)", "peak jerk", "jerk at lock-up",
             "friction work, most loaded clutch", "stick-slip transitions clutch 1",
             "torsional vibration after lock-up (clutch 1 torque, RMS)"]
     units = {r[0]: r[1] for r in ROWS}

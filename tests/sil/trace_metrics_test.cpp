@@ -33,6 +33,7 @@ std::vector<TraceRow> SyntheticLaunch() {
     r.vehicle_speed_m_s = biting ? 2.0 * (r.time_s - 0.6) : 0.0;
     r.jerk_m_s3 = i == 1600 ? 20.0 : 0.0;
     r.engine_speed_rad_s = locked ? 150.0 : (biting ? 200.0 : 90.0);
+    if (i == 1000) r.engine_speed_rad_s = 260.0;  // a flare in the middle of the slip
     r.clutch1_pressure_Pa = biting ? 5e5 + ((i % 2) != 0 ? 1e3 : -1e3) : 0.0;
     rows.push_back(r);
   }
@@ -72,7 +73,7 @@ TEST(LaunchMetrics, SyntheticLaunchFigures) {
   ASSERT_TRUE(m.time_to_20_kmh_s);
   EXPECT_NEAR(*m.time_to_20_kmh_s, 0.1 + (20.0 / 3.6) / 2.0, 2e-3);
   EXPECT_FALSE(m.time_to_50_kmh_s);  // never reached: null, not a number
-  EXPECT_NEAR(*m.engine_flare_rad_s, 50.0, 1e-9);
+  EXPECT_NEAR(*m.engine_flare_rad_s, 60.0, 1e-9);  // 260 peak - 200 at the bite
   EXPECT_DOUBLE_EQ(m.peak_jerk_m_s3, 20.0);
   EXPECT_DOUBLE_EQ(*m.jerk_at_lockup_m_s3, 20.0);
   // Friction work: 100 Nm x 50 rad/s for 1 s.

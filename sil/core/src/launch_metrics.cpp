@@ -143,7 +143,8 @@ LaunchMetrics ComputeLaunchMetrics(const std::vector<TraceRow>& rows) {
     m.peak_engine_speed_rad_s = std::max(m.peak_engine_speed_rad_s, rows[i].engine_speed_rad_s);
   }
   if (m.lockup_s) {
-    m.engine_flare_rad_s = m.peak_engine_speed_rad_s - rows[lock_i].engine_speed_rad_s;
+    const std::size_t bite_i = m.engagement_start_s ? IndexAt(rows, *m.engagement_start_s) : start;
+    m.engine_flare_rad_s = m.peak_engine_speed_rad_s - rows[bite_i].engine_speed_rad_s;
     const std::size_t jb = IndexAt(rows, *m.lockup_s - kJerkBeforeLockup_s);
     const std::size_t je = IndexAt(rows, *m.lockup_s + kJerkAfterLockup_s);
     double jerk = 0.0;

@@ -32,7 +32,7 @@ struct LaunchMetrics {
   std::optional<double> slip_time_s;          // engagement start to lock-up
   double peak_engine_speed_rad_s = 0.0;       // launch start to lock-up (or end)
   double min_engine_speed_rad_s = 0.0;        // launch start to end (stall margin)
-  std::optional<double> engine_flare_rad_s;   // peak before lock-up minus speed at lock-up
+  std::optional<double> engine_flare_rad_s;   // peak before lock-up minus speed at the bite
   double peak_jerk_m_s3 = 0.0;                // max |jerk|, launch start to end
   double rms_jerk_m_s3 = 0.0;                 // launch start to lock-up + 0.5 s (or end)
   std::optional<double> jerk_at_lockup_m_s3;  // max |jerk| in [lock-up - 50 ms, + 200 ms]

@@ -30,9 +30,11 @@ struct SideBlocks {
   std::optional<std::uint32_t> next_tick;
   std::size_t resent = 0;
 
-  void Close(std::uint32_t tick, std::vector<LoggedFrame>& out) {
+  void Close(const LoggedFrame& closing, std::vector<LoggedFrame>& out) {
+    const std::uint32_t tick = TickOf(closing);
     if (!next_tick || tick == *next_tick) {
       out.insert(out.end(), pending.begin(), pending.end());
+      out.push_back(closing);
       next_tick = (tick + 1U) % kTickModulo;
     } else {
       ++resent;
@@ -54,10 +56,10 @@ LockstepView ReduceToLockstepView(const std::vector<LoggedFrame>& bus) {
       view.frames.push_back(f);
     } else if (spec->id == can::kSilSync.id) {
       ++view.syncs;
-      plant.Close(TickOf(f), view.frames);
+      plant.Close(f, view.frames);
     } else if (spec->id == can::kSilAck.id) {
       ++view.acks;
-      tcu.Close(TickOf(f), view.frames);
+      tcu.Close(f, view.frames);
     } else {
       (spec->sender == can::Node::kPlant ? plant : tcu).pending.push_back(f);
     }
@@ -69,18 +71,6 @@ LockstepView ReduceToLockstepView(const std::vector<LoggedFrame>& bus) {
   view.resent_plant_blocks = plant.resent;
   view.resent_tcu_blocks = tcu.resent;
   return view;
-}
-
-std::vector<LoggedFrame> WithoutProtocolFrames(const std::vector<LoggedFrame>& frames) {
-  std::vector<LoggedFrame> out;
-  for (const LoggedFrame& f : frames) {
-    const bool protocol =
-        !f.extended && !f.remote && (f.id == can::kSilSync.id || f.id == can::kSilAck.id);
-    if (!protocol) {
-      out.push_back(f);
-    }
-  }
-  return out;
 }
 
 std::vector<LoggedFrame> SentBy(const std::vector<LoggedFrame>& frames, can::Node sender) {

@@ -1,9 +1,9 @@
 // What real candump saw on vcan0, reduced to what the project's bus.log records of a lockstep
 // run, by the rules of the lockstep protocol (sil/core/include/sil/lockstep.hpp):
-//   - SIL_SYNC and SIL_ACK are the bench's protocol frames; bus.log leaves them out.
-//   - A tick's frames are logged once. The plant's frames of a tick end with SIL_SYNC{tick},
-//     the TCU's with SIL_ACK{tick}; a block whose tick was already seen is a resend
-//     (identical bytes) and is counted, not kept.
+//   - The plant's frames of a tick end with SIL_SYNC{tick}, the TCU's with SIL_ACK{tick}.
+//   - bus.log holds each tick once, as it went over the bus, SIL_SYNC and SIL_ACK included.
+//     A block (frames plus its SYNC/ACK) whose tick was already seen is a resend (identical
+//     bytes): it is counted, not kept.
 // Frames of neither side (unknown identifiers) are kept where they were, so they show up as a
 // mismatch against bus.log. Nothing else is dropped.
 #pragma once
@@ -17,7 +17,7 @@
 namespace dct::vmcheck {
 
 struct LockstepView {
-  std::vector<LoggedFrame> frames;  // each tick's frames once, in bus order
+  std::vector<LoggedFrame> frames;  // each tick's frames and SYNC/ACK once, in bus order
   std::size_t syncs = 0;            // SIL_SYNC frames seen
   std::size_t acks = 0;             // SIL_ACK frames seen
   std::size_t resent_plant_blocks = 0;
@@ -27,11 +27,6 @@ struct LockstepView {
 };
 
 [[nodiscard]] LockstepView ReduceToLockstepView(const std::vector<LoggedFrame>& bus);
-
-// The frames without SIL_SYNC/SIL_ACK (bus.log leaves them out today; this keeps the
-// comparison right if it ever records them).
-[[nodiscard]] std::vector<LoggedFrame> WithoutProtocolFrames(
-    const std::vector<LoggedFrame>& frames);
 
 // The frames of one sender, in order, without SIL_SYNC/SIL_ACK (catalogue sender; unknown
 // identifiers belong to none).

@@ -42,10 +42,12 @@ std::string Joined(const std::vector<LoggedFrame>& frames) {
   return out;
 }
 
-TEST(LockstepView, DropsOnlyTheProtocolFramesOfACleanRun) {
+TEST(LockstepView, KeepsEveryFrameOfACleanRun) {
   const auto v = ReduceToLockstepView(Frames({"100#01", "110#02", Sync(0), "0A0#03", Ack(0),
                                               "100#04", Sync(1), "0A0#05", "3A0#06", Ack(1)}));
-  EXPECT_EQ(Joined(v.frames), "100#01 110#02 0A0#03 100#04 0A0#05 3A0#06");
+  EXPECT_EQ(
+      Joined(v.frames),
+      "100#01 110#02 7E0#000001 0A0#03 7E8#000001 100#04 7E0#010001 0A0#05 3A0#06 7E8#010001");
   EXPECT_EQ(v.syncs, 2U);
   EXPECT_EQ(v.acks, 2U);
   EXPECT_EQ(v.resent_plant_blocks + v.resent_tcu_blocks + v.unknown_frames, 0U);
@@ -54,7 +56,7 @@ TEST(LockstepView, DropsOnlyTheProtocolFramesOfACleanRun) {
 TEST(LockstepView, KeepsTheFirstCopyOfAResentStartupTick) {
   const auto v =
       ReduceToLockstepView(Frames({"100#01", Sync(0), "100#01", Sync(0), "0A0#03", Ack(0)}));
-  EXPECT_EQ(Joined(v.frames), "100#01 0A0#03");
+  EXPECT_EQ(Joined(v.frames), "100#01 7E0#000001 0A0#03 7E8#000001");
   EXPECT_EQ(v.resent_plant_blocks, 1U);
 }
 
@@ -62,7 +64,8 @@ TEST(LockstepView, DropsATcuAnswerResentForADuplicateSyncEvenWhenInterleaved) {
   const auto v =
       ReduceToLockstepView(Frames({"100#01", Sync(0), "0A0#02", Ack(0), "100#01", Sync(0), "100#03",
                                    Sync(1), "0A0#02", Ack(0), "0A0#04", Ack(1)}));
-  EXPECT_EQ(Joined(v.frames), "100#01 0A0#02 100#03 0A0#04");
+  EXPECT_EQ(Joined(v.frames),
+            "100#01 7E0#000001 0A0#02 7E8#000001 100#03 7E0#010001 0A0#04 7E8#010001");
   EXPECT_EQ(v.resent_plant_blocks, 1U);
   EXPECT_EQ(v.resent_tcu_blocks, 1U);
 }
@@ -70,20 +73,16 @@ TEST(LockstepView, DropsATcuAnswerResentForADuplicateSyncEvenWhenInterleaved) {
 TEST(LockstepView, FollowsTheTickAcrossItsWrapAt65536) {
   const auto v = ReduceToLockstepView(
       Frames({"100#01", Sync(65535), "0A0#02", Ack(65535), "100#03", Sync(0), "0A0#04", Ack(0)}));
-  EXPECT_EQ(Joined(v.frames), "100#01 0A0#02 100#03 0A0#04");
+  EXPECT_EQ(Joined(v.frames),
+            "100#01 7E0#FFFF01 0A0#02 7E8#FFFF01 100#03 7E0#000001 0A0#04 7E8#000001");
   EXPECT_EQ(v.resent_plant_blocks + v.resent_tcu_blocks, 0U);
 }
 
 TEST(LockstepView, KeepsUnknownAndUnterminatedFramesSoTheyCannotHide) {
   const auto v = ReduceToLockstepView(Frames({"123#AA", "100#01", Sync(0), "100#02"}));
-  EXPECT_EQ(Joined(v.frames), "123#AA 100#01 100#02");
+  EXPECT_EQ(Joined(v.frames), "123#AA 100#01 7E0#000001 100#02");
   EXPECT_EQ(v.unknown_frames, 1U);
   EXPECT_EQ(v.unterminated_frames, 1U);
-}
-
-TEST(LockstepView, WithoutProtocolFramesKeepsEverythingElseInOrder) {
-  const auto all = Frames({"100#01", Sync(0), "0A0#02", Ack(0), "123#AA", "7E1#00"});
-  EXPECT_EQ(Joined(WithoutProtocolFrames(all)), "100#01 0A0#02 123#AA 7E1#00");
 }
 
 TEST(LockstepView, SentBySplitsBySenderWithoutProtocolFrames) {

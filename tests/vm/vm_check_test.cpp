@@ -3,6 +3,7 @@
 //
 // SetUpTestSuite runs tests/vm/vm-check once (boot, guest job, host reference run); the tests
 // then assert on the files it left. Paths come from CMake as compile definitions.
+// DCT_VM_CHECK_REUSE=1 skips the run and asserts on the files of the last one.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -82,6 +83,14 @@ class VmCheck : public ::testing::Test {
                             shell_quote(DCT_PLANT_EXE) + " --tcu " + shell_quote(DCT_TCU_EXE) +
                             " --socketcan-test " + shell_quote(DCT_SOCKETCAN_TEST_EXE) +
                             " --scenario " + shell_quote(DCT_VM_SCENARIO);
+    // DCT_VM_CHECK_REUSE=1: assert on the last run's results without booting again (to
+    // look into a failure, or to see the assertions fail on a doctored result).
+    const char* reuse = std::getenv("DCT_VM_CHECK_REUSE");
+    if (reuse != nullptr && std::string(reuse) == "1") {
+      std::cout << "vm_check: DCT_VM_CHECK_REUSE=1: reusing the results in " << kOut << std::endl;
+      script_status_ = 0;
+      return;
+    }
     std::cout << "vm_check: " << cmd << std::endl;
     script_status_ = std::system(cmd.c_str());
     std::cout << "vm_check: vm-check exited with " << script_status_ << "; results in " << kOut
@@ -220,7 +229,7 @@ TEST_F(VmCheck, RealCandumpAndBusLogHoldTheSameLockstepFrames) {
   EXPECT_EQ(view.unknown_frames, 0U) << "frames of neither side on vcan0";
   EXPECT_EQ(view.unterminated_frames, 0U) << "frames after the last SIL_SYNC/SIL_ACK";
   EXPECT_GT(view.syncs, 0U) << "no SIL_SYNC on vcan0: not a lockstep run?";
-  const auto bus = WithoutProtocolFrames(logs.bus.frames);
+  const auto& bus = logs.bus.frames;
   const std::size_t i = first_difference(view.frames, bus);
   EXPECT_EQ(view.frames.size(), bus.size()) << "frame counts differ";
   EXPECT_TRUE(i == view.frames.size() && i == bus.size())

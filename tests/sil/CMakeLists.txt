@@ -16,3 +16,14 @@ if(TARGET dct-sil)
     DCT_SIL_BIN_DIR="${DCT_SIL_BIN_DIR}")
   add_dependencies(sil_process_test dct-sil dct-plant dct-tcu)
 endif()
+
+# Benchmark (not a test): real-time factor of the standard launch, in-process and over UDP.
+if(TARGET dct-sil)
+  add_executable(bench_sil sil_benchmark.cpp)
+  target_link_libraries(bench_sil PRIVATE benchmark::benchmark GTest::gtest nlohmann_json::nlohmann_json)
+  target_compile_definitions(bench_sil PRIVATE
+    DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
+    DCT_SIL_BIN_DIR="${DCT_SIL_BIN_DIR}")
+  add_dependencies(bench_sil dct-sil dct-plant dct-tcu)
+  dct_set_warnings(bench_sil)
+endif()

@@ -13,7 +13,9 @@ namespace dct::sil::app {
 std::atomic<bool> g_stop{false};
 
 namespace {
-extern "C" void OnStopSignal(int) { g_stop.store(true); }
+extern "C" void OnStopSignal(int) {
+  g_stop.store(true);
+}
 }  // namespace
 
 void InstallStopHandlers() {
@@ -61,9 +63,8 @@ std::optional<std::vector<FaultSpec>> ParseFaultsOrReport(const std::string& pro
 
 std::optional<std::string> ResolveBusOrReport(const std::string& program,
                                               const std::string& address) {
-  const std::string text = (address.empty() || address == "default")
-                               ? hal_host::DefaultAddress()
-                               : address;
+  const std::string text =
+      (address.empty() || address == "default") ? hal_host::DefaultAddress() : address;
   const hal_host::ParsedAddress p = hal_host::ParseAddress(text);
   if (!p.ok) {
     std::fprintf(stderr, "%s: --bus: %s\n", program.c_str(), p.error.c_str());

@@ -3,8 +3,8 @@
 // trace.csv, bus.log and metrics.json into --out.
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 #include "app_common.hpp"
 #include "hal_host/address.hpp"
@@ -18,9 +18,10 @@ namespace {
 constexpr const char* kProgram = "dct-plant";
 
 int Run(int argc, char** argv) {
-  CLI::App cli{"dct-plant: the DCT vehicle model as the CAN peer of dct-tcu.\n"
-               "Example: dct-plant --bus udp --scenario sil/scenarios/launch_50_flat_two.toml "
-               "--out results/run"};
+  CLI::App cli{
+      "dct-plant: the DCT vehicle model as the CAN peer of dct-tcu.\n"
+      "Example: dct-plant --bus udp --scenario sil/scenarios/launch_50_flat_two.toml "
+      "--out results/run"};
   std::string bus = "default";
   std::string scenario_path;
   std::string out_dir;
@@ -106,4 +107,6 @@ int Run(int argc, char** argv) {
 }  // namespace
 }  // namespace dct::sil
 
-int main(int argc, char** argv) { return dct::sil::Run(argc, argv); }
+int main(int argc, char** argv) {
+  return dct::sil::Run(argc, argv);
+}

@@ -119,11 +119,17 @@ nlohmann::json ReadJsonFile(const std::string& path) {
 int RunOverBus(const Options& o, const std::string& address) {
   const std::string dir = app::ExecutableDir();
   const std::string tcu_metrics = o.out_dir + "/tcu.json";
-  std::vector<std::string> tcu = {dir + "/dct-tcu", "--bus", address, "--scenario",
-                                  o.scenario_path, "--arithmetic", o.arithmetic, "--metrics",
-                                  tcu_metrics};
-  std::vector<std::string> plant = {dir + "/dct-plant", "--bus", address, "--scenario",
-                                    o.scenario_path, "--out", o.out_dir, "--ack-timeout-ms",
+  std::vector<std::string> tcu = {dir + "/dct-tcu", "--bus",         address,
+                                  "--scenario",     o.scenario_path, "--arithmetic",
+                                  o.arithmetic,     "--metrics",     tcu_metrics};
+  std::vector<std::string> plant = {dir + "/dct-plant",
+                                    "--bus",
+                                    address,
+                                    "--scenario",
+                                    o.scenario_path,
+                                    "--out",
+                                    o.out_dir,
+                                    "--ack-timeout-ms",
                                     std::to_string(o.ack_timeout_ms)};
   if (o.realtime) {
     tcu.emplace_back("--realtime");
@@ -167,8 +173,8 @@ int RunOverBus(const Options& o, const std::string& address) {
     }
     if (tcu_code < 0 && waitpid(tcu_pid, &status, WNOHANG) == tcu_pid) {
       tcu_code = StatusCode(status);
-      std::fprintf(stderr, "%s: dct-tcu exited early (status %d); stopping dct-plant\n",
-                   kProgram, tcu_code);
+      std::fprintf(stderr, "%s: dct-tcu exited early (status %d); stopping dct-plant\n", kProgram,
+                   tcu_code);
       kill(plant_pid, SIGTERM);
       plant_code = Reap(plant_pid, kTcuStopGrace);
       return 1;
@@ -190,10 +196,13 @@ int RunOverBus(const Options& o, const std::string& address) {
   }
   nlohmann::json tcu_json = ReadJsonFile(tcu_metrics);
   std::filesystem::remove(tcu_metrics);
-  const nlohmann::json extra = {
-      {"tcu", tcu_json},
-      {"sil", {{"inproc", false}, {"bus", address}, {"arithmetic", o.arithmetic},
-               {"plant_exit", plant_code}, {"tcu_exit", tcu_code}}}};
+  const nlohmann::json extra = {{"tcu", tcu_json},
+                                {"sil",
+                                 {{"inproc", false},
+                                  {"bus", address},
+                                  {"arithmetic", o.arithmetic},
+                                  {"plant_exit", plant_code},
+                                  {"tcu_exit", tcu_code}}}};
   if (plant_code == 0 && !MergeMetrics(o.out_dir + "/metrics.json", extra, error)) {
     std::fprintf(stderr, "%s: %s\n", kProgram, error.c_str());
     return 4;
@@ -237,14 +246,17 @@ int RunInProcess(const Options& o, const Scenario& scenario, const plant::PlantP
   } else {
     LockstepTcuLink tcu_link(*tcu_end);
     bool tcu_ok = true;
-    const LockstepPlantLink::Pump pump = [&] { tcu_ok = ServiceTcuOnce(tcu_link, *fw.stepper) && tcu_ok; };
+    const LockstepPlantLink::Pump pump = [&] {
+      tcu_ok = ServiceTcuOnce(tcu_link, *fw.stepper) && tcu_ok;
+    };
     LockstepOptions opt;
     opt.max_speed = o.max_speed;
     r = RunPlantLockstep(*node, *plant_end, opt, pump, report);
     tcu_json = {{"mode", "lockstep"},
-                {"lockstep", {{"ticks", tcu_link.counters().ticks},
-                              {"count_mismatches", tcu_link.counters().count_mismatches},
-                              {"duplicate_ticks", tcu_link.counters().duplicate_ticks}}},
+                {"lockstep",
+                 {{"ticks", tcu_link.counters().ticks},
+                  {"count_mismatches", tcu_link.counters().count_mismatches},
+                  {"duplicate_ticks", tcu_link.counters().duplicate_ticks}}},
                 {"board", fw.stepper->Stats()}};
   }
   printer.Done(r.ok);
@@ -273,9 +285,10 @@ int RunInProcess(const Options& o, const Scenario& scenario, const plant::PlantP
 }
 
 int Run(int argc, char** argv) {
-  CLI::App cli{"dct-sil: runs a launch scenario with the TCU firmware and the plant talking CAN.\n"
-               "Example: dct-sil --scenario sil/scenarios/launch_50_flat_two.toml --bus udp\n"
-               "Writes trace.csv, bus.log and metrics.json into --out."};
+  CLI::App cli{
+      "dct-sil: runs a launch scenario with the TCU firmware and the plant talking CAN.\n"
+      "Example: dct-sil --scenario sil/scenarios/launch_50_flat_two.toml --bus udp\n"
+      "Writes trace.csv, bus.log and metrics.json into --out."};
   Options o;
   cli.add_option("--scenario", o.scenario_path, "scenario file (docs/sil.md)")->required();
   cli.add_option("--out", o.out_dir, "output folder (default: results/<scenario name>)");
@@ -316,8 +329,8 @@ int Run(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kProgram, error.c_str());
     return 2;
   }
-  const CalibrationChoice cal = ChooseCalibration(scenario->calibration,
-                                                  scenario->calibration_overrides);
+  const CalibrationChoice cal =
+      ChooseCalibration(scenario->calibration, scenario->calibration_overrides);
   if (!cal.ok) {
     std::fprintf(stderr, "%s: %s: %s\n", kProgram, o.scenario_path.c_str(), cal.error.c_str());
     return 2;
@@ -340,4 +353,6 @@ int Run(int argc, char** argv) {
 }  // namespace
 }  // namespace dct::sil
 
-int main(int argc, char** argv) { return dct::sil::Run(argc, argv); }
+int main(int argc, char** argv) {
+  return dct::sil::Run(argc, argv);
+}

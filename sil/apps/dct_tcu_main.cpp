@@ -18,9 +18,10 @@ namespace {
 constexpr const char* kProgram = "dct-tcu";
 
 int Run(int argc, char** argv) {
-  CLI::App cli{"dct-tcu: the DCT launch-control firmware on the host HAL, talking CAN.\n"
-               "Lockstep (default): steps once per SIL_SYNC tick sent by dct-plant.\n"
-               "Example: dct-tcu --bus udp --scenario sil/scenarios/launch_50_flat_two.toml"};
+  CLI::App cli{
+      "dct-tcu: the DCT launch-control firmware on the host HAL, talking CAN.\n"
+      "Lockstep (default): steps once per SIL_SYNC tick sent by dct-plant.\n"
+      "Example: dct-tcu --bus udp --scenario sil/scenarios/launch_50_flat_two.toml"};
   std::string bus = "default";
   std::string arithmetic = "float";
   std::string scenario_path;
@@ -76,8 +77,10 @@ int Run(int argc, char** argv) {
   FirmwareInit fw = MakeFirmware(arithmetic == "fixed" ? Arithmetic::kFixed : Arithmetic::kFloat,
                                  cal.block, corrupt_calibration, record_path);
   if (!fw.calibration_ok) {
-    std::fprintf(stderr, "%s: calibration block rejected by the firmware: running in its safe "
-                         "state (diagnostic latched)\n", kProgram);
+    std::fprintf(stderr,
+                 "%s: calibration block rejected by the firmware: running in its safe "
+                 "state (diagnostic latched)\n",
+                 kProgram);
   }
   app::InstallStopHandlers();
   const auto idle = std::chrono::milliseconds(static_cast<long>(idle_exit_s * 1000.0));
@@ -112,4 +115,6 @@ int Run(int argc, char** argv) {
 }  // namespace
 }  // namespace dct::sil
 
-int main(int argc, char** argv) { return dct::sil::Run(argc, argv); }
+int main(int argc, char** argv) {
+  return dct::sil::Run(argc, argv);
+}

@@ -83,8 +83,8 @@ struct Harness {
 };
 
 // Runs `ticks` ticks single-threaded (in-process pump) and checks every answer.
-void RunInProcess(hal_host::CanTransport& tcu_bus,
-                  EchoTcu& tcu, LockstepPlantLink& link, std::uint64_t ticks) {
+void RunInProcess(hal_host::CanTransport& tcu_bus, EchoTcu& tcu, LockstepPlantLink& link,
+                  std::uint64_t ticks) {
   LockstepTcuLink tcu_link(tcu_bus);
   const LockstepPlantLink::Pump pump = [&] { ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu)); };
   std::vector<hal::CanFrame> answer;

@@ -26,7 +26,9 @@ calibration = "default"
 damper_enabled = false
 )";
 
-std::string ErrorOf(const std::string& text) { return ParseScenario(text, "s.toml").error; }
+std::string ErrorOf(const std::string& text) {
+  return ParseScenario(text, "s.toml").error;
+}
 
 std::string Replace(std::string text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);

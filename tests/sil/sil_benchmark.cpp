@@ -37,8 +37,9 @@ void BM_LockstepInProcess(benchmark::State& state) {
   double sum = 0.0;
   int runs = 0;
   for (auto _ : state) {
-    const double f = RunOnce({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"),
-                              "--inproc", "--out", out}, out);
+    const double f = RunOnce(
+        {Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"), "--inproc", "--out", out},
+        out);
     if (f < 0) break;
     sum += f;
     ++runs;
@@ -57,8 +58,9 @@ void BM_LockstepUdpTwoProcesses(benchmark::State& state) {
   double sum = 0.0;
   int runs = 0;
   for (auto _ : state) {
-    const double f = RunOnce({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"),
-                              "--bus", "udp:239.74.163.2:43119", "--out", out}, out);
+    const double f = RunOnce({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"), "--bus",
+                              "udp:239.74.163.2:43119", "--out", out},
+                             out);
     if (f < 0) break;
     sum += f;
     ++runs;

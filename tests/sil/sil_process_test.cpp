@@ -49,9 +49,13 @@ TEST(SilProcess, LockstepRunsAreBitIdentical) {
   const std::string a = test::OutDir("repeat_a");
   const std::string b = test::OutDir("repeat_b");
   ASSERT_EQ(RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"), "--inproc",
-                 "--out", a}).code, 0);
+                        "--out", a})
+                .code,
+            0);
   ASSERT_EQ(RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"), "--inproc",
-                 "--out", b}).code, 0);
+                        "--out", b})
+                .code,
+            0);
   EXPECT_EQ(FileBytes(a + "/trace.csv"), FileBytes(b + "/trace.csv"));
   EXPECT_EQ(FileBytes(a + "/bus.log"), FileBytes(b + "/bus.log"));
   EXPECT_EQ(Trace(a).size(), 5000U);
@@ -66,10 +70,12 @@ TEST(SilProcess, InprocAndUdpGiveIdenticalTraces) {
     const std::string inproc = test::OutDir(std::string("inproc_") + arithmetic);
     const std::string udp = test::OutDir(std::string("udp_") + arithmetic);
     ASSERT_EQ(RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--inproc",
-                   "--arithmetic", arithmetic, "--out", inproc}).code, 0);
-    const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"),
-                                "--bus", "udp:239.74.163.2:43117", "--arithmetic", arithmetic,
-                                "--out", udp});
+                          "--arithmetic", arithmetic, "--out", inproc})
+                  .code,
+              0);
+    const test::Result r =
+        RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--bus",
+                    "udp:239.74.163.2:43117", "--arithmetic", arithmetic, "--out", udp});
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_EQ(FileBytes(inproc + "/trace.csv"), FileBytes(udp + "/trace.csv")) << arithmetic;
     EXPECT_EQ(FileBytes(inproc + "/bus.log"), FileBytes(udp + "/bus.log")) << arithmetic;
@@ -95,9 +101,8 @@ void ExpectSafeStateAfter(const std::string& dir, double fault_s, double detect_
   const std::vector<TraceRow> rows = Trace(dir);
   ASSERT_FALSE(rows.empty());
   // Before the fault the launch was running (clutch 1 commanded).
-  const double engaged = FirstTime(rows, 0.0, [](const TraceRow& r) {
-    return r.solenoid1_current_A > 0.05;
-  });
+  const double engaged =
+      FirstTime(rows, 0.0, [](const TraceRow& r) { return r.solenoid1_current_A > 0.05; });
   ASSERT_GE(engaged, 0.0);
   ASSERT_LT(engaged, fault_s) << "the fault must hit a running launch";
   const double zero = FirstTime(rows, fault_s, [](const TraceRow& r) {
@@ -125,8 +130,9 @@ void ExpectSafeStateAfter(const std::string& dir, double fault_s, double detect_
 
 TEST(SilProcess, MissingFramePutsTheFirmwareInItsSafeState) {
   const std::string dir = test::OutDir("drop_fast");
-  const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"),
-                              "--inproc", "--fault", "drop:PT_CLUTCH_FAST@1.0", "--out", dir});
+  const test::Result r =
+      RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"), "--inproc",
+                  "--fault", "drop:PT_CLUTCH_FAST@1.0", "--out", dir});
   ASSERT_EQ(r.code, 0) << r.output;
   // Last good PT_CLUTCH_FAST at 0.999 s; lost after its 10 ms timeout.
   ExpectSafeStateAfter(dir, 0.999, kFastTimeout_s + kTaskPeriod_s, 0x11);
@@ -135,8 +141,9 @@ TEST(SilProcess, MissingFramePutsTheFirmwareInItsSafeState) {
 
 TEST(SilProcess, CorruptedCrcPutsTheFirmwareInItsSafeState) {
   const std::string dir = test::OutDir("corrupt_engine");
-  const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"),
-                              "--inproc", "--fault", "corrupt:ENGINE_STATUS@1.0", "--out", dir});
+  const test::Result r =
+      RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--inproc",
+                  "--fault", "corrupt:ENGINE_STATUS@1.0", "--out", dir});
   ASSERT_EQ(r.code, 0) << r.output;
   // ENGINE_STATUS goes out at ticks divisible by 10: the corrupted one is at 1.000 s and is
   // rejected in the same 1 ms run.
@@ -147,7 +154,7 @@ TEST(SilProcess, CorruptedCrcPutsTheFirmwareInItsSafeState) {
 TEST(SilProcess, CorruptedCalibrationIsTheSafeStateFromTheStart) {
   const std::string dir = test::OutDir("bad_calibration");
   const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", ShortScenario(), "--inproc",
-                              "--corrupt-calibration", "--out", dir});
+                                     "--corrupt-calibration", "--out", dir});
   ASSERT_EQ(r.code, 0) << r.output;
   const std::vector<TraceRow> rows = Trace(dir);
   for (const TraceRow& row : rows) ASSERT_EQ(row.solenoid1_current_A, 0.0);
@@ -158,11 +165,12 @@ TEST(SilProcess, CorruptedCalibrationIsTheSafeStateFromTheStart) {
 TEST(SilProcess, LostFramesAreResentAndChangeNothing) {
   const std::string clean = test::OutDir("lose_clean");
   const std::string lossy = test::OutDir("lose_lossy");
-  ASSERT_EQ(RunProgram({Bin("dct-sil"), "--scenario", ShortScenario(), "--inproc", "--out", clean}).code,
-            0);
-  const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", ShortScenario(), "--inproc",
-                              "--fault", "lose:PT_CLUTCH_FAST@0.5", "--fault",
-                              "lose:VEHICLE_STATUS@0.7", "--out", lossy});
+  ASSERT_EQ(
+      RunProgram({Bin("dct-sil"), "--scenario", ShortScenario(), "--inproc", "--out", clean}).code,
+      0);
+  const test::Result r =
+      RunProgram({Bin("dct-sil"), "--scenario", ShortScenario(), "--inproc", "--fault",
+                  "lose:PT_CLUTCH_FAST@0.5", "--fault", "lose:VEHICLE_STATUS@0.7", "--out", lossy});
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(FileBytes(clean + "/trace.csv"), FileBytes(lossy + "/trace.csv"));
   const nlohmann::json m = Metrics(lossy);
@@ -172,8 +180,8 @@ TEST(SilProcess, LostFramesAreResentAndChangeNothing) {
 
 TEST(SilProcess, RealTimeRunReportsPacing) {
   const std::string dir = test::OutDir("realtime");
-  const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", ShortScenario(), "--inproc",
-                              "--realtime", "--out", dir});
+  const test::Result r = RunProgram(
+      {Bin("dct-sil"), "--scenario", ShortScenario(), "--inproc", "--realtime", "--out", dir});
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json m = Metrics(dir);
   EXPECT_EQ(m["run"]["mode"], "realtime");
@@ -199,21 +207,23 @@ struct BadCase {
 TEST(SilProcess, BadArgumentsAndFilesAreRejected) {
   const std::string out = test::OutDir("bad");
   const std::string bad_field = test::WriteScenario(
-      "bad_field", "[scenario]\nname = \"bad_field\"\nduration_s = 1.0\nlaunch_mode = \"three\"\n"
-                   "[driver]\npedal = 0.5\n");
+      "bad_field",
+      "[scenario]\nname = \"bad_field\"\nduration_s = 1.0\nlaunch_mode = \"three\"\n"
+      "[driver]\npedal = 0.5\n");
   const std::string bad_plant = test::WriteScenario(
-      "bad_plant", "[scenario]\nname = \"bad_plant\"\nduration_s = 1.0\n[driver]\npedal = 0.5\n"
-                   "[plant.hydraulics]\nline_pressure_Pa = -1.0\n");
+      "bad_plant",
+      "[scenario]\nname = \"bad_plant\"\nduration_s = 1.0\n[driver]\npedal = 0.5\n"
+      "[plant.hydraulics]\nline_pressure_Pa = -1.0\n");
   const std::string bad_cal = test::WriteScenario(
-      "bad_cal", "[scenario]\nname = \"bad_cal\"\nduration_s = 1.0\n[driver]\npedal = 0.5\n"
-                 "[tcu.overrides]\nNoSuchParam = 1.0\n");
+      "bad_cal",
+      "[scenario]\nname = \"bad_cal\"\nduration_s = 1.0\n[driver]\npedal = 0.5\n"
+      "[tcu.overrides]\nNoSuchParam = 1.0\n");
   const BadCase cases[] = {
       {{Bin("dct-sil")}, "--scenario is required"},
       {{Bin("dct-sil"), "--scenario", "/nonexistent.toml"}, "cannot open scenario file"},
       {{Bin("dct-sil"), "--scenario", bad_field, "--inproc", "--out", out},
        "scenario.launch_mode: 'three' is not one of"},
-      {{Bin("dct-sil"), "--scenario", bad_plant, "--inproc", "--out", out},
-       "line_pressure_Pa"},
+      {{Bin("dct-sil"), "--scenario", bad_plant, "--inproc", "--out", out}, "line_pressure_Pa"},
       {{Bin("dct-sil"), "--scenario", bad_cal, "--inproc", "--out", out},
        "tcu.overrides.NoSuchParam: not a calibration parameter"},
       {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--fault", "drop:0x999@1"},
@@ -221,15 +231,15 @@ TEST(SilProcess, BadArgumentsAndFilesAreRejected) {
       {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--fault", "drop:FOO@1"},
        "'FOO' is not a catalogue message name or 0xID"},
       {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--fault",
-        "drop:PT_CLUTCH_FAST@-1"}, "is not a number of seconds >= 0"},
+        "drop:PT_CLUTCH_FAST@-1"},
+       "is not a number of seconds >= 0"},
       {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--fault", "boom"},
        "expected KIND:ID@TIME_S"},
-      {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--bus", "udp:1.2.3"},
-       "udp"},
+      {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--bus", "udp:1.2.3"}, "udp"},
       {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--arithmetic", "double"},
        "--arithmetic"},
-      {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--out",
-        "/proc/nope/out"}, "cannot create output folder"},
+      {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--out", "/proc/nope/out"},
+       "cannot create output folder"},
       {{Bin("dct-tcu"), "--bus", "socketcan:nosuchcan0"}, "nosuchcan0"},
       {{Bin("dct-tcu"), "--calibration", "racing"}, "unknown set 'racing'"},
       {{Bin("dct-plant"), "--scenario", Scenario("launch_50_flat_one")}, "--out is required"},
@@ -255,9 +265,9 @@ TEST(SilProcess, EveryProgramHasHelp) {
 
 TEST(SilProcess, PlantWithoutTcuTimesOutClearly) {
   const std::string dir = test::OutDir("no_tcu");
-  const test::Result r = RunProgram({Bin("dct-plant"), "--scenario", ShortScenario(), "--bus",
-                              "inproc:lonely", "--out", dir, "--startup-timeout", "0.2",
-                              "--ack-timeout-ms", "20"});
+  const test::Result r =
+      RunProgram({Bin("dct-plant"), "--scenario", ShortScenario(), "--bus", "inproc:lonely",
+                  "--out", dir, "--startup-timeout", "0.2", "--ack-timeout-ms", "20"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("no answer from a TCU"), std::string::npos) << r.output;
 }

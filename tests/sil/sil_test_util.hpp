@@ -44,11 +44,12 @@ inline std::string WriteScenario(const std::string& name, const std::string& tex
 
 // The standard two-clutch launch, cut to 1 s (pedal at 0.4..0.6 s).
 inline std::string ShortScenario() {
-  return WriteScenario("short_launch",
-                       "[scenario]\nname = \"short_launch\"\nduration_s = 1.0\n"
-                       "launch_mode = \"two_clutch\"\n[driver]\n"
-                       "pedal = { time_s = [0.0, 0.4, 0.6], value = [0.0, 0.0, 0.5] }\n"
-                       "brake_torque_Nm = { time_s = [0.0, 0.3, 0.4], value = [1500.0, 1500.0, 0.0] }\n");
+  return WriteScenario(
+      "short_launch",
+      "[scenario]\nname = \"short_launch\"\nduration_s = 1.0\n"
+      "launch_mode = \"two_clutch\"\n[driver]\n"
+      "pedal = { time_s = [0.0, 0.4, 0.6], value = [0.0, 0.0, 0.5] }\n"
+      "brake_torque_Nm = { time_s = [0.0, 0.3, 0.4], value = [1500.0, 1500.0, 0.0] }\n");
 }
 
 struct Result {
@@ -58,10 +59,10 @@ struct Result {
 
 // Runs argv with stdout+stderr captured; killed (code 128+9) after `timeout`.
 inline Result RunProgram(const std::vector<std::string>& args,
-                  std::chrono::seconds timeout = std::chrono::seconds(120)) {
+                         std::chrono::seconds timeout = std::chrono::seconds(120)) {
   Result r;
-  const std::string log = testing::TempDir() + "/dct_sil_test_run_" + std::to_string(getpid()) +
-                          ".log";
+  const std::string log =
+      testing::TempDir() + "/dct_sil_test_run_" + std::to_string(getpid()) + ".log";
   const pid_t pid = fork();
   if (pid == 0) {
     std::FILE* f = std::freopen(log.c_str(), "w", stdout);

@@ -50,17 +50,16 @@ TEST(SilTools, PythonCanLoggerRecordsALaunchOverUdp) {
   const std::string log = dir + "/python_can.log";
   const pid_t logger = fork();
   if (logger == 0) {
-    execl(kPython, kPython, "-m", "can.logger", "-i", "udp_multicast", "-c", "239.74.163.2",
-          "-f", log.c_str(), static_cast<char*>(nullptr));
+    execl(kPython, kPython, "-m", "can.logger", "-i", "udp_multicast", "-c", "239.74.163.2", "-f",
+          log.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   // python-can needs about a second to import and join the group.
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   // Paced to 2x real time (about 9000 frames/s) so python-can's receiver keeps up;
   // lockstep results do not depend on the pace.
-  const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", test::ShortScenario(),
-                                     "--bus", "udp:239.74.163.2:43113", "--speed", "2",
-                                     "--out", dir});
+  const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", test::ShortScenario(), "--bus",
+                                     "udp:239.74.163.2:43113", "--speed", "2", "--out", dir});
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   kill(logger, SIGINT);
   int status = 0;
@@ -86,28 +85,29 @@ TEST(SilTools, PythonCanLoggerRecordsALaunchOverUdp) {
   // Paced, python-can should lose (almost) nothing; a little slack for a busy machine.
   EXPECT_GE(logged.size(), sil.size() * 95 / 100) << logged.size() << " of " << sil.size();
   EXPECT_LE(logged.size(), sil.size());
-  std::printf("python-can logged %zu frames; the SIL's bus.log has %zu\n",
-              logged.size(), sil.size());
+  std::printf("python-can logged %zu frames; the SIL's bus.log has %zu\n", logged.size(),
+              sil.size());
 }
 
 TEST(SilTools, BusLogOpensInPythonCanLog2ascAndTshark) {
   const std::string dir = test::OutDir("tools_buslog");
-  ASSERT_EQ(RunProgram({Bin("dct-sil"), "--scenario", test::ShortScenario(), "--inproc",
-                        "--out", dir}).code, 0);
+  ASSERT_EQ(
+      RunProgram({Bin("dct-sil"), "--scenario", test::ShortScenario(), "--inproc", "--out", dir})
+          .code,
+      0);
   const std::string log = dir + "/bus.log";
   const std::size_t lines = ReadLog(log).size();
   ASSERT_GT(lines, 2000U);  // 1 s: >= 1 frame each way per 1 ms
 
   if (HavePythonCan()) {
-    const test::Result py = RunProgram(
-        {kPython, "-c",
-         "import can,sys\n"
-         "n=0\n"
-         "for m in can.CanutilsLogReader(sys.argv[1]):\n"
-         "  assert not m.is_extended_id and m.dlc == len(m.data)\n"
-         "  n+=1\n"
-         "print('frames', n)\n",
-         log});
+    const test::Result py = RunProgram({kPython, "-c",
+                                        "import can,sys\n"
+                                        "n=0\n"
+                                        "for m in can.CanutilsLogReader(sys.argv[1]):\n"
+                                        "  assert not m.is_extended_id and m.dlc == len(m.data)\n"
+                                        "  n+=1\n"
+                                        "print('frames', n)\n",
+                                        log});
     EXPECT_EQ(py.code, 0) << py.output;
     EXPECT_NE(py.output.find("frames " + std::to_string(lines)), std::string::npos) << py.output;
   } else {
@@ -125,13 +125,14 @@ TEST(SilTools, BusLogOpensInPythonCanLog2ascAndTshark) {
     ADD_FAILURE() << "can-utils log2asc missing: tools/install-deps sil installs it";
   }
   if (std::system("command -v tshark >/dev/null") == 0) {
-    const test::Result ts = RunProgram({"/usr/bin/tshark", "-r", log, "-T", "fields", "-e",
-                                        "can.id"});
+    const test::Result ts =
+        RunProgram({"/usr/bin/tshark", "-r", log, "-T", "fields", "-e", "can.id"});
     EXPECT_EQ(ts.code, 0) << ts.output;
     std::istringstream s(ts.output);
     std::string line;
     std::size_t frames = 0;
-    while (std::getline(s, line)) frames += !line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) != 0 ? 1U : 0U;
+    while (std::getline(s, line))
+      frames += !line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) != 0 ? 1U : 0U;
     EXPECT_EQ(frames, lines) << ts.output.substr(0, 400);
   } else {
     std::printf("tshark not installed: skipped the tshark part (tools/install-deps sil)\n");

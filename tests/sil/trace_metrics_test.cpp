@@ -72,7 +72,7 @@ TEST(LaunchMetrics, SyntheticLaunchFigures) {
   // 20 km/h = 5.556 m/s at 2 m/s^2 from 0.6 s: 3.378 s after the pedal at 0.5 s.
   ASSERT_TRUE(m.time_to_20_kmh_s);
   EXPECT_NEAR(*m.time_to_20_kmh_s, 0.1 + (20.0 / 3.6) / 2.0, 2e-3);
-  EXPECT_FALSE(m.time_to_50_kmh_s);  // never reached: null, not a number
+  EXPECT_FALSE(m.time_to_50_kmh_s);                // never reached: null, not a number
   EXPECT_NEAR(*m.engine_flare_rad_s, 60.0, 1e-9);  // 260 peak - 200 at the bite
   EXPECT_DOUBLE_EQ(m.peak_jerk_m_s3, 20.0);
   EXPECT_DOUBLE_EQ(*m.jerk_at_lockup_m_s3, 20.0);

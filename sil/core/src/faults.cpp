@@ -27,7 +27,8 @@ std::optional<std::uint32_t> ParseId(const std::string& s) {
 }  // namespace
 
 ParsedFault ParseFault(const std::string& text) {
-  const std::string usage = "fault '" + text + "': expected KIND:ID@TIME_S, KIND one of "
+  const std::string usage = "fault '" + text +
+                            "': expected KIND:ID@TIME_S, KIND one of "
                             "drop, corrupt, lose (e.g. drop:PT_CLUTCH_FAST@1.5)";
   const std::size_t colon = text.find(':');
   const std::size_t at = text.find('@');
@@ -47,11 +48,13 @@ ParsedFault ParseFault(const std::string& text) {
     return {{}, usage};
   }
   const auto id = ParseId(id_text);
-  if (!id) return {{}, "fault '" + text + "': '" + id_text + "' is not a catalogue message name or 0xID"};
+  if (!id)
+    return {{}, "fault '" + text + "': '" + id_text + "' is not a catalogue message name or 0xID"};
   const can::MessageSpec* m = can::FindMessage(*id);
   if (m == nullptr || m->sender != can::Node::kPlant || *id == can::kSilSync.id) {
-    return {{}, "fault '" + text + "': '" + id_text +
-                    "' is not a frame the plant sends (PT_CLUTCH_FAST, ENGINE_STATUS, VEHICLE_STATUS)"};
+    return {{},
+            "fault '" + text + "': '" + id_text +
+                "' is not a frame the plant sends (PT_CLUTCH_FAST, ENGINE_STATUS, VEHICLE_STATUS)"};
   }
   f.id = *id;
   double t = 0.0;

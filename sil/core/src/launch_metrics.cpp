@@ -7,18 +7,18 @@
 namespace dct::sil {
 namespace {
 
-constexpr double kLaunchPedalThreshold = 0.02;    // pedal above 2 % starts the launch
-constexpr double kEngagementTorque_Nm = 5.0;      // sum of clutch torques: clutches bite
-constexpr double kLockupHold_s = 0.2;             // a lock-up must last this long to count
+constexpr double kLaunchPedalThreshold = 0.02;  // pedal above 2 % starts the launch
+constexpr double kEngagementTorque_Nm = 5.0;    // sum of clutch torques: clutches bite
+constexpr double kLockupHold_s = 0.2;           // a lock-up must last this long to count
 constexpr double k20Kmh_m_s = 20.0 / 3.6;
 constexpr double k50Kmh_m_s = 50.0 / 3.6;
 constexpr double kRmsJerkAfterLockup_s = 0.5;
 constexpr double kJerkBeforeLockup_s = 0.05;
 constexpr double kJerkAfterLockup_s = 0.2;
 constexpr double kVibrationWindow_s = 1.0;
-constexpr double kVibrationMeanWindow_s = 0.1;    // slower than this is launch, not vibration
-constexpr double kRippleMeanWindow_s = 0.05;      // pressure ripple: faster than 20 Hz
-constexpr int kLocked = 2;                        // plant::ClutchState::kLocked
+constexpr double kVibrationMeanWindow_s = 0.1;  // slower than this is launch, not vibration
+constexpr double kRippleMeanWindow_s = 0.05;    // pressure ripple: faster than 20 Hz
+constexpr int kLocked = 2;                      // plant::ClutchState::kLocked
 constexpr int kSlipping = 1;
 
 // Index of the first row with time >= t (rows are in time order).
@@ -51,8 +51,7 @@ double RmsAboutMovingMean(const std::vector<TraceRow>& rows, std::size_t begin, 
   return std::sqrt(sum_sq / static_cast<double>(end - begin));
 }
 
-std::optional<double> FirstLockup(const std::vector<TraceRow>& rows, std::size_t from,
-                                  double dt) {
+std::optional<double> FirstLockup(const std::vector<TraceRow>& rows, std::size_t from, double dt) {
   const std::size_t hold = static_cast<std::size_t>(std::lround(kLockupHold_s / dt));
   std::size_t run = 0;
   for (std::size_t i = from; i < rows.size(); ++i) {
@@ -63,17 +62,15 @@ std::optional<double> FirstLockup(const std::vector<TraceRow>& rows, std::size_t
   return std::nullopt;
 }
 
-void ClutchFiguresFor(const std::vector<TraceRow>& rows, int c, const LaunchMetrics& m,
-                      double dt, ClutchFigures& f) {
+void ClutchFiguresFor(const std::vector<TraceRow>& rows, int c, const LaunchMetrics& m, double dt,
+                      ClutchFigures& f) {
   const auto torque = [c](const TraceRow& r) {
     return c == 0 ? r.clutch1_torque_Nm : r.clutch2_torque_Nm;
   };
   const auto slip = [c](const TraceRow& r) {
     return c == 0 ? r.clutch1_slip_rad_s : r.clutch2_slip_rad_s;
   };
-  const auto state = [c](const TraceRow& r) {
-    return c == 0 ? r.clutch1_state : r.clutch2_state;
-  };
+  const auto state = [c](const TraceRow& r) { return c == 0 ? r.clutch1_state : r.clutch2_state; };
   const auto pressure = [c](const TraceRow& r) {
     return c == 0 ? r.clutch1_pressure_Pa : r.clutch2_pressure_Pa;
   };
@@ -130,12 +127,15 @@ LaunchMetrics ComputeLaunchMetrics(const std::vector<TraceRow>& rows) {
         std::abs(r.clutch1_torque_Nm) + std::abs(r.clutch2_torque_Nm) > kEngagementTorque_Nm) {
       m.engagement_start_s = r.time_s;
     }
-    if (!m.time_to_20_kmh_s && r.vehicle_speed_m_s >= k20Kmh_m_s) m.time_to_20_kmh_s = r.time_s - t0;
-    if (!m.time_to_50_kmh_s && r.vehicle_speed_m_s >= k50Kmh_m_s) m.time_to_50_kmh_s = r.time_s - t0;
+    if (!m.time_to_20_kmh_s && r.vehicle_speed_m_s >= k20Kmh_m_s)
+      m.time_to_20_kmh_s = r.time_s - t0;
+    if (!m.time_to_50_kmh_s && r.vehicle_speed_m_s >= k50Kmh_m_s)
+      m.time_to_50_kmh_s = r.time_s - t0;
     m.min_engine_speed_rad_s = std::min(m.min_engine_speed_rad_s, r.engine_speed_rad_s);
     m.peak_jerk_m_s3 = std::max(m.peak_jerk_m_s3, std::abs(r.jerk_m_s3));
   }
-  m.lockup_s = FirstLockup(rows, m.engagement_start_s ? IndexAt(rows, *m.engagement_start_s) : start, dt);
+  m.lockup_s =
+      FirstLockup(rows, m.engagement_start_s ? IndexAt(rows, *m.engagement_start_s) : start, dt);
   if (m.lockup_s && m.engagement_start_s) m.slip_time_s = *m.lockup_s - *m.engagement_start_s;
 
   const std::size_t lock_i = m.lockup_s ? IndexAt(rows, *m.lockup_s) : rows.size();

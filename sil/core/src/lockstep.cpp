@@ -9,9 +9,9 @@ namespace dct::sil {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::uint64_t kTickModulo = 1U << 16;   // SIL_SYNC / SIL_ACK Tick field
-constexpr int kIdlePumpsBeforeResend = 2;          // in-process: peer had its chance
-constexpr std::size_t kMaxPendingFrames = 64;      // a tick has 3 sensor frames
+constexpr std::uint64_t kTickModulo = 1U << 16;  // SIL_SYNC / SIL_ACK Tick field
+constexpr int kIdlePumpsBeforeResend = 2;        // in-process: peer had its chance
+constexpr std::size_t kMaxPendingFrames = 64;    // a tick has 3 sensor frames
 
 std::string HexId(std::uint32_t id) {
   static constexpr char kDigits[] = "0123456789ABCDEF";
@@ -20,7 +20,9 @@ std::string HexId(std::uint32_t id) {
   return s;
 }
 
-bool AckCarriesCount() { return can::kSilAck.signal_count >= 2; }
+bool AckCarriesCount() {
+  return can::kSilAck.signal_count >= 2;
+}
 
 bool IsSentBy(std::uint32_t id, can::Node node) {
   const can::MessageSpec* m = can::FindMessage(id);
@@ -83,8 +85,8 @@ bool LockstepPlantLink::SendTick(std::uint64_t tick, std::span<const hal::CanFra
       continue;
     }
     if (bus_.Send(f) != hal_host::Status::kOk) {
-      error_ = "lockstep: sending frame " + HexId(f.id) + " of tick " +
-               std::to_string(tick) + " failed: " + bus_.last_error();
+      error_ = "lockstep: sending frame " + HexId(f.id) + " of tick " + std::to_string(tick) +
+               " failed: " + bus_.last_error();
       return false;
     }
   }
@@ -121,7 +123,8 @@ LockstepPlantLink::Wait LockstepPlantLink::AwaitAck(std::uint64_t tick,
       if (st == hal_host::Status::kTimeout) continue;
     }
     if (st != hal_host::Status::kOk) {
-      error_ = "lockstep: receive failed at tick " + std::to_string(tick) + ": " + bus_.last_error();
+      error_ =
+          "lockstep: receive failed at tick " + std::to_string(tick) + ": " + bus_.last_error();
       return Wait::kError;
     }
     idle_pumps = 0;
@@ -212,9 +215,9 @@ LinkResult LockstepTcuLink::WaitTick(std::vector<hal::CanFrame>& frames,
   for (;;) {
     hal::CanFrame f;
     const auto now = Clock::now();
-    const auto left = now >= deadline ? std::chrono::microseconds{0}
-                                      : std::chrono::duration_cast<std::chrono::microseconds>(
-                                            deadline - now);
+    const auto left = now >= deadline
+                          ? std::chrono::microseconds{0}
+                          : std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
     const hal_host::Status st = bus_.Receive(f, left);
     if (st == hal_host::Status::kTimeout) return LinkResult::kTimeout;
     if (st != hal_host::Status::kOk) {

@@ -19,7 +19,8 @@ timespec ToTimespec(std::uint64_t ns) {
 }
 
 std::uint32_t Clamp32(std::uint64_t v) {
-  return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, std::numeric_limits<std::uint32_t>::max()));
+  return static_cast<std::uint32_t>(
+      std::min<std::uint64_t>(v, std::numeric_limits<std::uint32_t>::max()));
 }
 
 nlohmann::json Summary(std::vector<std::uint32_t> v) {
@@ -32,7 +33,8 @@ nlohmann::json Summary(std::vector<std::uint32_t> v) {
   }
   std::sort(v.begin(), v.end());
   const auto at = [&](double q) {
-    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
+    const std::size_t i =
+        std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
     return static_cast<double>(v[i]) / kNsPerUs;
   };
   j["median"] = at(0.5);
@@ -63,7 +65,9 @@ void Pacer::Start() {
   work_ns_.clear();
 }
 
-std::uint64_t Pacer::ElapsedNs() const { return MonotonicNs() - start_ns_; }
+std::uint64_t Pacer::ElapsedNs() const {
+  return MonotonicNs() - start_ns_;
+}
 
 void Pacer::WaitNext() {
   const std::uint64_t work_end = MonotonicNs();

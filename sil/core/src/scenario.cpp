@@ -9,9 +9,9 @@
 namespace dct::sil {
 namespace {
 
-constexpr double kMaxDuration_s = 600.0;     // a launch is seconds; this bounds trace size
-constexpr double kMaxGrade_percent = 40.0;   // steeper than any public road
-constexpr double kMaxBrakeTorque_Nm = 2.0e4; // well above a car's locked-wheel torque
+constexpr double kMaxDuration_s = 600.0;      // a launch is seconds; this bounds trace size
+constexpr double kMaxGrade_percent = 40.0;    // steeper than any public road
+constexpr double kMaxBrakeTorque_Nm = 2.0e4;  // well above a car's locked-wheel torque
 constexpr double kTickPeriod_s = 1e-3;
 
 // Thrown inside this file only; converted to ScenarioResult::error at the boundary.
@@ -35,11 +35,12 @@ void RejectUnknownKeys(const toml::table& table, const std::string& prefix,
   for (const auto& [key, node] : table) {
     const std::string k{key.str()};
     if (known.count(k) == 0) {
-      Fail(prefix + k, "unknown field (known: " + [&] {
-        std::string list;
-        for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
-        return list;
-      }() + ")");
+      Fail(
+          prefix + k, "unknown field (known: " + [&] {
+            std::string list;
+            for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+            return list;
+          }() + ")");
     }
   }
 }
@@ -78,8 +79,8 @@ double OptionalNumber(const toml::table& t, const std::string& prefix, const std
   return t.get(key) == nullptr ? fallback : RequiredNumber(t, prefix, key, lo, hi);
 }
 
-std::string OptionalString(const toml::table& t, const std::string& prefix,
-                           const std::string& key, const std::string& fallback) {
+std::string OptionalString(const toml::table& t, const std::string& prefix, const std::string& key,
+                           const std::string& fallback) {
   const toml::node* node = t.get(key);
   if (node == nullptr) return fallback;
   if (!node->is_string()) Fail(prefix + key, "must be a string");
@@ -108,7 +109,8 @@ Profile ReadProfile(const toml::table& t, const std::string& prefix, const std::
   RejectUnknownKeys(*table, field + ".", {"time_s", "value"});
   const toml::array* times = table->get("time_s") ? table->get("time_s")->as_array() : nullptr;
   const toml::array* values = table->get("value") ? table->get("value")->as_array() : nullptr;
-  if (times == nullptr || times->empty()) Fail(field + ".time_s", "missing or not a non-empty array");
+  if (times == nullptr || times->empty())
+    Fail(field + ".time_s", "missing or not a non-empty array");
   if (values == nullptr) Fail(field + ".value", "missing or not an array");
   if (values->size() != times->size()) {
     Fail(field + ".value", "has " + std::to_string(values->size()) + " entries, time_s has " +
@@ -123,12 +125,11 @@ Profile ReadProfile(const toml::table& t, const std::string& prefix, const std::
     const double value = Number(*values->get(i), field + ".value" + index);
     if (time_s < 0.0) Fail(field + ".time_s" + index, Num(time_s) + " s is negative");
     if (!out.empty() && time_s <= out.back().time_s) {
-      Fail(field + ".time_s" + index, Num(time_s) + " s is not after the previous point (" +
-                                          Num(out.back().time_s) + " s)");
+      Fail(field + ".time_s" + index,
+           Num(time_s) + " s is not after the previous point (" + Num(out.back().time_s) + " s)");
     }
     if (value < lo || value > hi) {
-      Fail(field + ".value" + index,
-           Num(value) + " is outside " + Num(lo) + " .. " + Num(hi));
+      Fail(field + ".value" + index, Num(value) + " is outside " + Num(lo) + " .. " + Num(hi));
     }
     out.push_back({time_s, value});
   }
@@ -140,8 +141,7 @@ LaunchMode ReadLaunchMode(const toml::table& t, const std::string& prefix) {
   if (text == "one_clutch") return LaunchMode::kOneClutch;
   if (text == "two_clutch") return LaunchMode::kTwoClutch;
   if (text == "calibration") return LaunchMode::kCalibration;
-  Fail(prefix + "launch_mode",
-       "'" + text + "' is not one of one_clutch, two_clutch, calibration");
+  Fail(prefix + "launch_mode", "'" + text + "' is not one of one_clutch, two_clutch, calibration");
 }
 
 Scenario Build(const toml::table& root) {
@@ -166,9 +166,9 @@ Scenario Build(const toml::table& root) {
 
   if (const toml::table* road = SubTable(root, "road", false)) {
     RejectUnknownKeys(*road, "road.", {"grade_percent"});
-    s.road_grade =
-        OptionalNumber(*road, "road.", "grade_percent", 0.0, -kMaxGrade_percent,
-                       kMaxGrade_percent) / 100.0;
+    s.road_grade = OptionalNumber(*road, "road.", "grade_percent", 0.0, -kMaxGrade_percent,
+                                  kMaxGrade_percent) /
+                   100.0;
   }
   if (const toml::table* tcu = SubTable(root, "tcu", false)) {
     RejectUnknownKeys(*tcu, "tcu.", {"calibration", "overrides"});
@@ -189,9 +189,12 @@ Scenario Build(const toml::table& root) {
 
 const char* ToString(LaunchMode mode) {
   switch (mode) {
-    case LaunchMode::kOneClutch: return "one_clutch";
-    case LaunchMode::kTwoClutch: return "two_clutch";
-    case LaunchMode::kCalibration: break;
+    case LaunchMode::kOneClutch:
+      return "one_clutch";
+    case LaunchMode::kTwoClutch:
+      return "two_clutch";
+    case LaunchMode::kCalibration:
+      break;
   }
   return "calibration";
 }

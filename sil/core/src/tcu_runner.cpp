@@ -65,8 +65,8 @@ TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
     }
     last_tick = Clock::now();
   }
-  result.metrics = {{"mode", "lockstep"}, {"lockstep", CountersJson(link.counters())},
-                    {"board", tcu.Stats()}};
+  result.metrics = {
+      {"mode", "lockstep"}, {"lockstep", CountersJson(link.counters())}, {"board", tcu.Stats()}};
   return result;
 }
 
@@ -115,12 +115,9 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
     }
     pacer.WaitNext();
   }
-  result.metrics = {{"mode", "realtime"},
-                    {"pacing", pacer.Report()},
-                    {"frames_received", frames_in},
-                    {"frames_sent", frames_out},
-                    {"send_errors", send_errors},
-                    {"board", tcu.Stats()}};
+  result.metrics = {{"mode", "realtime"},           {"pacing", pacer.Report()},
+                    {"frames_received", frames_in}, {"frames_sent", frames_out},
+                    {"send_errors", send_errors},   {"board", tcu.Stats()}};
   return result;
 }
 

@@ -17,8 +17,12 @@ struct Column {
   int TraceRow::*i;
 };
 
-constexpr Column D(const char* n, double TraceRow::*f) { return {n, Kind::kDouble, f, nullptr}; }
-constexpr Column I(const char* n, int TraceRow::*f) { return {n, Kind::kInt, nullptr, f}; }
+constexpr Column D(const char* n, double TraceRow::*f) {
+  return {n, Kind::kDouble, f, nullptr};
+}
+constexpr Column I(const char* n, int TraceRow::*f) {
+  return {n, Kind::kInt, nullptr, f};
+}
 
 const Column kColumns[] = {
     D("time_s", &TraceRow::time_s),

@@ -63,7 +63,8 @@ void PlantNode::BeginTick(std::uint64_t tick, std::vector<hal::CanFrame>& out,
   inputs_.brake_torque_Nm = config_.scenario.brake_torque_Nm.At(t);
   inputs_.road_grade = config_.scenario.road_grade;
   hal::CanFrame frames[kMaxSensorFramesPerTick];
-  const std::size_t n = bridge_.PackSensorFrames(tick, plant_.outputs(), inputs_, switches_, frames);
+  const std::size_t n =
+      bridge_.PackSensorFrames(tick, plant_.outputs(), inputs_, switches_, frames);
   out.assign(frames, frames + n);
   for (hal::CanFrame& f : out) f.timestamp_us = tick * kUsPerTick;
   lose_once = faults_.Apply(tick, out);
@@ -135,7 +136,8 @@ bool PlantNode::Finish(const nlohmann::json& run) {
   m["bridge"] = BridgeJson(bridge_.counters());
   nlohmann::json faults = nlohmann::json::array();
   for (const FaultSpec& f : faults_.faults()) faults.push_back(f.text);
-  m["faults"] = {{"specs", faults}, {"dropped_frames", faults_.dropped()},
+  m["faults"] = {{"specs", faults},
+                 {"dropped_frames", faults_.dropped()},
                  {"corrupted_frames", faults_.corrupted()}};
   m["plant"] = {{"engine_work_J", e.engine_work_J},
                 {"clutch1_friction_J", e.clutch1_friction_J},

@@ -1,7 +1,7 @@
 #include "sil/plant_runner.hpp"
 
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <ctime>
 
 #include "sil/pacer.hpp"
@@ -24,7 +24,9 @@ void SleepUntilNs(std::uint64_t monotonic_ns) {
   }
 }
 
-double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+double Seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
 
 std::uint64_t WallClockUs() {
   timespec ts{};
@@ -53,8 +55,8 @@ void Report(const ProgressFn& progress, std::uint64_t tick, std::uint64_t ticks)
 }  // namespace
 
 PlantRunResult RunPlantLockstep(PlantNode& node, hal_host::CanTransport& bus,
-                                const LockstepOptions& options,
-                                const LockstepPlantLink::Pump& pump, const ProgressFn& progress) {
+                                const LockstepOptions& options, const LockstepPlantLink::Pump& pump,
+                                const ProgressFn& progress) {
   LockstepPlantLink link(bus, options);
   PlantRunResult result;
   std::vector<hal::CanFrame> out;
@@ -141,7 +143,8 @@ PlantRunResult RunPlantRealtime(PlantNode& node, hal_host::CanTransport& bus,
                 {"send_errors", send_errors},
                 {"wall_time_s", wall_s},
                 {"simulated_s", static_cast<double>(ticks) * kSecondsPerTick},
-                {"realtime_factor", wall_s > 0 ? static_cast<double>(ticks) * kSecondsPerTick / wall_s : 0.0}};
+                {"realtime_factor",
+                 wall_s > 0 ? static_cast<double>(ticks) * kSecondsPerTick / wall_s : 0.0}};
   return result;
 }
 

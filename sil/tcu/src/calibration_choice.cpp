@@ -15,16 +15,20 @@ std::string Num(double v) {
 
 const char* DiagnosticText(tcu::Diagnostic d) {
   switch (d) {
-    case tcu::Diagnostic::kCalibrationRange: return "a value is outside its range";
+    case tcu::Diagnostic::kCalibrationRange:
+      return "a value is outside its range";
     case tcu::Diagnostic::kCalibrationTable:
       return "a table axis is not strictly increasing or limits cross";
-    default: return "the block is invalid";
+    default:
+      return "the block is invalid";
   }
 }
 
 }  // namespace
 
-std::vector<std::string> CalibrationSetNames() { return {"default"}; }
+std::vector<std::string> CalibrationSetNames() {
+  return {"default"};
+}
 
 CalibrationChoice ChooseCalibration(const std::string& set,
                                     const std::vector<std::pair<std::string, double>>& overrides) {

@@ -27,8 +27,8 @@
 namespace dct::sil {
 
 struct LockstepOptions {
-  std::chrono::microseconds ack_timeout{50'000};      // wall time before a tick is resent
-  int max_resends = 40;                               // per tick once the TCU has answered
+  std::chrono::microseconds ack_timeout{50'000};          // wall time before a tick is resent
+  int max_resends = 40;                                   // per tick once the TCU has answered
   std::chrono::microseconds startup_timeout{15'000'000};  // for the TCU's first answer
   // > 0: no faster than this many times real time (for people watching the bus live);
   // pacing only delays ticks, so results are the same at any speed.

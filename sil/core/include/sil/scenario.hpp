@@ -45,15 +45,15 @@ struct Scenario {
   std::string description;  // scenario.description, free text
   double duration_s = 0.0;  // scenario.duration_s, simulated time to run
   LaunchMode launch_mode = LaunchMode::kCalibration;
-  double road_grade = 0.0;  // road.grade_percent / 100 (rise over run)
+  double road_grade = 0.0;              // road.grade_percent / 100 (rise over run)
   std::string calibration = "default";  // tcu.calibration: name of a built-in set
   // [tcu.overrides] Name = value: calibration parameters by their table name (without the
   // leading 'k', e.g. SpeedKp_Nm_per_rad_s); names and ranges are checked by the TCU side.
   std::vector<std::pair<std::string, double>> calibration_overrides;
-  Profile pedal;            // driver.pedal, 0..1
-  Profile brake_torque_Nm;  // driver.brake_torque_Nm, >= 0 (total at the wheels)
+  Profile pedal;                // driver.pedal, 0..1
+  Profile brake_torque_Nm;      // driver.brake_torque_Nm, >= 0 (total at the wheels)
   toml::table plant_overrides;  // [plant]: passed unchanged to plant::ParamsFromToml
-  std::string source;       // file the scenario came from (for messages)
+  std::string source;           // file the scenario came from (for messages)
 
   [[nodiscard]] std::uint64_t duration_ticks() const;  // whole 1 ms ticks
 };

@@ -27,7 +27,7 @@ struct PlantNodeConfig {
   Scenario scenario;
   plant::PlantParams params;
   std::vector<FaultSpec> faults;
-  std::string out_dir;             // trace.csv, bus.log, metrics.json go here
+  std::string out_dir;  // trace.csv, bus.log, metrics.json go here
   std::string bus_log_channel = "can0";
 };
 

@@ -24,8 +24,8 @@ struct PlantRunResult {
 
 // pump: in-process runs pass the TCU's service function (same thread); empty otherwise.
 PlantRunResult RunPlantLockstep(PlantNode& node, hal_host::CanTransport& bus,
-                                const LockstepOptions& options,
-                                const LockstepPlantLink::Pump& pump, const ProgressFn& progress);
+                                const LockstepOptions& options, const LockstepPlantLink::Pump& pump,
+                                const ProgressFn& progress);
 
 PlantRunResult RunPlantRealtime(PlantNode& node, hal_host::CanTransport& bus,
                                 const ProgressFn& progress);

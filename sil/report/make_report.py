@@ -179,6 +179,39 @@ def findings(rows):
     return lines
 
 
+def interpretation(rows, pairs):
+    """A few sentences tying the numbers together (each states its numbers)."""
+    r = {row[0]: row for row in rows}
+    lines = ["**Reading the numbers:**", ""]
+    total = r["friction work, both clutches"]
+    most = r["friction work, most loaded clutch"]
+    if total[2] and most[2] and total[3] is not None and most[3] is not None:
+        lines.append(
+            "- Clutch wear: the two-clutch launch spreads the heat over both clutches (most "
+            "loaded clutch %+.0f %%) but dissipates %+.0f %% in total: clutch 2 slips "
+            "against the slower 2nd-gear input shaft, so the torque it carries costs more slip "
+            "power than on clutch 1." %
+            (100 * (most[3] / most[2] - 1), 100 * (total[3] / total[2] - 1)))
+    lock = r["slip time to lock-up (clutch 1)"]
+    if lock[2] and lock[3]:
+        lines.append("- Launch time: slip to lock-up %.2f s -> %.2f s; time to 20 km/h %s -> %s s."
+                     % (lock[2], lock[3], fmt(r["time to 20 km/h"][2]),
+                        fmt(r["time to 20 km/h"][3])))
+    if "judder_50_flat" in pairs:
+        one = load_run(pairs["judder_50_flat"]["one"])[0]
+        two = load_run(pairs["judder_50_flat"]["two"])[0]
+        lines.append(
+            "- Judder-prone friction (negative mu-v slope, judder_50_flat): stick-slip "
+            "transitions of clutch 1 %d (one-clutch) vs %d (two-clutch), clutch 2 %d vs %d; "
+            "torsional vibration after lock-up %s vs %s Nm RMS; peak jerk %s vs %s m/s^3." %
+            (clutch(one, 1, "stick_slip_transitions"), clutch(two, 1, "stick_slip_transitions"),
+             clutch(one, 2, "stick_slip_transitions"), clutch(two, 2, "stick_slip_transitions"),
+             fmt(launch(one, "vibration_torque_rms_Nm")),
+             fmt(launch(two, "vibration_torque_rms_Nm")),
+             fmt(launch(one, "peak_jerk_m_s3")), fmt(launch(two, "peak_jerk_m_s3"))))
+    return lines
+
+
 # ---------------------------------------------------------------------------------------
 # Plots: the paper's figures 3..10 for both modes side by side, plus jerk
 # ---------------------------------------------------------------------------------------
@@ -315,6 +348,8 @@ def main():
               "does not use clutch 2 by design):")
     md.append("")
     md += findings(rows)
+    md.append("")
+    md += interpretation(rows, pairs)
     md.append("")
     health = {m: run_health(runs[m][0]) for m in MODES}
     if any(health.values()):

@@ -27,6 +27,23 @@ TYPED_TEST(BlocksTest, InterpolationHitsKnotsClampsEndsAndIsLinearBetween) {
   EXPECT_NEAR(at(1.6e6), 0.9, 1e-7);  // last knot
 }
 
+TYPED_TEST(BlocksTest, PreparedTableMatchesTheDividingInterpolation) {
+  using P = typename TypeParam::Pressure;
+  using I = typename TypeParam::Current;
+  PreparedTable<TypeParam, P, I, 4> t;
+  const double xs[4] = {0.0, 2e5, 4e5, 1.6e6}, ys[4] = {0.1, 0.2, 0.3, 0.9};
+  for (int i = 0; i < 4; ++i) {
+    t.x[i] = Lit<P>(xs[i]);
+    t.y[i] = Lit<I>(ys[i]);
+  }
+  t.Prepare();
+  for (double p = -1e5; p < 2e6; p += 12345.0) {
+    const double expected = ToDouble(Interpolate<TypeParam>(t.x, t.y, Lit<P>(p)));
+    EXPECT_NEAR(ToDouble(t.Lookup(Lit<P>(p))), expected, 3e-7) << p;  // a few float ULP
+  }
+  EXPECT_NEAR(ToDouble(t.Lookup(Lit<P>(3e5))), 0.25, 1e-7);
+}
+
 TYPED_TEST(BlocksTest, PiProportionalPlusIntegral) {
   using A = TypeParam;
   PiController<typename A::Speed, typename A::SpeedGain, typename A::Torque> pi;

@@ -7,7 +7,7 @@
 //   pressure -> current: the inverse steady-state VFS characteristic, an 8-point table.
 //
 // Fixed point: T (Q19) * Pa/Nm (Q12) is exact in a Wide<31>, rounded once into Pa (Q7);
-// the table lookup is Interpolate (error <= 1 LSB of the current, 1.5e-8 A).
+// the table lookup is a PreparedTable (a multiply, no division; error ~1 LSB of the current).
 
 #include "tcu/arithmetic.hpp"
 #include "tcu/interpolation.hpp"
@@ -18,11 +18,11 @@ inline constexpr int kVfsTablePoints = 8;
 
 template <class A>
 struct ClutchActuationParams {
-  typename A::PressurePerTorque pressure_per_torque{};   // Pa/Nm, 1/(N_s R_m mu A)
-  typename A::Pressure kiss_pressure{};                  // Pa
-  typename A::Pressure pressure_max{};                   // Pa
-  typename A::Pressure vfs_pressure[kVfsTablePoints]{};  // Pa, strictly increasing
-  typename A::Current vfs_current[kVfsTablePoints]{};    // A, strictly increasing
+  typename A::PressurePerTorque pressure_per_torque{};  // Pa/Nm, 1/(N_s R_m mu A)
+  typename A::Pressure kiss_pressure{};                 // Pa
+  typename A::Pressure pressure_max{};                  // Pa
+  // x: Pa, y: A, both strictly increasing; slopes prepared at Init
+  PreparedTable<A, typename A::Pressure, typename A::Current, kVfsTablePoints> vfs{};
 };
 
 template <class A>
@@ -37,7 +37,7 @@ template <class A>
 template <class A>
 [[nodiscard]] constexpr typename A::Current PressureToCurrent(typename A::Pressure pressure,
                                                               const ClutchActuationParams<A>& p) {
-  return Interpolate<A>(p.vfs_pressure, p.vfs_current, pressure);
+  return p.vfs.Lookup(pressure);
 }
 
 template <class A>

@@ -33,8 +33,8 @@ struct ControllerParams {
   std::uint32_t fill_ticks = 0;  // 1 ms ticks
   std::uint32_t kiss_hold_ticks = 0;
   // slip
-  typename A::Ratio target_pedal[kTargetTablePoints]{};
-  typename A::Speed target_speed[kTargetTablePoints]{};
+  // engine speed target: x pedal, y rad/s
+  PreparedTable<A, typename A::Ratio, typename A::Speed, kTargetTablePoints> target{};
   typename A::Accel target_rate{};  // rad/s^2
   typename A::Speed target_step{};  // rad/s per 1 ms tick
   typename A::Inertia engine_inertia{};
@@ -96,11 +96,12 @@ template <class A>
   r.kiss_hold_ticks = Ticks(get(Param::kKissHoldTime_s));
   for (int i = 0; i < kTargetTablePoints; ++i) {
     const auto off = static_cast<std::uint16_t>(i);
-    r.target_pedal[i] = FromFloat<typename T::Ratio>(
+    r.target.x[i] = FromFloat<typename T::Ratio>(
         get(static_cast<Param>(static_cast<std::uint16_t>(Param::kTargetPedal0) + off)));
-    r.target_speed[i] = FromFloat<typename T::Speed>(
+    r.target.y[i] = FromFloat<typename T::Speed>(
         get(static_cast<Param>(static_cast<std::uint16_t>(Param::kTargetSpeed0_rad_s) + off)));
   }
+  r.target.Prepare();
   r.target_rate = FromFloat<typename T::Accel>(get(Param::kTargetRate_rad_s2));
   r.target_step =
       FromFloat<typename T::Speed>(get(Param::kTargetRate_rad_s2) * kClutchTaskPeriod_s);
@@ -166,11 +167,12 @@ template <class A>
     a.pressure_max = FromFloat<typename T::Pressure>(get(Param::kPressureMax_Pa));
     for (int i = 0; i < kVfsTablePoints; ++i) {
       const auto off = static_cast<std::uint16_t>(i);
-      a.vfs_pressure[i] = FromFloat<typename T::Pressure>(
+      a.vfs.x[i] = FromFloat<typename T::Pressure>(
           get(static_cast<Param>(static_cast<std::uint16_t>(Param::kVfsPressure0_Pa) + off)));
-      a.vfs_current[i] = FromFloat<typename T::Current>(
+      a.vfs.y[i] = FromFloat<typename T::Current>(
           get(static_cast<Param>(static_cast<std::uint16_t>(Param::kVfsCurrent0_A) + off)));
     }
+    a.vfs.Prepare();
   }
   return r;
 }

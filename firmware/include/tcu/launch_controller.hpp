@@ -29,7 +29,7 @@ enum class Phase : std::uint8_t {
   kSafe = 6,    // fault: both clutches open, throttle to idle, diagnostic latched
 };
 
-inline constexpr int kRateWindowTicks = 40;  // slip and hub speeds averaged over 10 ms
+inline constexpr int kRateWindowTicks = 40;  // slip and hub speeds averaged over 40 ms
 
 template <class A>
 struct ControllerState {
@@ -57,8 +57,10 @@ struct ControllerState {
   typename A::Time sync_elapsed{};
   std::uint32_t lock_ticks = 0;
   // rate estimation rings (clutch 1 slip and hub 1 speed)
-  Speed slip_ring[kRateWindowTicks]{};
+  Speed slip_ring[kRateWindowTicks]{};  // samples / kRateWindowTicks
   Speed hub_ring[kRateWindowTicks]{};
+  Speed slip_mean{};  // rad/s, mean over the ring
+  Speed hub_mean{};
   std::uint8_t ring_index = 0;
   std::uint8_t ring_fill = 0;
   // outputs
@@ -86,7 +88,7 @@ class LaunchController {
   void UpdateRings(const SensorInputs<A>& in);
   void SpeedControl(const SensorInputs<A>& in, const ControllerParams<A>& p, Speed error,
                     Torque feedforward);
-  [[nodiscard]] Speed RingMean(const Speed (&ring)[kRateWindowTicks]) const;
+  [[nodiscard]] Speed RingSum(const Speed (&ring)[kRateWindowTicks]) const;
   [[nodiscard]] typename A::Ratio HubTorqueFactor(const ControllerParams<A>& p) const;
   [[nodiscard]] typename A::Accel ModelSlipRate(const ControllerParams<A>& p) const;
   void StepFill(const SensorInputs<A>& in, const ControllerParams<A>& p);

@@ -56,7 +56,10 @@ void LaunchController<A>::StrategyStep(const SensorInputs<A>& in, const Controll
     return;
   }
   s_.engine_torque = in.engine_torque;
-  s_.target_final = Interpolate<A>(p.target_pedal, p.target_speed, in.pedal);
+  // The pedal's engine speed target is only used until synchronisation.
+  if (s_.phase == Phase::kReady || s_.phase == Phase::kFill || s_.phase == Phase::kSlip) {
+    s_.target_final = p.target.Lookup(in.pedal);
+  }
   const LaunchMode requested = lc_detail::EffectiveMode(in.launch_mode_request, p.default_mode);
   switch (s_.phase) {
     case Phase::kReady:
@@ -158,12 +161,26 @@ void LaunchController<A>::ClutchStep(const SensorInputs<A>& in, const Controller
   Actuate(in, p);
 }
 
+// Rings of the last 40 ms of clutch-1 slip and hub-1 speed, each sample stored pre-scaled
+// by 1/40 so the running sum is the mean (exact in fixed point; in float the sum is rebuilt
+// from the ring at every wrap so rounding cannot drift). The hub-1 speed carries the hub's
+// torsional ringing (K_c1 against a 0.0072 kg m^2 hub, aliased by the 1 ms sampling).
 template <class A>
 void LaunchController<A>::UpdateRings(const SensorInputs<A>& in) {
-  s_.slip_ring[s_.ring_index] = in.drum_speed - in.shaft1_speed;
-  s_.hub_ring[s_.ring_index] = in.shaft1_speed;
+  using Ratio = typename A::Ratio;
+  constexpr Ratio kInverseCount = Lit<Ratio>(1.0 / kRateWindowTicks);
+  const Speed slip = Cast<Speed>(kInverseCount * (in.drum_speed - in.shaft1_speed));
+  const Speed hub = Cast<Speed>(kInverseCount * in.shaft1_speed);
+  s_.slip_mean = s_.slip_mean - s_.slip_ring[s_.ring_index] + slip;
+  s_.hub_mean = s_.hub_mean - s_.hub_ring[s_.ring_index] + hub;
+  s_.slip_ring[s_.ring_index] = slip;
+  s_.hub_ring[s_.ring_index] = hub;
   s_.ring_index = static_cast<std::uint8_t>((s_.ring_index + 1) % kRateWindowTicks);
   if (s_.ring_fill < kRateWindowTicks) ++s_.ring_fill;
+  if (s_.ring_index == 0) {
+    s_.slip_mean = RingSum(s_.slip_ring);
+    s_.hub_mean = RingSum(s_.hub_ring);
+  }
 }
 
 template <class A>
@@ -176,15 +193,11 @@ void LaunchController<A>::StepFill(const SensorInputs<A>& in, const ControllerPa
   s_.share = s_.mode == LaunchMode::kTwoClutch ? p.two_clutch_share : typename A::Ratio{};
 }
 
-// The mean of a ring: the hub-1 speed carries the hub's torsional ringing (Kc1 with a
-// 0.0072 kg m^2 hub, aliased by the 1 ms sampling); a 10 ms mean removes most of it.
 template <class A>
-typename A::Speed LaunchController<A>::RingMean(const Speed (&ring)[kRateWindowTicks]) const {
-  using Ratio = typename A::Ratio;
-  constexpr Ratio kInverseCount = Lit<Ratio>(1.0 / kRateWindowTicks);
-  Speed mean{};
-  for (int i = 0; i < kRateWindowTicks; ++i) mean += Cast<Speed>(kInverseCount * ring[i]);
-  return mean;
+typename A::Speed LaunchController<A>::RingSum(const Speed (&ring)[kRateWindowTicks]) const {
+  Speed sum{};
+  for (int i = 0; i < kRateWindowTicks; ++i) sum += ring[i];
+  return sum;
 }
 
 // Launch model (docs/controller.md, "Synchronisation"): total clutch torque T at the drum,
@@ -256,7 +269,7 @@ void LaunchController<A>::StepSlip(const SensorInputs<A>& in, const ControllerPa
   const Accel decel = Max(-ModelSlipRate(p), kMinDecel);
   const Speed entry =
       Min(p.sync_entry_slip_max, Cast<Speed>(kHalf * Cast<Speed>(decel * p.sync_time)));
-  const Speed slip = RingMean(s_.slip_ring);
+  const Speed slip = s_.slip_mean;
   if (slip >= entry) return;
   const Speed slip0 = Max(slip, Speed{});
   s_.sync_slip0 = slip0;
@@ -288,8 +301,8 @@ void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerPa
   const typename A::Accel slip_target_rate =
       -Cast<typename A::Accel>((r_slip0 + r_slip0) * s_.sync_inv_duration);
   s_.share = Max(s_.share - p.share_release_step, Ratio{});
-  const Speed slip = RingMean(s_.slip_ring);
-  s_.target = RingMean(s_.hub_ring) + slip_target;
+  const Speed slip = s_.slip_mean;
+  s_.target = s_.hub_mean + slip_target;
   s_.target_rate = slip_target_rate;
   const Ratio denominator = kOne + Cast<Ratio>(HubTorqueFactor(p) * p.engine_over_vehicle_inertia);
   const Torque feedforward = Div<Torque>(

@@ -16,16 +16,16 @@ inline constexpr std::uint8_t kDiagnosticBase[kRxMessageCount] = {
 
 // Reads one signal into a physical value; false when its raw value is out of range.
 template <const can::SignalSpec& kSpec, class T>
-constexpr bool Read(const hal::CanFrame& frame, T& out) {
+constexpr bool Read(std::uint64_t word, T& out) {
   std::int32_t raw = 0;
-  if (!ReadRaw<kSpec>(frame.data, raw)) return false;
+  if (!ReadRaw<kSpec>(word, raw)) return false;
   out = FromScaled<T, SignalScale<kSpec>>(raw);
   return true;
 }
 template <const can::SignalSpec& kSpec>
-constexpr bool ReadFlag(const hal::CanFrame& frame, bool& out) {
+constexpr bool ReadFlag(std::uint64_t word, bool& out) {
   std::int32_t raw = 0;
-  if (!ReadRaw<kSpec>(frame.data, raw)) return false;
+  if (!ReadRaw<kSpec>(word, raw)) return false;
   out = raw != 0;
   return true;
 }
@@ -72,28 +72,29 @@ FrameFault RxMonitor<A>::Accept(const hal::CanFrame& frame, std::uint64_t now_us
   }
   // Decode into a copy so that a frame with one bad signal changes nothing.
   SensorInputs<A> next = inputs_;
+  const std::uint64_t word = can::LoadPayload(frame.data);
   bool in_range = false;
   if (m == RxMessage::kPtClutchFast) {
     namespace s = can::pt_clutch_fast;
-    in_range = rx_detail::Read<s::kClutch1Pressure>(frame, next.clutch1_pressure) &&
-               rx_detail::Read<s::kClutch2Pressure>(frame, next.clutch2_pressure) &&
-               rx_detail::Read<s::kDrumSpeed>(frame, next.drum_speed) &&
-               rx_detail::Read<s::kInputShaft1Speed>(frame, next.shaft1_speed);
+    in_range = rx_detail::Read<s::kClutch1Pressure>(word, next.clutch1_pressure) &&
+               rx_detail::Read<s::kClutch2Pressure>(word, next.clutch2_pressure) &&
+               rx_detail::Read<s::kDrumSpeed>(word, next.drum_speed) &&
+               rx_detail::Read<s::kInputShaft1Speed>(word, next.shaft1_speed);
   } else if (m == RxMessage::kEngineStatus) {
     namespace s = can::engine_status;
-    in_range = rx_detail::Read<s::kEngineSpeed>(frame, next.engine_speed) &&
-               rx_detail::Read<s::kEngineTorque>(frame, next.engine_torque) &&
-               rx_detail::Read<s::kThrottlePosition>(frame, next.throttle_position) &&
-               rx_detail::ReadFlag<s::kIdleGovernorActive>(frame, next.idle_governor_active);
+    in_range = rx_detail::Read<s::kEngineSpeed>(word, next.engine_speed) &&
+               rx_detail::Read<s::kEngineTorque>(word, next.engine_torque) &&
+               rx_detail::Read<s::kThrottlePosition>(word, next.throttle_position) &&
+               rx_detail::ReadFlag<s::kIdleGovernorActive>(word, next.idle_governor_active);
   } else {
     namespace s = can::vehicle_status;
     std::int32_t mode = 0;
-    in_range = rx_detail::Read<s::kInputShaft2Speed>(frame, next.shaft2_speed) &&
-               rx_detail::Read<s::kOutputShaftSpeed>(frame, next.output_speed) &&
-               rx_detail::Read<s::kWheelSpeed>(frame, next.wheel_speed) &&
-               rx_detail::Read<s::kPedalPosition>(frame, next.pedal) &&
-               rx_detail::ReadFlag<s::kBrakePressed>(frame, next.brake_pressed) &&
-               ReadRaw<s::kLaunchModeRequest>(frame.data, mode);
+    in_range = rx_detail::Read<s::kInputShaft2Speed>(word, next.shaft2_speed) &&
+               rx_detail::Read<s::kOutputShaftSpeed>(word, next.output_speed) &&
+               rx_detail::Read<s::kWheelSpeed>(word, next.wheel_speed) &&
+               rx_detail::Read<s::kPedalPosition>(word, next.pedal) &&
+               rx_detail::ReadFlag<s::kBrakePressed>(word, next.brake_pressed) &&
+               ReadRaw<s::kLaunchModeRequest>(word, mode);
     next.launch_mode_request = static_cast<std::uint8_t>(mode);
   }
   if (!in_range) return Fail(m, FrameFault::kOutOfRange);

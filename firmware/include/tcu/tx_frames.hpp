@@ -21,9 +21,11 @@ template <class A>
   hal::CanFrame f;
   f.id = can::kTcuEngineRequest.id;
   f.dlc = can::kTcuEngineRequest.dlc;
-  can::InsertRaw(f.data, s::kThrottleRequest,
-                 static_cast<std::uint32_t>(ToScaled<SignalScale<s::kThrottleRequest>>(throttle)));
-  can::InsertRaw(f.data, s::kRequestActive, active ? 1U : 0U);
+  std::uint64_t word = 0;
+  PutRaw<s::kThrottleRequest>(
+      word, static_cast<std::uint32_t>(ToScaled<SignalScale<s::kThrottleRequest>>(throttle)));
+  PutRaw<s::kRequestActive>(word, active ? 1U : 0U);
+  can::StorePayload(word, f.data);
   sender.Protect(can::kTcuEngineRequest, f);
   return f;
 }
@@ -46,18 +48,19 @@ template <class A>
   hal::CanFrame f;
   f.id = can::kTcuStatus.id;
   f.dlc = can::kTcuStatus.dlc;
-  can::InsertRaw(f.data, s::kPhase, v.phase);
-  can::InsertRaw(f.data, s::kLaunchMode, v.launch_mode);
-  can::InsertRaw(f.data, s::kFaultLatched, v.fault_latched ? 1U : 0U);
-  can::InsertRaw(f.data, s::kDiagnosticCode, v.diagnostic_code);
-  can::InsertRaw(f.data, s::kOverrunCount,
-                 v.overrun_count > kOverrunMax ? kOverrunMax : v.overrun_count);
-  can::InsertRaw(f.data, s::kClutch1TorqueTarget,
-                 static_cast<std::uint32_t>(
-                     ToScaled<SignalScale<s::kClutch1TorqueTarget>>(v.clutch1_torque_target)));
-  can::InsertRaw(f.data, s::kClutch2TorqueTarget,
-                 static_cast<std::uint32_t>(
-                     ToScaled<SignalScale<s::kClutch2TorqueTarget>>(v.clutch2_torque_target)));
+  std::uint64_t word = 0;  // one payload word, stored once (explicit shifts and masks)
+  PutRaw<s::kPhase>(word, v.phase);
+  PutRaw<s::kLaunchMode>(word, v.launch_mode);
+  PutRaw<s::kFaultLatched>(word, v.fault_latched ? 1U : 0U);
+  PutRaw<s::kDiagnosticCode>(word, v.diagnostic_code);
+  PutRaw<s::kOverrunCount>(word, v.overrun_count > kOverrunMax ? kOverrunMax : v.overrun_count);
+  PutRaw<s::kClutch1TorqueTarget>(
+      word, static_cast<std::uint32_t>(
+                ToScaled<SignalScale<s::kClutch1TorqueTarget>>(v.clutch1_torque_target)));
+  PutRaw<s::kClutch2TorqueTarget>(
+      word, static_cast<std::uint32_t>(
+                ToScaled<SignalScale<s::kClutch2TorqueTarget>>(v.clutch2_torque_target)));
+  can::StorePayload(word, f.data);
   sender.Protect(can::kTcuStatus, f);
   return f;
 }

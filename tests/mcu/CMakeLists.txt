@@ -76,6 +76,10 @@ if(_mcu_can_record)
   target_link_libraries(mcu_test PRIVATE dct_mcu_recorder dct_firmware_float)
   target_compile_definitions(mcu_test PRIVATE
     DCT_MCU_SCENARIO="${PROJECT_SOURCE_DIR}/sil/scenarios/launch_50_flat_two.toml")
+  if(TARGET dct-sil AND TARGET dct-tcu AND TARGET dct-plant)  # the SIL's own --record-io
+    target_compile_definitions(mcu_test PRIVATE DCT_MCU_SIL="$<TARGET_FILE:dct-sil>")
+    add_dependencies(mcu_test dct-sil dct-tcu dct-plant)
+  endif()
   # Instruction budget as a build step: the flash/RAM/stack budgets already fail the cross
   # link; this runs the measured replay (QEMU + plugin) after mcu_test is built and fails the
   # build when a step exceeds 5000 instructions. Opt-in until the firmware meets it.

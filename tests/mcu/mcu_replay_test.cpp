@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -154,6 +155,28 @@ TEST_F(McuReplay, FixedBuildOnCortexM4IsBitIdenticalAndWithinBudget) {
   const Stats s = ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFixed, "fixed-m4");
   EXPECT_GT(s.min, 0U);
   EXPECT_LE(s.max, kInstructionBudgetPerStep);
+}
+
+// A user's workflow: a SIL run (dct-sil --inproc --record-io) recorded by the SIL's own TCU
+// process, replayed on the Cortex-M4F without any other step.
+TEST_F(McuReplay, SilRecordIoReplaysBitIdenticalOnCortexM4f) {
+#if defined(DCT_MCU_SIL)
+  const std::string elf = M4fImage("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  const std::string out = Scratch("sil_out");
+  const std::string rec = Scratch("sil_launch.rec");
+  const std::string cmd = std::string(DCT_TIMEOUT) + " 120 " + DCT_MCU_SIL + " --scenario " +
+                          kScenario + " --inproc --out " + out + " --record-io " + rec +
+                          " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const QemuRun run = RunQemu({"mps2-an386", elf, {rec}, ""});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("mismatches 0 init ok arithmetic float"), std::string::npos)
+      << run.output;
+#else
+  GTEST_SKIP() << "dct-sil is not part of this build";
+#endif
 }
 
 TEST_F(McuReplay, TargetReportsAChangedOutputWithItsStep) {

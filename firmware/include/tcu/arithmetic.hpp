@@ -12,8 +12,9 @@
 //   Cast<T>(x)            rescale to T (identity in float), saturating in fixed point
 //   Div<T>(a, b)          a / b in T; b == 0 returns 0
 //   Abs, Min, Max, Clamp  ordinary meaning
-//   FromFloat<T>(float)   calibration values (stored as IEEE binary32) into T; integer-only
-//                         in fixed point (no soft-float library on a Cortex-M3)
+//   FromFloat<T>(float)   calibration values (stored as IEEE binary32) into T; the conversion
+//                         itself is integer-only in fixed point (DeriveParams still does its
+//                         few products and quotients in float, at Init only)
 //   FromScaled<T, S>(raw) / ToScaled<S>(x)   integer field <-> physical via S::kScale,
 //                         S::kOffset (CAN signals, microamps); rounding half away from zero,
 //                         saturating at S::kRawMin..S::kRawMax.

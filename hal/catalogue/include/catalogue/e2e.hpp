@@ -20,17 +20,38 @@ namespace dct::can {
 
 inline constexpr std::uint8_t kE2eCounterModulo = 15;  // counter runs 0..14
 
+namespace detail {
+inline constexpr std::uint8_t kCrc8J1850Polynomial = 0x1D;
+
+struct Crc8Table {
+  std::uint8_t value[256];
+};
+
+// The byte-at-a-time table of the polynomial, built at compile time (256 bytes of flash):
+// one lookup per byte instead of eight shift-and-XOR steps, which keeps the 10 ms task of
+// the Cortex-M builds inside its instruction budget.
+constexpr Crc8Table MakeCrc8Table() {
+  Crc8Table t{};
+  for (unsigned byte = 0; byte < 256U; ++byte) {
+    unsigned crc = byte;
+    for (int bit = 0; bit < 8; ++bit) {
+      crc = (crc & 0x80U) != 0U ? ((crc << 1U) ^ kCrc8J1850Polynomial) : (crc << 1U);
+      crc &= 0xFFU;
+    }
+    t.value[byte] = static_cast<std::uint8_t>(crc);
+  }
+  return t;
+}
+inline constexpr Crc8Table kCrc8J1850Table = MakeCrc8Table();
+}  // namespace detail
+
 // The bare CRC-8 SAE J1850 register update (poly 0x1D, no reflection) starting from `crc`,
 // without the final XOR. The standard CRC-8 SAE J1850 (AUTOSAR Crc_CalculateCRC8) is
 // Crc8J1850(bytes, n, 0xFF) ^ 0xFF: check value 0x4B for "123456789" (see Crc8SaeJ1850).
 [[nodiscard]] constexpr std::uint8_t Crc8J1850(const std::uint8_t* bytes, std::size_t length,
                                                std::uint8_t crc = 0xFF) {
   for (std::size_t i = 0; i < length; ++i) {
-    crc = static_cast<std::uint8_t>(crc ^ bytes[i]);
-    for (int bit = 0; bit < 8; ++bit) {
-      const unsigned shifted = static_cast<unsigned>(crc) << 1U;
-      crc = static_cast<std::uint8_t>((crc & 0x80U) != 0U ? shifted ^ 0x1DU : shifted);
-    }
+    crc = detail::kCrc8J1850Table.value[crc ^ bytes[i]];
   }
   return crc;
 }

@@ -30,10 +30,28 @@ constexpr std::uint64_t SignalMask(const SignalSpec& s) {
                                 : ((std::uint64_t{1} << s.length_bits) - 1U);
 }
 
-// The raw (unscaled) field, zero-extended.
+namespace detail {
+// The bytes a field spans. Fields are at most 32 bits, so every byte's bit 0 lands at a raw
+// bit position below 32 and all arithmetic stays in 32 bits (cheap on a 32-bit core).
+constexpr unsigned FirstByte(const SignalSpec& s) { return s.start_bit / 8U; }
+constexpr unsigned LastByte(const SignalSpec& s) {
+  return (static_cast<unsigned>(s.start_bit) + s.length_bits - 1U) / 8U;
+}
+constexpr std::uint32_t FieldMask32(const SignalSpec& s) {
+  return s.length_bits >= 32U ? ~std::uint32_t{0} : ((std::uint32_t{1} << s.length_bits) - 1U);
+}
+}  // namespace detail
+
+// The raw (unscaled) field, zero-extended. Touches only the bytes the field spans.
 [[nodiscard]] constexpr std::uint32_t ExtractRaw(const std::uint8_t (&data)[hal::kCanMaxDlc],
                                                  const SignalSpec& s) {
-  return static_cast<std::uint32_t>((LoadPayload(data) >> s.start_bit) & SignalMask(s));
+  const unsigned shift = s.start_bit % 8U;
+  const unsigned first = detail::FirstByte(s);
+  std::uint32_t raw = static_cast<std::uint32_t>(data[first]) >> shift;
+  for (unsigned i = first + 1U; i <= detail::LastByte(s); ++i) {
+    raw |= static_cast<std::uint32_t>(data[i]) << (8U * (i - first) - shift);
+  }
+  return raw & detail::FieldMask32(s);
 }
 
 // The raw field, sign-extended when the signal is signed.
@@ -49,10 +67,19 @@ constexpr std::uint64_t SignalMask(const SignalSpec& s) {
 // Writes the low length_bits of raw into the field; other bits are untouched.
 constexpr void InsertRaw(std::uint8_t (&data)[hal::kCanMaxDlc], const SignalSpec& s,
                          std::uint32_t raw) {
-  const std::uint64_t mask = SignalMask(s) << s.start_bit;
-  std::uint64_t word = LoadPayload(data);
-  word = (word & ~mask) | ((static_cast<std::uint64_t>(raw) << s.start_bit) & mask);
-  StorePayload(word, data);
+  const std::uint32_t mask = detail::FieldMask32(s);
+  const unsigned shift = s.start_bit % 8U;
+  const unsigned first = detail::FirstByte(s);
+  raw &= mask;
+  // First byte: the field starts `shift` bits into it.
+  const std::uint32_t first_mask = (mask << shift) & 0xFFU;
+  data[first] = static_cast<std::uint8_t>((data[first] & ~first_mask) |
+                                          ((raw << shift) & first_mask));
+  for (unsigned i = first + 1U; i <= detail::LastByte(s); ++i) {
+    const unsigned pos = 8U * (i - first) - shift;  // raw bit that lands on bit 0 of byte i
+    const std::uint32_t byte_mask = (mask >> pos) & 0xFFU;
+    data[i] = static_cast<std::uint8_t>((data[i] & ~byte_mask) | ((raw >> pos) & byte_mask));
+  }
 }
 
 // The raw values at the ends of the signal's declared physical range.

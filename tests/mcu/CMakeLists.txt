@@ -82,8 +82,9 @@ if(_mcu_can_record)
   endif()
   # Instruction budget as a build step: the flash/RAM/stack budgets already fail the cross
   # link; this runs the measured replay (QEMU + plugin) after mcu_test is built and fails the
-  # build when a step exceeds 5000 instructions. Opt-in until the firmware meets it.
-  option(DCT_MCU_INSTRUCTION_BUDGET_CHECK "Fail the build when a firmware step exceeds 5000 instructions on the M4" OFF)
+  # build when a step exceeds 5000 instructions (off in the asan preset: sanitizers change
+  # nothing on the target and would only slow the host side down).
+  option(DCT_MCU_INSTRUCTION_BUDGET_CHECK "Fail the build when a firmware step exceeds 5000 instructions on the M4" ON)
   set(_all "")
   if(DCT_MCU_INSTRUCTION_BUDGET_CHECK)
     set(_all ALL)

@@ -1,12 +1,14 @@
 #pragma once
-// Waiting on a file descriptor with a microsecond timeout (ppoll), shared by the socket
-// backends. Internal to dct_hal_host.
+// Waiting on a file descriptor with a microsecond timeout (ppoll), and the receive loop built
+// on it, shared by the socket backends. Internal to dct_hal_host.
 
 #include <poll.h>
 
 #include <cerrno>
 #include <chrono>
 #include <ctime>
+
+#include "hal_host/transport.hpp"
 
 namespace dct::hal_host::detail {
 
@@ -44,6 +46,40 @@ inline std::uint64_t RealtimeNow_us() {
   constexpr std::uint64_t kNanosPerMicro = 1'000;
   return static_cast<std::uint64_t>(ts.tv_sec) * kMicrosPerSecond +
          static_cast<std::uint64_t>(ts.tv_nsec) / kNanosPerMicro;
+}
+
+// A flood of skipped input (own datagrams, junk, filtered frames) may hold a caller past its
+// deadline by at most this many items.
+inline constexpr int kMaxSkipsPastDeadline = 256;
+
+// The socket backends' receive loop. read_one(skipped) reads one queued item without
+// blocking: kOk with skipped == false is a frame for the caller, kOk with skipped == true was
+// dropped, kTimeout means nothing is queued, anything else is an error and is returned. Waits
+// on fd for more until the deadline. A ppoll failure returns kIoError with wait_errno set.
+template <typename ReadOne>
+Status ReceiveUntilDeadline(int fd, std::chrono::microseconds timeout, ReadOne&& read_one,
+                            int& wait_errno) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline = Clock::now() + timeout;
+  int skipped_count = 0;
+  for (;;) {
+    bool skipped = false;
+    const Status s = read_one(skipped);
+    if (s == Status::kOk && !skipped) return Status::kOk;
+    if (s == Status::kOk) {  // the next may be queued already
+      if (++skipped_count >= kMaxSkipsPastDeadline && Clock::now() >= deadline) {
+        return Status::kTimeout;
+      }
+      continue;
+    }
+    if (s != Status::kTimeout) return s;
+    const auto left =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    if (left.count() <= 0) return Status::kTimeout;
+    const WaitResult w = WaitReadable(fd, left, wait_errno);
+    if (w == WaitResult::kTimeout) return Status::kTimeout;
+    if (w == WaitResult::kError) return Status::kIoError;
+  }
 }
 
 }  // namespace dct::hal_host::detail

@@ -18,10 +18,6 @@ namespace dct::hal_host {
 
 namespace {
 
-// Receive keeps skipping unusable input while it lasts, but returns kTimeout once the deadline
-// has passed and at least this many were skipped in the call.
-constexpr int kMaxSkipsPastDeadline = 256;
-
 // A full transmit queue (ENOBUFS/EAGAIN) is retried this often, this far apart, before the
 // send is reported as failed: at most 2 ms of waiting, about 2 frame times at 1 Mbit/s x 16.
 constexpr int kSendRetries = 100;
@@ -173,30 +169,12 @@ Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
 
 Status SocketCanTransport::Receive(hal::CanFrame& out, std::chrono::microseconds timeout) {
   if (fd_ < 0) return Fail(open_status_, "not open");
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point deadline = Clock::now() + timeout;
-  int skipped = 0;
-  for (;;) {
-    bool was_skipped = false;
-    const Status s = ReadOne(out, was_skipped);
-    if (s == Status::kOk && !was_skipped) {
-      ++stats_.received;
-      return Status::kOk;
-    }
-    if (s != Status::kOk && s != Status::kTimeout) return s;
-    if (s == Status::kOk) {  // skipped one (own, junk, filtered); the next may be queued
-      // A flood of skipped input must not hold the caller past its deadline forever.
-      if (++skipped >= kMaxSkipsPastDeadline && Clock::now() >= deadline) return Status::kTimeout;
-      continue;
-    }
-    const auto left =
-        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
-    if (left.count() <= 0) return Status::kTimeout;
-    int err = 0;
-    const detail::WaitResult w = detail::WaitReadable(fd_, left, err);
-    if (w == detail::WaitResult::kTimeout) return Status::kTimeout;
-    if (w == detail::WaitResult::kError) return FailErrno(Status::kIoError, "ppoll", err);
-  }
+  int wait_errno = 0;
+  const Status s = detail::ReceiveUntilDeadline(
+      fd_, timeout, [&](bool& skipped) { return ReadOne(out, skipped); }, wait_errno);
+  if (s == Status::kOk) ++stats_.received;
+  if (wait_errno != 0) return FailErrno(Status::kIoError, "ppoll", wait_errno);
+  return s;
 }
 
 Status SocketCanTransport::SetFilters(std::span<const AcceptanceFilter> filters) {

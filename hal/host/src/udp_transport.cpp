@@ -17,10 +17,6 @@ namespace dct::hal_host {
 
 namespace {
 
-// Receive keeps skipping unusable input while it lasts, but returns kTimeout once the deadline
-// has passed and at least this many were skipped in the call.
-constexpr int kMaxSkipsPastDeadline = 256;
-
 // Asked for, not guaranteed: the kernel caps it at net.core.rmem_max. Bursts of a lockstep
 // tick are a handful of frames; this covers the unpaced benchmark bursts too.
 constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;
@@ -201,30 +197,12 @@ Status UdpTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
 
 Status UdpTransport::Receive(hal::CanFrame& out, std::chrono::microseconds timeout) {
   if (recv_fd_ < 0) return Fail(open_status_, "not open");
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point deadline = Clock::now() + timeout;
-  int skipped = 0;
-  for (;;) {
-    bool was_skipped = false;
-    const Status s = ReadOne(out, was_skipped);
-    if (s == Status::kOk && !was_skipped) {
-      ++stats_.received;
-      return Status::kOk;
-    }
-    if (s == Status::kOk) {  // skipped one (own, junk, filtered); the next may be queued
-      // A flood of skipped input must not hold the caller past its deadline forever.
-      if (++skipped >= kMaxSkipsPastDeadline && Clock::now() >= deadline) return Status::kTimeout;
-      continue;
-    }
-    if (s != Status::kTimeout) return s;
-    const auto left =
-        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
-    if (left.count() <= 0) return Status::kTimeout;
-    int err = 0;
-    const detail::WaitResult w = detail::WaitReadable(recv_fd_, left, err);
-    if (w == detail::WaitResult::kTimeout) return Status::kTimeout;
-    if (w == detail::WaitResult::kError) return FailErrno(Status::kIoError, "ppoll", err);
-  }
+  int wait_errno = 0;
+  const Status s = detail::ReceiveUntilDeadline(
+      recv_fd_, timeout, [&](bool& skipped) { return ReadOne(out, skipped); }, wait_errno);
+  if (s == Status::kOk) ++stats_.received;
+  if (wait_errno != 0) return FailErrno(Status::kIoError, "ppoll", wait_errno);
+  return s;
 }
 
 }  // namespace dct::hal_host

@@ -3,9 +3,13 @@
 // on it, shared by the socket backends. Internal to dct_hal_host.
 
 #include <poll.h>
+#include <sys/socket.h>
+#include <sys/time.h>
 
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <ctime>
 
 #include "hal_host/transport.hpp"
@@ -46,6 +50,21 @@ inline std::uint64_t RealtimeNow_us() {
   constexpr std::uint64_t kNanosPerMicro = 1'000;
   return static_cast<std::uint64_t>(ts.tv_sec) * kMicrosPerSecond +
          static_cast<std::uint64_t>(ts.tv_nsec) / kNanosPerMicro;
+}
+
+// The kernel receive time (SO_TIMESTAMP control message) of a recvmsg() result, microseconds
+// since the epoch; CLOCK_REALTIME now when the kernel gave none.
+inline std::uint64_t KernelTimestamp_us(msghdr& msg) {
+  constexpr std::uint64_t kMicrosPerSecond = 1'000'000;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMP) {
+      timeval tv{};
+      std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
+      return static_cast<std::uint64_t>(tv.tv_sec) * kMicrosPerSecond +
+             static_cast<std::uint64_t>(tv.tv_usec);
+    }
+  }
+  return RealtimeNow_us();
 }
 
 // A flood of skipped input (own datagrams, junk, filtered frames) may hold a caller past its

@@ -23,24 +23,11 @@ namespace {
 constexpr int kSendRetries = 100;
 constexpr std::chrono::microseconds kSendRetryPause{20};
 
-constexpr std::uint64_t kMicrosPerSecond = 1'000'000;
 
 int OpenRawSocket(int& err) {
   const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   err = fd < 0 ? errno : 0;
   return fd;
-}
-
-std::uint64_t TimestampFrom(msghdr& msg) {
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMP) {
-      timeval tv{};
-      std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
-      return static_cast<std::uint64_t>(tv.tv_sec) * kMicrosPerSecond +
-             static_cast<std::uint64_t>(tv.tv_usec);
-    }
-  }
-  return detail::RealtimeNow_us();
 }
 
 }  // namespace
@@ -163,7 +150,7 @@ Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
   out.id = f.can_id & CAN_SFF_MASK;
   out.dlc = f.len;
   std::memcpy(out.data, f.data, f.len);
-  out.timestamp_us = TimestampFrom(msg);
+  out.timestamp_us = detail::KernelTimestamp_us(msg);
   return Status::kOk;
 }
 

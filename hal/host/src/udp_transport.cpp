@@ -21,19 +21,6 @@ namespace {
 // tick are a handful of frames; this covers the unpaced benchmark bursts too.
 constexpr int kReceiveBufferBytes = 4 * 1024 * 1024;
 constexpr double kMicrosToSeconds = 1e-6;
-constexpr std::uint64_t kMicrosPerSecond = 1'000'000;
-
-std::uint64_t KernelTimestamp_us(msghdr& msg) {
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMP) {
-      timeval tv{};
-      std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
-      return static_cast<std::uint64_t>(tv.tv_sec) * kMicrosPerSecond +
-             static_cast<std::uint64_t>(tv.tv_usec);
-    }
-  }
-  return detail::RealtimeNow_us();
-}
 
 }  // namespace
 
@@ -191,7 +178,7 @@ Status UdpTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
   }
   skipped = false;
   out = d.frame;
-  out.timestamp_us = KernelTimestamp_us(msg);
+  out.timestamp_us = detail::KernelTimestamp_us(msg);
   return Status::kOk;
 }
 

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bridge/plant_bridge.hpp"
 #include "catalogue/messages.hpp"
 #include "hal_host/candump_log.hpp"
 #include "sil_test_util.hpp"
@@ -84,7 +85,12 @@ TEST(SilTools, PythonCanLoggerRecordsALaunchOverUdp) {
   EXPECT_EQ(foreign, 0U);
   // Paced, python-can should lose (almost) nothing; a little slack for a busy machine.
   EXPECT_GE(logged.size(), sil.size() * 95 / 100) << logged.size() << " of " << sil.size();
-  EXPECT_LE(logged.size(), sil.size());
+  // A tick the lockstep protocol resent went over the wire twice but stands once in bus.log:
+  // at most the plant's sensor frames + SIL_SYNC and the TCU's 3 frames + SIL_ACK again.
+  constexpr std::size_t kMaxFramesPerResentTick = (kMaxSensorFramesPerTick + 1) + (3 + 1);
+  const auto resends = test::Metrics(dir)["run"]["lockstep"]["resends"].get<std::size_t>();
+  EXPECT_LE(logged.size(), sil.size() + resends * kMaxFramesPerResentTick)
+      << logged.size() << " logged, " << sil.size() << " in bus.log, " << resends << " resends";
   std::printf("python-can logged %zu frames; the SIL's bus.log has %zu\n", logged.size(),
               sil.size());
 }

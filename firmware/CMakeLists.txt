@@ -37,6 +37,8 @@ endif()
 add_subdirectory(crypto)
 # SecOC-style authenticated PDUs, freshness and the key file (dct_secoc, "dct/secoc/").
 add_subdirectory(secoc)
+# ISO 15765-2 transport for the diagnostics (dct_isotp, "dct/isotp/").
+add_subdirectory(isotp)
 
 # Board support for microcontroller targets (cross builds only).
 if(CMAKE_CROSSCOMPILING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/boards/CMakeLists.txt)

@@ -39,6 +39,8 @@ add_subdirectory(crypto)
 add_subdirectory(secoc)
 # ISO 15765-2 transport for the diagnostics (dct_isotp, "dct/isotp/").
 add_subdirectory(isotp)
+# The UDS server, fault memory and DIDs (dct_uds, "dct/uds/").
+add_subdirectory(uds)
 
 # Board support for microcontroller targets (cross builds only).
 if(CMAKE_CROSSCOMPILING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/boards/CMakeLists.txt)

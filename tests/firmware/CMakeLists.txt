@@ -55,6 +55,9 @@ if(_fw_bench)
     LIBS dct_firmware_launch_targets)
   dct_add_gtest(firmware_closed_loop_test firmware SOURCES closed_loop_test.cpp LIBS dct_sil_bench)
   target_compile_definitions(firmware_closed_loop_test PRIVATE ${_fw_scenarios})
+  dct_add_gtest(firmware_prefill_safety_test firmware
+    SOURCES prefill_safety_test.cpp LIBS dct_sil_bench)
+  target_compile_definitions(firmware_prefill_safety_test PRIVATE ${_fw_scenarios})
 endif()
 
 # No allocation at run time (operator new replaced, malloc/calloc/realloc wrapped at link time).

@@ -78,24 +78,51 @@ TYPED_TEST(LaunchTest, ReadyHoldsWithTheBrakeAndKeepsClutchesOpen) {
   EXPECT_FALSE(this->ctl.state().throttle_active);
 }
 
-// Comfort: held at rest by the brake, the launch clutch is filled (pulse, then the kiss
-// point, no torque); the launch then skips the fill and ramps a preload in over the fill time.
+// Inverse VFS table of the default calibration (Pa -> A), for the expected currents.
+double TableCurrent(double p_Pa) {
+  const double p[] = {0, 59707, 165620, 385214, 719787};
+  const double i[] = {0.122, 0.15, 0.20, 0.30, 0.45};
+  for (int k = 0; k < 4; ++k) {
+    if (p_Pa <= p[k + 1]) return i[k] + (p_Pa - p[k]) / (p[k + 1] - p[k]) * (i[k + 1] - i[k]);
+  }
+  return i[4];
+}
+
+// Comfort: held at rest by the brake, the launch clutch is pre-filled: the 30 ms probe at the
+// table's current for 90 kPa, the fill pulse, then the hold 14 kPa below the kiss point (no
+// torque); the launch then skips the fill and ramps a preload in over the fill time. The
+// pressure sensor reads what is aimed at (a solenoid as the table).
 TYPED_TEST(LaunchTest, ComfortPrefillsWithTheBrakeAndLaunchesWithAPreload) {
-  const double kiss_current = 0.20 + (2.0e5 - 165620.0) / (385214.0 - 165620.0) * 0.10;
+  const auto sensor_follows_target = [this] {
+    this->in.clutch1_pressure = this->ctl.state().pressure_target[0];
+  };
   this->Set(84, 0, 84, 10, 0.0, true);
   this->Run(1);
   EXPECT_EQ(this->phase(), Phase::kReady);
+  EXPECT_NEAR(this->current(0), TableCurrent(90e3), 1e-5);  // the probe
+  EXPECT_EQ(this->current(1), 0.0);                         // ONE_CLUTCH
+  for (int i = 0; i < 29; ++i) {
+    sensor_follows_target();
+    this->Run(1);
+  }
+  this->in.clutch1_pressure = {};  // the stroke: the spring's pressure, under the pulse's end
+  this->Run(1);
   EXPECT_NEAR(this->current(0), 1.0, 1e-6);  // fill pulse
-  EXPECT_EQ(this->current(1), 0.0);          // ONE_CLUTCH
-  this->Run(200);
+  for (int i = 0; i < 200; ++i) {
+    sensor_follows_target();
+    this->Run(1);
+  }
   EXPECT_EQ(this->phase(), Phase::kReady);
-  EXPECT_NEAR(this->current(0), kiss_current, 1e-5);
+  EXPECT_NEAR(ToDouble(this->ctl.state().pressure_target[0]), 2.0e5 - 14e3, 1.0);
+  // The sensor lags the target by a tick, so the hold's trim (10 /s) saw the 186 kPa error
+  // once, at the pulse's end: 1 ms x 10 /s x 186 kPa = 1.86 kPa.
+  EXPECT_NEAR(this->current(0), TableCurrent(2.0e5 - 14e3 + 1.86e3), 1e-4);
   EXPECT_EQ(this->torque(0), 0.0);
   this->Set(84, 0, 84, 20, 0.5, false);  // brake off, pedal on: no second pulse
   this->RunUntil(Phase::kFill, 20);
   ASSERT_EQ(this->phase(), Phase::kFill);
-  for (int i = 0; i < 80; ++i) {  // the pressure sensor reads what is aimed at
-    this->in.clutch1_pressure = this->ctl.state().pressure_target[0];
+  for (int i = 0; i < 80; ++i) {
+    sensor_follows_target();
     this->Run(1);
     EXPECT_LT(this->current(0), 0.3);  // at the kiss point plus a few Nm, never 1 A again
   }
@@ -103,6 +130,28 @@ TYPED_TEST(LaunchTest, ComfortPrefillsWithTheBrakeAndLaunchesWithAPreload) {
   EXPECT_LE(this->torque(0), 6.0 + 1e-3);
   this->RunUntil(Phase::kSlip, 20);
   EXPECT_EQ(this->phase(), Phase::kSlip);
+}
+
+// The probe finds a solenoid 15 % strong (the valve gives the table's pressure at 1.15 x the
+// current) and the hold's current is divided by it; the fill pulse ends as soon as the
+// pressure is 35 kPa under the kiss point (a short clearance), not after its 25 ms.
+TYPED_TEST(LaunchTest, ComfortPrefillProbesTheSolenoidAndEndsThePulseOnThePressure) {
+  const double strong_Pa = 59707 + (1.15 * TableCurrent(90e3) - 0.15) / 0.05 * (165620 - 59707);
+  this->Set(84, 0, 84, 10, 0.0, true);
+  for (int i = 0; i < 30; ++i) {
+    this->in.clutch1_pressure = Lit<typename TypeParam::Pressure>(strong_Pa);
+    this->Run(1);
+  }
+  this->in.clutch1_pressure = Lit<typename TypeParam::Pressure>(150e3);
+  this->Run(3);
+  EXPECT_NEAR(this->current(0), 1.0, 1e-6);  // pulsing
+  this->in.clutch1_pressure = Lit<typename TypeParam::Pressure>(2.0e5 - 35e3);
+  this->Run(1);  // the pulse ends here, 4 ms into it
+  EXPECT_LT(this->current(0), 0.3);
+  this->in.clutch1_pressure = Lit<typename TypeParam::Pressure>(2.0e5 - 14e3);  // at the hold
+  this->Run(50);
+  EXPECT_NEAR(this->current(0), TableCurrent(2.0e5 - 14e3) / 1.15, 2e-3);
+  EXPECT_EQ(this->torque(0), 0.0);
 }
 
 // Comfort hill-hold: a car rolling back at the launch (hub turning backwards) gets the torque

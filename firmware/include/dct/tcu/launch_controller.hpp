@@ -66,6 +66,10 @@ struct ControllerState {
   typename ControllerParams<A>::PressurePi pressure_pi[2]{};
   std::uint32_t pressure_implausible_ticks[2] = {0, 0};
   bool pressure_open_loop[2] = {false, false};  // latched fallback after an implausible sensor
+  // comfort pre-fill: the solenoid's gain against the table, identified at standstill
+  typename A::Ratio vfs_inverse_gain[2]{};  // table current / current giving it (1: as the table)
+  typename A::Pressure vfs_probe_sum[2]{};  // Pa, sum of the probe's last samples
+  std::uint8_t vfs_probe_ticks[2] = {0, 0};
   // outputs
   typename A::Pressure pressure_target[2]{};  // Pa, what the actuation aims at (0: exhaust)
   typename A::Current current[2]{};
@@ -108,6 +112,8 @@ class LaunchController {
   void StepLocked(const SensorInputs<A>& in, const ControllerParams<A>& p);
   void StepAbort(const ControllerParams<A>& p);
   void Actuate(const SensorInputs<A>& in, const ControllerParams<A>& p);
+  [[nodiscard]] typename A::Current PrefillCurrent(int k, typename A::Pressure measured,
+                                                   const ControllerParams<A>& p);
   [[nodiscard]] typename A::Current ClosedLoopCurrent(int k, typename A::Pressure measured,
                                                       const ControllerParams<A>& p);
   void ShapeTarget(const SensorInputs<A>& in, const ControllerParams<A>& p);

@@ -37,6 +37,32 @@ inline constexpr double kHillHoldDeadband_rad_s = 0.1;
 inline constexpr double kHillHoldKp = 2.0;   // Nm/(rad/s)
 inline constexpr double kHillHoldKi = 60.0;  // Nm/rad
 inline constexpr double kHillHoldRate_Nm_s = 150.0;
+// Comfort pre-fill while braked (PrefillCurrent). Near the kiss point the VFS gives 2.1 kPa
+// per mA, so a solenoid 15 % off the table (the campaign's spread) is +-60 kPa in open loop
+// and, held in closed loop, the piston's stroke winds the loop up until it hits the pack. So:
+// 1. probe: 30 ms at the table's current for 90 kPa, below the return spring's preload
+//    (150 kPa) even for a solenoid 15 % strong (142 kPa), so the piston does not move and the
+//    chamber settles at the valve's pressure; the mean of the last 10 ms against the table
+//    gives the solenoid's gain g (bounded 0.7 .. 1.3), and every later current is divided by it;
+// 2. the fill pulse, ended also once the pressure is 35 kPa below the kiss point (a 1.2 mm
+//    clearance reaches the pack 10 kPa early; the flow after the pulse adds ~15 kPa);
+// 3. the hold 8 kPa below the kiss point (the campaign's kiss-point spread, clearance
+//    +-0.3 mm, is +-10 kPa: docs/plant-model.md section 15), with a slow integral-only trim on
+//    the sensor (10 /s: 1/(Ki g) ~ 0.1 s, well behind the valve and the piston, so it does not
+//    wind up over the stroke). All assumed, because derived from these spreads and tuned on
+//    the bench's traces.
+inline constexpr double kPrefillProbe_Pa = 90.0e3;
+inline constexpr std::uint8_t kPrefillProbeTicks = 30;
+inline constexpr std::uint8_t kPrefillProbeMeanTicks = 10;
+inline constexpr double kPrefillGainMin = 0.7;
+inline constexpr double kPrefillGainMax = 1.3;
+inline constexpr double kPrefillPulseEnd_Pa = 35.0e3;
+inline constexpr double kPrefillMargin_Pa = 14.0e3;
+inline constexpr double kPrefillTrimKi_per_s = 10.0;
+// Launch from the hold: the pressure command's boost while the piston still strokes, and how
+// far below the kiss point it ends (tuned on the bench's launches).
+inline constexpr double kStrokeBoost_Pa = 45.0e3;
+inline constexpr double kStrokeBoostUntil_Pa = 2.0e3;
 
 inline constexpr LaunchMode EffectiveMode(std::uint8_t request, LaunchMode calibration) {
   if (request == can::Raw(LaunchMode::kOneClutch)) return LaunchMode::kOneClutch;
@@ -49,6 +75,7 @@ template <class A>
 void LaunchController<A>::Reset(const ControllerParams<A>& p) {
   s_ = ControllerState<A>{};
   s_.mode = p.default_mode;
+  s_.vfs_inverse_gain[0] = s_.vfs_inverse_gain[1] = Lit<typename A::Ratio>(1.0);
 }
 
 template <class A>
@@ -523,9 +550,12 @@ void LaunchController<A>::Actuate(const SensorInputs<A>& in, const ControllerPar
     if (!s_.engaged[k]) {
       s_.pressure_target[k] = Pressure{};
       s_.current[k] = typename A::Current{};
-      s_.fill_ticks[k] = 0;  // exhausted: a later engagement fills again
-    } else if ((s_.phase == Phase::kFill && !s_.preload) ||
-               (s_.prefill && s_.total_torque == Torque{})) {
+      s_.fill_ticks[k] = 0;  // exhausted: a later engagement fills (and probes) again
+      s_.vfs_probe_ticks[k] = 0;
+    } else if (s_.prefill && s_.total_torque == Torque{}) {
+      s_.current[k] = PrefillCurrent(k, k == 0 ? in.clutch1_pressure : in.clutch2_pressure, p);
+      continue;
+    } else if (s_.phase == Phase::kFill && !s_.preload) {
       const bool pulse = s_.fill_ticks[k] <= p.fill_ticks;
       s_.pressure_target[k] = pulse ? Pressure{} : a.kiss_pressure;
       s_.current[k] = pulse ? p.fill_current : PressureToCurrent<A>(a.kiss_pressure, a);
@@ -540,6 +570,58 @@ void LaunchController<A>::Actuate(const SensorInputs<A>& in, const ControllerPar
     s_.pressure_pi[k].Reset();  // fill and released: open loop, the loop starts afresh
     s_.pressure_implausible_ticks[k] = 0;
   }
+}
+
+// Comfort pre-fill in ready (the car held): probe, pulse, hold (lc_detail above). Open loop at
+// the kiss current, a solenoid giving more than the table (VFS gain) or a kiss point below the
+// calibration's made the clutch carry torque against the brake (robustness campaign: up to
+// 74 Nm, docs/campaign.md).
+template <class A>
+typename A::Current LaunchController<A>::PrefillCurrent(int k, typename A::Pressure measured,
+                                                        const ControllerParams<A>& p) {
+  using Pressure = typename A::Pressure;
+  using Ratio = typename A::Ratio;
+  const ClutchActuationParams<A>& a = p.clutch[k];
+  if (s_.vfs_probe_ticks[k] < lc_detail::kPrefillProbeTicks) {
+    constexpr Pressure kProbe = Lit<Pressure>(lc_detail::kPrefillProbe_Pa);
+    ++s_.vfs_probe_ticks[k];
+    s_.fill_ticks[k] = 0;  // the fill starts after the probe
+    s_.pressure_target[k] = kProbe;
+    s_.pressure_pi[k].Reset();
+    const typename A::Current probe = PressureToCurrent<A>(kProbe, a);
+    if (s_.vfs_probe_ticks[k] == 1) s_.vfs_probe_sum[k] = Pressure{};
+    if (s_.vfs_probe_ticks[k] > lc_detail::kPrefillProbeTicks - lc_detail::kPrefillProbeMeanTicks) {
+      s_.vfs_probe_sum[k] += measured;
+    }
+    if (s_.vfs_probe_ticks[k] == lc_detail::kPrefillProbeTicks) {
+      constexpr Ratio kInverseCount = Lit<Ratio>(1.0 / lc_detail::kPrefillProbeMeanTicks);
+      const Pressure mean = Cast<Pressure>(kInverseCount * s_.vfs_probe_sum[k]);
+      // g = VFS^-1(p_measured) / i_probe: the current the table needs for what the valve gave.
+      const Ratio inverse = Div<Ratio>(probe, PressureToCurrent<A>(mean, a));
+      s_.vfs_inverse_gain[k] = s_.pressure_open_loop[k]
+                                   ? Lit<Ratio>(1.0)
+                                   : Clamp(inverse, Lit<Ratio>(1.0 / lc_detail::kPrefillGainMax),
+                                           Lit<Ratio>(1.0 / lc_detail::kPrefillGainMin));
+    }
+    return probe;
+  }
+  constexpr Pressure kMargin = Lit<Pressure>(lc_detail::kPrefillMargin_Pa);
+  constexpr Pressure kPulseEnd = Lit<Pressure>(lc_detail::kPrefillPulseEnd_Pa);
+  const Pressure hold = Max(a.kiss_pressure - kMargin, Pressure{});
+  if (s_.fill_ticks[k] <= p.fill_ticks) {
+    if (measured < a.kiss_pressure - kPulseEnd) {
+      s_.pressure_target[k] = Pressure{};
+      s_.pressure_pi[k].Reset();
+      return p.fill_current;
+    }
+    s_.fill_ticks[k] = p.fill_ticks + 1;  // the stroke is (nearly) done: the pulse ends here
+  }
+  s_.pressure_target[k] = hold;
+  constexpr typename ControllerParams<A>::PressurePi::Gains kTrim = {
+      Ratio{}, Lit<Ratio>(lc_detail::kPrefillTrimKi_per_s * 1e-3), Pressure{},
+      Lit<Pressure>(1.0e6)};
+  const Pressure command = s_.pressure_pi[k].Step(hold - measured, hold, kTrim);
+  return Cast<typename A::Current>(s_.vfs_inverse_gain[k] * PressureToCurrent<A>(command, a));
 }
 
 // Comfort: the 1 ms pressure loop of clutch k around the inverse VFS table,
@@ -558,7 +640,19 @@ typename A::Current LaunchController<A>::ClosedLoopCurrent(int k, typename A::Pr
     s_.pressure_open_loop[k] = true;
     return PressureToCurrent<A>(target, p.clutch[k]);
   }
-  return PressureToCurrent<A>(s_.pressure_pi[k].Step(error, target, p.pressure_pi), p.clutch[k]);
+  // Below the kiss point the piston is still stroking (the pressure is the return spring's):
+  // the integrator holds, or it winds up over the stroke and kicks the torque at contact, and
+  // the command is raised by kStrokeBoost_Pa until just before the pack, so the rest of the
+  // stroke from the pre-fill's hold (kPrefillMargin_Pa below) does not crawl.
+  const typename A::Pressure held = s_.pressure_pi[k].integral();
+  typename A::Pressure command = s_.pressure_pi[k].Step(error, target, p.pressure_pi);
+  if (measured < p.clutch[k].kiss_pressure) s_.pressure_pi[k].Reset(held);
+  if (measured <
+      p.clutch[k].kiss_pressure - Lit<typename A::Pressure>(lc_detail::kStrokeBoostUntil_Pa)) {
+    command += Lit<typename A::Pressure>(lc_detail::kStrokeBoost_Pa);
+  }
+  return Cast<typename A::Current>(s_.vfs_inverse_gain[k] *
+                                   PressureToCurrent<A>(command, p.clutch[k]));
 }
 
 }  // namespace dct::tcu

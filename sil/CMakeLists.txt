@@ -22,7 +22,7 @@ add_library(dct_sil_core STATIC
   core/src/observer.cpp
   core/src/launch_figures.cpp)
 target_include_directories(dct_sil_core PUBLIC core/include)
-target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host
+target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host dct_plant_profile
                       tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_features(dct_sil_core PUBLIC cxx_std_20)
 dct_set_warnings(dct_sil_core)
@@ -85,7 +85,7 @@ if(TARGET dct_sil_bench)
   target_link_libraries(dct_sil_record PUBLIC dct_replay PRIVATE dct_sil_bench)
   dct_set_warnings(dct_sil_record)
   add_executable(dct-mcu-record record/src/dct_mcu_record_main.cpp)
-  target_link_libraries(dct-mcu-record PRIVATE dct_sil_record CLI11::CLI11)
+  target_link_libraries(dct-mcu-record PRIVATE dct_sil_record dct_replay_host CLI11::CLI11)
   set_target_properties(dct-mcu-record PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${DCT_SIL_BIN_DIR})
   dct_set_warnings(dct-mcu-record)
 endif()

@@ -1,12 +1,15 @@
 // Scenario file parsing: every error names the file and the field.
 #include "scenario.hpp"
 
-#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include <toml++/toml.h>
 
 #include "dct/plant/params_toml.hpp"
+#include "dct/plant/profile_toml.hpp"
 
 namespace dct::plant::app {
 namespace {
@@ -15,67 +18,23 @@ constexpr double kMaxDuration_s = 3600.0;  // an hour of simulated time is plent
 constexpr int kMaxOutputEvery_ms = 1000;
 
 std::optional<double> Number(const toml::node* n) {
-  if (n == nullptr) return std::nullopt;
-  if (auto v = n->value_exact<double>()) return *v;
-  if (auto i = n->value_exact<int64_t>()) return static_cast<double>(*i);
-  return std::nullopt;
+  return n == nullptr ? std::nullopt : TomlNumber(*n);
 }
 
-// A profile is either a number (constant) or { time_s = [...], value = [...] }.
+// The profile `key` of [profile] (dct/plant/profile_toml.hpp), its values in [lo, hi]; an
+// optional one that is absent is 0.
 std::optional<std::string> ReadProfile(const toml::table& prof, const char* key, bool required,
-                                       Profile& out) {
-  const std::string name = std::string("profile.") + key;
+                                       ProfileRange range, Profile& out) {
+  const std::string field = std::string("profile.") + key;
   const toml::node* n = prof.get(key);
   if (n == nullptr) {
-    if (required) return name + " is missing";
-    out = Profile{{0.0}, {0.0}};
+    if (required) return field + ": missing (a number or { time_s = [...], value = [...] })";
+    out = Profile({{0.0, 0.0}});
     return std::nullopt;
   }
-  if (auto c = Number(n)) {
-    if (!std::isfinite(*c)) return name + " must be finite";
-    out = Profile{{0.0}, {*c}};
-    return std::nullopt;
-  }
-  const toml::table* t = n->as_table();
-  if (t == nullptr) return name + " must be a number or a table { time_s = [...], value = [...] }";
-  for (auto&& [k, unused] : *t) {
-    if (k.str() != "time_s" && k.str() != "value") {
-      return "unknown key '" + name + "." + std::string(k.str()) + "'";
-    }
-  }
-  for (const char* field : {"time_s", "value"}) {
-    const toml::array* a = t->get_as<toml::array>(field);
-    if (a == nullptr || a->empty()) return name + "." + field + " is missing (array of numbers)";
-    auto& dst = std::string(field) == "time_s" ? out.time_s : out.value;
-    dst.clear();
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      auto v = Number(a->get(i));
-      const std::string at = name + "." + field + "[" + std::to_string(i) + "]";
-      if (!v) return at + " must be a number";
-      if (!std::isfinite(*v)) return at + " must be finite";
-      dst.push_back(*v);
-    }
-  }
-  if (out.time_s.size() != out.value.size()) {
-    return name + ".time_s and " + name + ".value must have the same length";
-  }
-  for (std::size_t i = 0; i < out.time_s.size(); ++i) {
-    if (out.time_s[i] < 0.0) return name + ".time_s[" + std::to_string(i) + "] must be >= 0";
-    if (i > 0 && !(out.time_s[i] > out.time_s[i - 1])) {
-      return name + ".time_s must increase (at index " + std::to_string(i) + ")";
-    }
-  }
-  return std::nullopt;
-}
-
-std::optional<std::string> CheckRange(const Profile& p, const char* name, double lo, double hi) {
-  for (std::size_t i = 0; i < p.value.size(); ++i) {
-    if (p.value[i] < lo || p.value[i] > hi) {
-      return std::string("profile.") + name + " value[" + std::to_string(i) + "] must be in [" +
-             std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
-             std::to_string(p.value[i]) + ")";
-    }
-  }
+  Result<Profile> p = ProfileFromToml(*n, field, range);
+  if (!p) return p.error();
+  out = std::move(p).value();
   return std::nullopt;
 }
 
@@ -124,18 +83,22 @@ std::optional<std::string> Parse(const toml::table& root, Scenario& s) {
       return "unknown key 'profile." + std::string(key) + "'";
     }
   }
-  if (auto e = ReadProfile(*prof, "pedal", true, s.pedal)) return e;
-  if (auto e = ReadProfile(*prof, "throttle_request", false, s.throttle_request)) return e;
-  if (auto e = ReadProfile(*prof, "clutch1_current_A", true, s.clutch1_current_A)) return e;
-  if (auto e = ReadProfile(*prof, "clutch2_current_A", false, s.clutch2_current_A)) return e;
-  if (auto e = ReadProfile(*prof, "brake_torque_Nm", false, s.brake_torque_Nm)) return e;
-  if (auto e = ReadProfile(*prof, "grade_percent", false, s.grade_percent)) return e;
-  if (auto e = CheckRange(s.pedal, "pedal", 0.0, 1.0)) return e;
-  if (auto e = CheckRange(s.throttle_request, "throttle_request", 0.0, 1.0)) return e;
-  if (auto e = CheckRange(s.clutch1_current_A, "clutch1_current_A", 0.0, 3.27)) return e;
-  if (auto e = CheckRange(s.clutch2_current_A, "clutch2_current_A", 0.0, 3.27)) return e;
-  if (auto e = CheckRange(s.brake_torque_Nm, "brake_torque_Nm", 0.0, 2.0e4)) return e;
-  if (auto e = CheckRange(s.grade_percent, "grade_percent", -60.0, 60.0)) return e;
+  if (auto e = ReadProfile(*prof, "pedal", true, {0.0, 1.0}, s.pedal)) return e;
+  if (auto e = ReadProfile(*prof, "throttle_request", false, {0.0, 1.0}, s.throttle_request)) {
+    return e;
+  }
+  if (auto e = ReadProfile(*prof, "clutch1_current_A", true, {0.0, 3.27}, s.clutch1_current_A)) {
+    return e;
+  }
+  if (auto e = ReadProfile(*prof, "clutch2_current_A", false, {0.0, 3.27}, s.clutch2_current_A)) {
+    return e;
+  }
+  if (auto e = ReadProfile(*prof, "brake_torque_Nm", false, {0.0, 2.0e4}, s.brake_torque_Nm)) {
+    return e;
+  }
+  if (auto e = ReadProfile(*prof, "grade_percent", false, {-60.0, 60.0}, s.grade_percent)) {
+    return e;
+  }
   s.params = DefaultParams();
   if (const toml::node* n = root.get("plant")) {
     const toml::table* pt = n->as_table();
@@ -148,15 +111,6 @@ std::optional<std::string> Parse(const toml::table& root, Scenario& s) {
 }
 
 }  // namespace
-
-double Profile::At(double t) const {
-  if (t <= time_s.front()) return value.front();
-  if (t >= time_s.back()) return value.back();
-  const auto it = std::upper_bound(time_s.begin(), time_s.end(), t);
-  const auto i = static_cast<std::size_t>(it - time_s.begin());
-  const double f = (t - time_s[i - 1]) / (time_s[i] - time_s[i - 1]);
-  return value[i - 1] + f * (value[i] - value[i - 1]);
-}
 
 PlantInputs Scenario::InputsAt(double t) const {
   PlantInputs in;

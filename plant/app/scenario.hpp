@@ -1,20 +1,13 @@
 #pragma once
 // Open-loop scenario for dct-plant-sim (format in docs/plant-model.md, "Offline tool").
 #include <string>
-#include <vector>
 
 #include "dct/plant/params.hpp"
 #include "dct/plant/plant_io.hpp"
+#include "dct/plant/profile.hpp"
 #include "dct/plant/result.hpp"
 
 namespace dct::plant::app {
-
-// Piecewise-linear profile over time, clamped at both ends.
-struct Profile {
-  std::vector<double> time_s;
-  std::vector<double> value;
-  double At(double t) const;
-};
 
 struct Scenario {
   double duration_s = 0.0;

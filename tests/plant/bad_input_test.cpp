@@ -148,11 +148,11 @@ TEST(BadInput, ScenarioFileErrorsNameTheField) {
   EXPECT_NE(status, 0);
   EXPECT_NE(
       RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = nan\nclutch1_current_A = 0\n", &status)
-          .find("profile.pedal must be finite"),
+          .find("profile.pedal: must be finite, got nan"),
       std::string::npos);
   EXPECT_NE(status, 0);
   EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = 0.2\n", &status)
-                .find("profile.clutch1_current_A is missing"),
+                .find("profile.clutch1_current_A: missing"),
             std::string::npos);
   EXPECT_NE(status, 0);
   EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n" + profile +
@@ -166,7 +166,7 @@ TEST(BadInput, ScenarioFileErrorsNameTheField) {
             std::string::npos);
   EXPECT_NE(status, 0);
   EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n" + profile + "grade_percent = 100\n", &status)
-                .find("profile.grade_percent value[0] must be in"),
+                .find("profile.grade_percent: value 100 is outside -60 .. 60"),
             std::string::npos);
   EXPECT_NE(status, 0);
   RunSim("[scenario]\nduration_s = 0.1\n" + profile, &status);

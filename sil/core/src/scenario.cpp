@@ -1,10 +1,12 @@
 #include "dct/sil/scenario.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include "dct/plant/profile_toml.hpp"
+#include "dct/sil/tick.hpp"
 
 namespace dct::sil {
 namespace {
@@ -12,22 +14,18 @@ namespace {
 constexpr double kMaxDuration_s = 600.0;      // a launch is seconds; this bounds trace size
 constexpr double kMaxGrade_percent = 40.0;    // steeper than any public road
 constexpr double kMaxBrakeTorque_Nm = 2.0e4;  // well above a car's locked-wheel torque
-constexpr double kTickPeriod_s = 1e-3;
 
 // Thrown inside this file only; converted to ScenarioResult::error at the boundary.
 struct FieldError {
-  std::string field;
-  std::string what;
+  std::string message;  // "<field>: <what is wrong>"
 };
 
 [[noreturn]] void Fail(const std::string& field, const std::string& what) {
-  throw FieldError{field, what};
+  throw FieldError{field + ": " + what};
 }
 
 std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  return plant::NumberText(v);
 }
 
 void RejectUnknownKeys(const toml::table& table, const std::string& prefix,
@@ -57,9 +55,7 @@ const toml::table* SubTable(const toml::table& root, const std::string& name, bo
 }
 
 double Number(const toml::node& node, const std::string& field) {
-  std::optional<double> v;
-  if (node.is_integer()) v = static_cast<double>(node.as_integer()->get());
-  if (node.is_floating_point()) v = node.as_floating_point()->get();
+  const std::optional<double> v = plant::TomlNumber(node);
   if (!v) Fail(field, "must be a number");
   if (!std::isfinite(*v)) Fail(field, "must be finite, got " + Num(*v));
   return *v;
@@ -87,8 +83,7 @@ std::string OptionalString(const toml::table& t, const std::string& prefix, cons
   return node->as_string()->get();
 }
 
-// A constant (`pedal = 0.3`) or `{ time_s = [t0, t1, ...], value = [v0, v1, ...] }` with
-// strictly increasing t >= 0 and v in [lo, hi] (the same shape as dct-plant-sim's profiles).
+// A profile in the shape dct-plant-sim's profiles have (dct/plant/profile_toml.hpp).
 Profile ReadProfile(const toml::table& t, const std::string& prefix, const std::string& key,
                     double lo, double hi, bool required) {
   const std::string field = prefix + key;
@@ -97,43 +92,9 @@ Profile ReadProfile(const toml::table& t, const std::string& prefix, const std::
     if (required) Fail(field, "missing (a number or { time_s = [...], value = [...] })");
     return Profile({{0.0, 0.0}});
   }
-  if (node->is_number()) {
-    const double value = Number(*node, field);
-    if (value < lo || value > hi) {
-      Fail(field, "value " + Num(value) + " is outside " + Num(lo) + " .. " + Num(hi));
-    }
-    return Profile({{0.0, value}});
-  }
-  const toml::table* table = node->as_table();
-  if (table == nullptr) Fail(field, "must be a number or { time_s = [...], value = [...] }");
-  RejectUnknownKeys(*table, field + ".", {"time_s", "value"});
-  const toml::array* times = table->get("time_s") ? table->get("time_s")->as_array() : nullptr;
-  const toml::array* values = table->get("value") ? table->get("value")->as_array() : nullptr;
-  if (times == nullptr || times->empty())
-    Fail(field + ".time_s", "missing or not a non-empty array");
-  if (values == nullptr) Fail(field + ".value", "missing or not an array");
-  if (values->size() != times->size()) {
-    Fail(field + ".value", "has " + std::to_string(values->size()) + " entries, time_s has " +
-                               std::to_string(times->size()));
-  }
-  std::vector<Profile::Point> out;
-  for (std::size_t i = 0; i < times->size(); ++i) {
-    std::string index = "[";  // built in steps: GCC 12 -Wrestrict misfires on "[" + string
-    index += std::to_string(i);
-    index += ']';
-    const double time_s = Number(*times->get(i), field + ".time_s" + index);
-    const double value = Number(*values->get(i), field + ".value" + index);
-    if (time_s < 0.0) Fail(field + ".time_s" + index, Num(time_s) + " s is negative");
-    if (!out.empty() && time_s <= out.back().time_s) {
-      Fail(field + ".time_s" + index,
-           Num(time_s) + " s is not after the previous point (" + Num(out.back().time_s) + " s)");
-    }
-    if (value < lo || value > hi) {
-      Fail(field + ".value" + index, Num(value) + " is outside " + Num(lo) + " .. " + Num(hi));
-    }
-    out.push_back({time_s, value});
-  }
-  return Profile(std::move(out));
+  plant::Result<Profile> profile = plant::ProfileFromToml(*node, field, {lo, hi});
+  if (!profile) throw FieldError{profile.error()};
+  return std::move(profile).value();
 }
 
 LaunchMode ReadLaunchMode(const toml::table& t, const std::string& prefix) {
@@ -199,18 +160,6 @@ const char* ToString(LaunchMode mode) {
   return "calibration";
 }
 
-double Profile::At(double time_s) const {
-  if (points_.empty()) return 0.0;
-  if (time_s <= points_.front().time_s) return points_.front().value;
-  if (time_s >= points_.back().time_s) return points_.back().value;
-  const auto upper = std::upper_bound(points_.begin(), points_.end(), time_s,
-                                      [](double t, const Point& p) { return t < p.time_s; });
-  const Point& b = *upper;
-  const Point& a = *(upper - 1);
-  const double f = (time_s - a.time_s) / (b.time_s - a.time_s);
-  return a.value + f * (b.value - a.value);
-}
-
 std::uint64_t Scenario::duration_ticks() const {
   return static_cast<std::uint64_t>(std::llround(duration_s / kTickPeriod_s));
 }
@@ -228,7 +177,7 @@ ScenarioResult ParseScenario(std::string_view text, const std::string& source) {
         << ": TOML syntax: " << e.description();
     result.error = msg.str();
   } catch (const FieldError& e) {
-    result.error = source + ": " + e.field + ": " + e.what;
+    result.error = source + ": " + e.message;
   }
   return result;
 }

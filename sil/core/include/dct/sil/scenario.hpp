@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "dct/can/values.hpp"
+#include "dct/plant/profile.hpp"
 
 namespace dct::sil {
 
@@ -21,23 +22,8 @@ using LaunchMode = can::LaunchMode;
 
 [[nodiscard]] const char* ToString(LaunchMode mode);
 
-// A piecewise-linear function of time, held constant before the first and after the last
-// point. Points are (time_s, value) with strictly increasing times.
-class Profile {
- public:
-  struct Point {
-    double time_s;
-    double value;
-  };
-  Profile() = default;
-  explicit Profile(std::vector<Point> points) : points_(std::move(points)) {}
-
-  [[nodiscard]] double At(double time_s) const;
-  [[nodiscard]] const std::vector<Point>& points() const { return points_; }
-
- private:
-  std::vector<Point> points_;
-};
+// The driver's pedal and brake over time: the plant's one profile type.
+using Profile = plant::Profile;
 
 struct Scenario {
   std::string name;         // scenario.name, also the default output folder name

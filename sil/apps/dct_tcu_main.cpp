@@ -56,8 +56,8 @@ int Run(int argc, char** argv) {
     std::fprintf(stderr, "%s: --bus %s: %s\n", kProgram, address->c_str(), t.error.c_str());
     return app::kExitCannotOpen;
   }
-  FirmwareInit fw = MakeFirmware(o.arithmetic == "fixed" ? Arithmetic::kFixed : Arithmetic::kFloat,
-                                 *cal, o.corrupt_calibration, o.record_path);
+  FirmwareInit fw = MakeFirmware(replay::ArithmeticFromName(o.arithmetic), *cal,
+                                 o.corrupt_calibration, o.record_path);
   if (!fw.calibration_ok) {
     std::fprintf(stderr,
                  "%s: calibration block rejected by the firmware: running in its safe "

@@ -26,7 +26,7 @@ int RunInProcess(const SilPlan& plan, const StopWatch& stop) {
   launch.scenario = plan.scenario;
   launch.params = plan.params;
   launch.calibration = plan.calibration;
-  launch.arithmetic = o.arithmetic == "fixed" ? Arithmetic::kFixed : Arithmetic::kFloat;
+  launch.arithmetic = replay::ArithmeticFromName(o.arithmetic);
   launch.faults = plan.faults;
   launch.corrupt_calibration = o.corrupt_calibration;
   launch.record_path = o.record_path;

@@ -71,7 +71,7 @@ class McuReplay : public ::testing::Test {
     return ::testing::TempDir() + "mcu_" + std::to_string(getpid()) + "_" + name;
   }
   static std::string RecordPath(replay::Arithmetic a) {
-    return Scratch(std::string("launch_") + sil::ArithmeticOption(a) + ".rec");
+    return Scratch(std::string("launch_") + replay::ArithmeticName(a) + ".rec");
   }
 
   // Replays `record` on `machine`; checks bit-exactness and returns per-step instructions.

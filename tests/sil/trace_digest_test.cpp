@@ -55,7 +55,7 @@ std::string RunOnBench(const Case& c, const std::string& out_dir) {
   std::string error;
   auto launch = LoadLaunch(std::string(DCT_SIL_SCENARIO_DIR) + "/" + c.scenario + ".toml", error);
   if (!launch) return error;
-  launch->arithmetic = c.arithmetic == "fixed" ? Arithmetic::kFixed : Arithmetic::kFloat;
+  launch->arithmetic = replay::ArithmeticFromName(c.arithmetic);
   launch->link = c.link == "direct" ? Link::kDirect : Link::kInprocLockstep;
   std::filesystem::create_directories(out_dir);
   TraceFile trace;

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "dct/replay_host/record_file.hpp"
 #include "dct/sil/record/record_launch.hpp"
 
 int main(int argc, char** argv) {
@@ -22,8 +23,7 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", options.duration_s, "simulated seconds (default: scenario's)")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(cli, argc, argv);
-  options.arithmetic =
-      arithmetic == "fixed" ? dct::replay::Arithmetic::kFixed : dct::replay::Arithmetic::kFloat;
+  options.arithmetic = dct::replay::ArithmeticFromName(arithmetic);
 
   const dct::sil::RecordResult r = dct::sil::RecordLaunch(options);
   if (!r.ok) {

@@ -3,10 +3,6 @@
 #include "dct/sil/bench/bench.hpp"
 
 namespace dct::sil {
-const char* ArithmeticOption(replay::Arithmetic a) {
-  return a == replay::Arithmetic::kFixed ? "fixed" : "float";
-}
-
 RecordResult RecordLaunch(const RecordOptions& options) {
   RecordResult result;
   if (options.arithmetic == replay::Arithmetic::kUnknown) {
@@ -16,8 +12,7 @@ RecordResult RecordLaunch(const RecordOptions& options) {
   auto launch = LoadLaunch(options.scenario_path, result.error);
   if (!launch) return result;
   if (options.duration_s > 0) launch->scenario.duration_s = options.duration_s;
-  launch->arithmetic =
-      options.arithmetic == replay::Arithmetic::kFixed ? Arithmetic::kFixed : Arithmetic::kFloat;
+  launch->arithmetic = options.arithmetic;
   launch->record_path = options.out_path;
   const LaunchResult r = RunLaunch(*launch);
   if (!r.ok || !r.write_error.empty()) {

@@ -38,6 +38,12 @@ const char* ArithmeticName(Arithmetic a) {
   return "unknown";
 }
 
+Arithmetic ArithmeticFromName(const std::string& name) {
+  if (name == "float") return Arithmetic::kFloat;
+  if (name == "fixed") return Arithmetic::kFixed;
+  return Arithmetic::kUnknown;
+}
+
 bool ParseRecord(const std::vector<std::uint8_t>& bytes, Record& out, std::string& error) {
   MemorySource source(bytes);
   RecordReader<MemorySource> reader(source);

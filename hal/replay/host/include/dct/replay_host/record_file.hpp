@@ -28,6 +28,9 @@ struct Record {
 [[nodiscard]] bool WriteRecordFile(const Record& record, const std::string& path,
                                    std::string& error);
 
+// "float", "fixed" (the names --arithmetic takes) or "unknown", and back (kUnknown for any
+// other name).
 [[nodiscard]] const char* ArithmeticName(Arithmetic a);
+[[nodiscard]] Arithmetic ArithmeticFromName(const std::string& name);
 
 }  // namespace dct::replay

@@ -29,6 +29,4 @@ struct RecordResult {
 
 [[nodiscard]] RecordResult RecordLaunch(const RecordOptions& options);
 
-[[nodiscard]] const char* ArithmeticOption(replay::Arithmetic a);  // "float" / "fixed"
-
 }  // namespace dct::sil

@@ -5,12 +5,16 @@
 #include <memory>
 #include <string>
 
+#include "dct/replay_host/record_file.hpp"
 #include "dct/sil/tcu_runner.hpp"
 #include "dct/tcu/calibration.hpp"
 
 namespace dct::sil {
 
-enum class Arithmetic : std::uint8_t { kFloat, kFixed };
+// The firmware build: the replay format's enum, which records it (named by
+// replay::ArithmeticName / ArithmeticFromName). kUnknown is not a build: MakeFirmware takes
+// kFloat or kFixed.
+using Arithmetic = replay::Arithmetic;
 
 struct FirmwareInit {
   std::unique_ptr<TcuStepper> stepper;

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <numbers>
 
+#include "dct/sil/tick.hpp"
+
 namespace dct::sil {
 namespace {
 
@@ -253,7 +255,7 @@ ComfortMetrics ComputeComfortMetrics(const std::vector<TraceRow>& rows, const La
   m.vehicle = vehicle;
   m.min_engine_speed_rad_s = launch.min_engine_speed_rad_s;
   m.filter_cutoff_Hz = kJerkFilterCutoff_Hz;
-  const double dt = rows.size() > 1 ? rows[1].time_s - rows[0].time_s : 1e-3;
+  const double dt = rows.size() > 1 ? rows[1].time_s - rows[0].time_s : kTickPeriod_s;
   m.filter = ButterworthLowPass(kJerkFilterCutoff_Hz, dt);
   std::vector<double> accel, jerk_raw;
   std::vector<int> state[2];

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "dct/sil/tick.hpp"
+
 namespace dct::sil {
 namespace {
 
@@ -29,7 +31,7 @@ std::size_t IndexAt(const std::vector<TraceRow>& rows, double t) {
 }
 
 double StepOf(const std::vector<TraceRow>& rows) {
-  return rows.size() > 1 ? rows[1].time_s - rows[0].time_s : 1e-3;
+  return rows.size() > 1 ? rows[1].time_s - rows[0].time_s : kTickPeriod_s;
 }
 
 // RMS of x minus its centred moving mean over `window` rows, for rows [begin, end).

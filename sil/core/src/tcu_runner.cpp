@@ -1,14 +1,13 @@
 #include "dct/sil/tcu_runner.hpp"
 
 #include "dct/sil/pacer.hpp"
+#include "dct/sil/tick.hpp"
 
 namespace dct::sil {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::microseconds kStopPoll{50'000};
-constexpr std::uint64_t kTickPeriod_us = 1000;
-constexpr std::uint64_t kTickPeriod_ns = 1'000'000;
 constexpr std::uint64_t kNsPerUs = 1000;
 constexpr std::size_t kMaxFramesPerPeriod = 64;  // bounded drain per real-time period
 

@@ -11,7 +11,6 @@ namespace dct::sil {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::uint64_t kTickPeriod_ns = kTickPeriod_us * 1000U;
 constexpr std::uint64_t kProgressEveryTicks = 100;
 constexpr std::size_t kMaxFramesPerPeriod = 64;
 

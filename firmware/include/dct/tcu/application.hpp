@@ -48,8 +48,16 @@ using BuildArith = FixedArith;
 using BuildArith = FloatArith;
 #endif
 
-inline constexpr std::uint64_t kClutchTaskPeriod_us = 1000;
-inline constexpr std::uint32_t kStrategyDivider = 10;  // 10 ms task every 10th 1 ms run
+// Task periods are bus facts: the 1 ms clutch task runs on each PT_CLUTCH_FAST cycle and sends
+// TCU_SOLENOID_CMD; the 10 ms strategy task sends TCU_ENGINE_REQUEST and TCU_STATUS.
+inline constexpr std::uint64_t kClutchTaskPeriod_us =
+    std::uint64_t{can::kPtClutchFast.cycle_ms} * 1000U;
+inline constexpr std::uint32_t kStrategyDivider =  // 10 ms task every 10th 1 ms run
+    std::uint32_t{can::kTcuStatus.cycle_ms} / can::kPtClutchFast.cycle_ms;
+static_assert(can::kTcuSolenoidCmd.cycle_ms == can::kPtClutchFast.cycle_ms &&
+                  can::kTcuEngineRequest.cycle_ms == can::kTcuStatus.cycle_ms &&
+                  can::kTcuStatus.cycle_ms % can::kPtClutchFast.cycle_ms == 0,
+              "the two tasks' periods come from these messages' cycles");
 inline constexpr std::size_t kMaxRxFramesPerRun = 16;  // bounded drain per 1 ms run
 
 template <class Board, class Arith = BuildArith>

@@ -18,37 +18,19 @@ hal::Status SilCan::Send(const hal::CanFrame& frame) {
 }
 
 hal::Status SilCan::Receive(hal::CanFrame& out) {
-  if (rx_count_ == 0) return hal::Status::kNotFound;
-  out = rx_[rx_head_];
-  rx_head_ = (rx_head_ + 1) % kRxCapacity;
-  --rx_count_;
-  return hal::Status::kOk;
+  return rx_.Pop(out);
 }
 
 hal::Status SilCan::SetAcceptanceFilter(std::uint8_t index, std::uint32_t id, std::uint32_t mask) {
-  if (index >= filters_.size()) return hal::Status::kInvalidArgument;
-  filters_[index] = {true, id, mask};
-  return hal::Status::kOk;
-}
-
-bool SilCan::Accepts(std::uint32_t id) const {
-  bool any = false;
-  for (const Filter& f : filters_) {
-    if (!f.enabled) continue;
-    any = true;
-    if ((id & f.mask) == (f.id & f.mask)) return true;
-  }
-  return !any;
+  return filters_.Set(index, id, mask);
 }
 
 bool SilCan::Push(const hal::CanFrame& frame) {
-  if (!Accepts(frame.id)) return false;
-  if (rx_count_ >= kRxCapacity) {
+  if (!filters_.Accepts(frame.id)) return false;
+  if (!hal::IsOk(rx_.Push(frame))) {
     ++rx_overflow_;
     return false;
   }
-  rx_[(rx_head_ + rx_count_) % kRxCapacity] = frame;
-  ++rx_count_;
   return true;
 }
 

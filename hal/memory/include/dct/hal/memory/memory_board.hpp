@@ -7,39 +7,15 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "dct/hal/acceptance_filters.hpp"
 #include "dct/hal/board.hpp"
 #include "dct/hal/can_controller.hpp"
 #include "dct/hal/can_frame.hpp"
+#include "dct/hal/frame_queue.hpp"
 #include "dct/hal/solenoid_driver.hpp"
 #include "dct/hal/status.hpp"
 
 namespace dct::hal::memory {
-
-// A bounded FIFO of frames.
-template <std::size_t kCapacity>
-class FrameQueue {
- public:
-  [[nodiscard]] Status Push(const CanFrame& f) {
-    if (count_ == kCapacity) return Status::kResourceExhausted;
-    frames_[(head_ + count_) % kCapacity] = f;
-    ++count_;
-    return Status::kOk;
-  }
-  [[nodiscard]] Status Pop(CanFrame& out) {
-    if (count_ == 0) return Status::kNotFound;
-    out = frames_[head_];
-    head_ = (head_ + 1) % kCapacity;
-    --count_;
-    return Status::kOk;
-  }
-  [[nodiscard]] std::size_t size() const { return count_; }
-  void Clear() { head_ = count_ = 0; }
-
- private:
-  CanFrame frames_[kCapacity] = {};
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
-};
 
 template <std::size_t kRxCapacity = 64, std::size_t kTxCapacity = 64>
 class MemoryCan {
@@ -52,9 +28,7 @@ class MemoryCan {
   [[nodiscard]] Status Receive(CanFrame& out) { return rx_.Pop(out); }
   [[nodiscard]] Status SetAcceptanceFilter(std::uint8_t index, std::uint32_t id,
                                            std::uint32_t mask) {
-    if (index >= kCanAcceptanceFilterCount) return Status::kInvalidArgument;
-    filters_[index] = {true, id, mask};
-    return Status::kOk;
+    return filters_.Set(index, id, mask);
   }
 
   // --- the bench side (what a test or the SIL does) ---
@@ -72,25 +46,12 @@ class MemoryCan {
   [[nodiscard]] std::size_t pending_sent() const { return tx_.size(); }
   [[nodiscard]] std::uint32_t filtered() const { return filtered_; }
 
-  [[nodiscard]] bool Accepts(std::uint32_t id) const {
-    bool any = false;
-    for (const Filter& f : filters_) {
-      if (!f.used) continue;
-      any = true;
-      if ((id & f.mask) == (f.id & f.mask)) return true;
-    }
-    return !any;
-  }
+  [[nodiscard]] bool Accepts(std::uint32_t id) const { return filters_.Accepts(id); }
 
  private:
-  struct Filter {
-    bool used = false;
-    std::uint32_t id = 0;
-    std::uint32_t mask = 0;
-  };
   FrameQueue<kRxCapacity> rx_;
   FrameQueue<kTxCapacity> tx_;
-  Filter filters_[kCanAcceptanceFilterCount] = {};
+  AcceptanceFilters filters_;
   std::uint32_t filtered_ = 0;
 };
 

@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "dct/can/e2e.hpp"
+#include "dct/hal/acceptance_filters.hpp"
 #include "dct/hal/board.hpp"
 #include "dct/hal/can_frame.hpp"
+#include "dct/hal/frame_queue.hpp"
 #include "dct/hal/solenoid_driver.hpp"
 #include "dct/hal/status.hpp"
 
@@ -36,18 +38,9 @@ class SilCan {
   [[nodiscard]] std::uint64_t tx_overflow() const { return tx_overflow_; }
 
  private:
-  struct Filter {
-    bool enabled = false;
-    std::uint32_t id = 0;
-    std::uint32_t mask = 0;
-  };
-  [[nodiscard]] bool Accepts(std::uint32_t id) const;
-
-  std::array<hal::CanFrame, kRxCapacity> rx_{};
-  std::size_t rx_head_ = 0;
-  std::size_t rx_count_ = 0;
+  hal::FrameQueue<kRxCapacity> rx_;
   std::vector<hal::CanFrame> tx_;
-  std::array<Filter, hal::kCanAcceptanceFilterCount> filters_{};
+  hal::AcceptanceFilters filters_;
   std::uint64_t rx_overflow_ = 0;
   std::uint64_t tx_overflow_ = 0;
 };

@@ -9,6 +9,7 @@ project(dct_tcu VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DctWarnings)
+include(DctFirmwareLibrary)
 
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(hal)

@@ -13,8 +13,7 @@ target_compile_features(dct_firmware_headers INTERFACE cxx_std_17)
 # the header glue compiled in users' translation units (the M4 would otherwise emit vfma).
 target_compile_options(dct_firmware_headers INTERFACE -ffp-contract=off)
 
-set(DCT_FIRMWARE_FLAGS -fno-exceptions -fno-rtti -ffreestanding -fno-threadsafe-statics)
-
+# DCT_FIRMWARE_FLAGS and dct_firmware_library(): cmake/DctFirmwareLibrary.cmake.
 foreach(arith float fixed)
   add_library(dct_firmware_${arith} STATIC src/instantiate_${arith}.cpp)
   target_link_libraries(dct_firmware_${arith} PUBLIC dct_firmware_headers)

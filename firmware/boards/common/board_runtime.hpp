@@ -19,6 +19,9 @@ inline constexpr std::uint32_t kExitFault = 3;  // a CPU fault or a failed firmw
 [[nodiscard]] std::size_t StackHighWaterBytes();
 [[nodiscard]] std::size_t StackReservedBytes();
 
+// Prints "stack high-water <peak> of <reserved>", the line the mcu tests read from every image.
+void PrintStackHighWater();
+
 }  // namespace dct::board
 
 // Every image defines its entry point here; Reset_Handler passes its return value to

@@ -1,5 +1,6 @@
 #include "console.hpp"
 
+#include "board_runtime.hpp"
 #include "semihosting.hpp"
 
 namespace dct::board {
@@ -45,6 +46,15 @@ void Line::End() {
   buffer_[length_] = '\0';
   semihosting::Write0(buffer_);
   length_ = 0;
+}
+
+void PrintStackHighWater() {
+  Line()
+      .Text("stack high-water ")
+      .Dec(StackHighWaterBytes())
+      .Text(" of ")
+      .Dec(StackReservedBytes())
+      .End();
 }
 
 }  // namespace dct::board

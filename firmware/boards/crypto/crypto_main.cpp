@@ -98,11 +98,6 @@ extern "C" int dct_image_main() {
       .Text(sent == dct::hal::Status::kOk && verified == dct::secoc::Verification::kOk ? "ok"
                                                                                        : "FAILED")
       .End();
-  dct::board::Line()
-      .Text("stack high-water ")
-      .Dec(dct::board::StackHighWaterBytes())
-      .Text(" of ")
-      .Dec(dct::board::StackReservedBytes())
-      .End();
+  dct::board::PrintStackHighWater();
   return dct::board::kExitPass;
 }

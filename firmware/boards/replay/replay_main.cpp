@@ -14,9 +14,9 @@
 
 #include "board_runtime.hpp"
 #include "console.hpp"
-#include "firmware_binding.hpp"
 #include "dct/replay/reader.hpp"
 #include "dct/replay/replay_board.hpp"
+#include "firmware_binding.hpp"
 #include "semihosting.hpp"
 #include "semihosting_source.hpp"
 
@@ -159,11 +159,6 @@ extern "C" int dct_image_main() {
       .Text(" arithmetic ")
       .Text(dct::board::kBuildArithmeticName)
       .End();
-  Line()
-      .Text("stack high-water ")
-      .Dec(dct::board::StackHighWaterBytes())
-      .Text(" of ")
-      .Dec(dct::board::StackReservedBytes())
-      .End();
+  dct::board::PrintStackHighWater();
   return g_session.mismatch_count() == 0 ? dct::board::kExitPass : ReportMismatch();
 }

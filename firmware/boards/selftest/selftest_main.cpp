@@ -23,11 +23,6 @@ extern "C" int dct_image_main() {
       .Text(" count ")
       .Dec(d.frame_count)
       .End();
-  dct::board::Line()
-      .Text("stack high-water ")
-      .Dec(dct::board::StackHighWaterBytes())
-      .Text(" of ")
-      .Dec(dct::board::StackReservedBytes())
-      .End();
+  dct::board::PrintStackHighWater();
   return dct::board::kExitPass;
 }

@@ -184,6 +184,39 @@ TEST(SilExitCodes, ResultsThatCannotBeWrittenAreFour) {
   }
 }
 
+// Exit 1: the run started and failed. dct-plant alone on a UDP bus with no TCU gives up when
+// its startup timeout passes; dct-sil whose dct-tcu is killed in the middle of a run stops the
+// plant and names the dead process. Each in private network, mount and PID namespaces, so the
+// multicast stays on loopback and pkill sees only this test's processes.
+TEST(SilExitCodes, ARunThatStartsAndFailsIsOne) {
+  constexpr int kRunFailed = 1;
+  const std::string namespaces = "ip link set lo up && ip route add 224.0.0.0/4 dev lo && ";
+  const std::string alone = test::OutDir("plant_alone");
+  const test::Result plant = RunProgram(
+      {"/usr/bin/unshare", "-n", "/bin/sh", "-c",
+       namespaces + "exec '" + Bin("dct-plant") + "' --scenario '" + test::ShortScenario() +
+           "' --bus udp --startup-timeout 0.3 --out '" + alone + "'"});
+  EXPECT_EQ(plant.code, kRunFailed) << plant.output;
+  EXPECT_NE(plant.output.find("no answer from a TCU"), std::string::npos) << plant.output;
+
+  const std::string dir = test::OutDir("tcu_killed");
+  // Waits (without a fixed sleep) until the plant has written trace rows, then kills dct-tcu.
+  const std::string script = namespaces + "'" + Bin("dct-sil") + "' --scenario '" +
+                             Scenario("launch_50_flat_one") +
+                             "' --bus udp --speed 1 --quiet --force --out '" + dir +
+                             "' & sil=$!; "
+                             "until [ \"$(wc -l < '" +
+                             dir +
+                             "/trace.csv' 2>/dev/null || echo 0)\" -gt 100 ]; do "
+                             "kill -0 $sil 2>/dev/null || break; sleep 0.01; done; "
+                             "pkill -KILL -x dct-tcu; wait $sil";
+  const test::Result sil = RunProgram(
+      {"/usr/bin/unshare", "-m", "-n", "-p", "-f", "--mount-proc", "/bin/sh", "-c", script});
+  EXPECT_EQ(sil.code, kRunFailed) << sil.output;
+  EXPECT_NE(sil.output.find("dct-tcu exited early"), std::string::npos) << sil.output;
+  ExpectCompleteRows(dir + "/trace.csv");
+}
+
 TEST(SilExitCodes, HelpPrintsHelpAndDoesNothingElse) {
   const std::string cwd = test::OutDir("help_cwd");
   for (const char* program : {"dct-sil", "dct-plant", "dct-tcu"}) {

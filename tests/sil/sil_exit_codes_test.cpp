@@ -119,6 +119,40 @@ TEST(SilExitCodes, NumbersMustBeFiniteAndInRangeAndPathsNonEmpty) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// dct-mcu-record checks its options as the SIL programs do, with the same exit codes, before
+// it runs anything (a device as --scenario would hang the parser; NaN would run forever).
+TEST(SilExitCodes, McuRecordChecksItsOptionsFirst) {
+  const std::string s = Scenario("launch_50_flat_one");
+  const std::string out = test::OutDir("mcu_record") + "/x.rec";
+  std::vector<CodeCase> cases;
+  for (const std::string& bad :
+       {std::string("nan"), std::string("inf"), std::string("-1"), std::string("601")}) {
+    cases.push_back({{Bin("dct-mcu-record"), "--scenario", s, "--out", out, "--duration", bad},
+                     kUsage,
+                     "--duration"});
+  }
+  cases.push_back({{Bin("dct-mcu-record"), "--scenario", "/dev/zero", "--out", out},
+                   kUsage,
+                   "not a regular file"});
+  cases.push_back({{Bin("dct-mcu-record"), "--out", out}, kUsage, "--scenario is required"});
+  cases.push_back({{Bin("dct-mcu-record"), "--scenario", s, "--out", ""}, kUsage, "--out"});
+  cases.push_back({{Bin("dct-mcu-record"), "--scenario", s, "--out", out, "--arithmetic", "double"},
+                   kUsage,
+                   "--arithmetic"});
+  cases.push_back({{Bin("dct-mcu-record"), "--scenario", s, "--out", "/nonexistent/x.rec"},
+                   kCannotOpen,
+                   "--out /nonexistent/x.rec"});
+  ExpectCodes(cases);
+  EXPECT_FALSE(fs::exists(out));
+  const test::Result help = RunProgram({Bin("dct-mcu-record"), "--help"});
+  EXPECT_EQ(help.code, kOk);
+  EXPECT_NE(help.output.find("Exit codes:"), std::string::npos) << help.output;
+  const test::Result ok =
+      RunProgram({Bin("dct-mcu-record"), "--scenario", s, "--out", out, "--duration", "0.05"});
+  EXPECT_EQ(ok.code, kOk) << ok.output;
+  EXPECT_TRUE(fs::exists(out));
+}
+
 // A scenario must be a regular file of sane size (a device or FIFO would hang the parser), and
 // a fault must act within the run; both are refused before anything starts.
 TEST(SilExitCodes, ScenarioFilesAndFaultTimesAreCheckedFirst) {

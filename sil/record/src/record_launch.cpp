@@ -17,6 +17,7 @@ RecordResult RecordLaunch(const RecordOptions& options) {
   const LaunchResult r = RunLaunch(*launch);
   if (!r.ok || !r.write_error.empty()) {
     result.error = r.ok ? r.write_error : r.error;
+    result.write_failed = r.ok;
     return result;
   }
   const std::uint32_t recorded = r.metrics["tcu"]["board"]["recorded_steps"].get<std::uint32_t>();

@@ -20,6 +20,7 @@ struct RecordOptions {
 struct RecordResult {
   bool ok = false;
   std::string error;             // what went wrong, naming the file or the field
+  bool write_failed = false;     // the run completed but the record could not be written
   std::uint32_t steps = 0;       // Poll() steps recorded (plus the Init step)
   std::uint8_t final_phase = 0;  // can::LaunchPhase at the end
   bool fault_latched = false;

@@ -4,13 +4,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 
 namespace dct::plant {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRpm = 2.0 * 3.14159265358979323846 / 60.0;  // rad/s per rpm
 constexpr double kHalfVehicleInertia_kg_m2 = 67.5585;         // [paper] Table 1
 constexpr double kTyreRadius_m = 0.312;                       // [src: Simscape-Dual-Clutch]

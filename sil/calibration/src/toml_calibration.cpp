@@ -33,42 +33,48 @@ Loaded ReadTomlFile(const std::string& path) {
   }
   std::stringstream text;
   text << in.rdbuf();
+  return ParseToml(text.str(), path);
+}
+
+Loaded ParseToml(std::string_view text, const std::string& name) {
+  Loaded r;
   toml::table root;
   try {
-    root = toml::parse(text.str(), path);
+    root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     std::ostringstream m;
-    m << path << ":" << e.source().begin.line << ": " << e.description();
+    m << name << ":" << e.source().begin.line << ": " << e.description();
     r.error = m.str();
     return r;
   }
   std::string set = "default";
   std::vector<std::pair<std::string, double>> overrides;
   for (const auto& [key, node] : root) {
-    const std::string name(key.str());
-    if (name == "base") {
+    const std::string key_name(key.str());
+    if (key_name == "base") {
       const auto* s = node.as_string();
       if (s == nullptr) {
-        r.error = path + ": base: must be a string (a calibration set, e.g. \"default\")";
+        r.error = name + ": base: must be a string (a calibration set, e.g. \"default\")";
         return r;
       }
       set = s->get();
-    } else if (name == "parameters" && node.is_table()) {
+    } else if (key_name == "parameters" && node.is_table()) {
       for (const auto& [pkey, pnode] : *node.as_table()) {
         const std::optional<double> v = pnode.value<double>();
         if (!v || pnode.is_boolean()) {
-          r.error = path + ": parameters." + std::string(pkey.str()) + ": must be a number";
+          r.error = name + ": parameters." + std::string(pkey.str()) + ": must be a number";
           return r;
         }
         overrides.emplace_back(std::string(pkey.str()), *v);
       }
     } else {
-      r.error = path + ": '" + name + "' is not a key of a calibration file (base, [parameters])";
+      r.error =
+          name + ": '" + key_name + "' is not a key of a calibration file (base, [parameters])";
       return r;
     }
   }
-  r = FromOverrides(set, overrides, path);
-  r.error = r.ok ? "" : path + ": " + AsParameters(r.error.substr(path.size() + 2));
+  r = FromOverrides(set, overrides, name);
+  r.error = r.ok ? "" : name + ": " + AsParameters(r.error.substr(name.size() + 2));
   return r;
 }
 

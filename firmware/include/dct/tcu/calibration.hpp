@@ -42,7 +42,7 @@ struct ParamSpec {
 
 inline constexpr ParamSpec kParamSpecs[kParamCount] = {
 #define DCT_TCU_PARAM_SPEC(name, unit, lo, hi, def, text) \
-  {#name + 1, unit, static_cast<float>(lo), static_cast<float>(hi), static_cast<float>(def), text},
+  {&#name[1], unit, static_cast<float>(lo), static_cast<float>(hi), static_cast<float>(def), text},
     DCT_TCU_CALIBRATION_PARAMS(DCT_TCU_PARAM_SPEC)
 #undef DCT_TCU_PARAM_SPEC
 };

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -44,5 +45,7 @@ struct Loaded {
                                    const std::string& where);
 
 [[nodiscard]] Loaded ReadTomlFile(const std::string& path);
+// The same from text already read; `name` prefixes the messages.
+[[nodiscard]] Loaded ParseToml(std::string_view text, const std::string& name);
 
 }  // namespace dct::calibration

@@ -1,0 +1,130 @@
+// Fuzz target: catalogue decode and E2E checks on a stream of received frames, on both sides
+// of the bus: the firmware's RxMonitor (length, E2E CRC / counter, range, decode into
+// SensorInputs), in the float and the fixed-point build, and the plant's PlantBridge
+// (TCU commands). Each 4-byte record header chooses a message (or any id), flags and a time
+// step, then the payload follows. Flags can seal the frame with a correct E2E counter and CRC,
+// so the decode behind the CRC is reached as often as the CRC check itself.
+// Properties: both arithmetics give every frame the same verdict and latch the same first
+// fault; every accepted value is finite and the two builds decode it to the same number; the
+// plant's actuator inputs stay finite.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "dct/can/e2e.hpp"
+#include "dct/can/messages.hpp"
+#include "dct/sil/bridge/plant_bridge.hpp"
+#include "dct/tcu/arithmetic.hpp"
+#include "dct/tcu/rx_monitor.hpp"
+#include "fuzz_check.hpp"
+#include "fuzz_input.hpp"
+
+namespace {
+
+using dct::tcu::FixedArith;
+using dct::tcu::FloatArith;
+
+double AsDouble(float v) {
+  return static_cast<double>(v);
+}
+template <int kFrac>
+double AsDouble(dct::tcu::fx::Q<kFrac> v) {
+  return std::ldexp(static_cast<double>(v.raw()), -kFrac);
+}
+
+// The float value is finite and the fixed-point one the same number, to the float's precision.
+template <typename F, typename X>
+void CheckSame(F f, X x) {
+  const double a = AsDouble(f);
+  const double b = AsDouble(x);
+  DCT_FUZZ_CHECK(std::isfinite(a));
+  DCT_FUZZ_CHECK(std::fabs(a - b) <= 1e-4 * (1.0 + std::fabs(a)));
+}
+
+void CheckInputs(const dct::tcu::SensorInputs<FloatArith>& f,
+                 const dct::tcu::SensorInputs<FixedArith>& x) {
+  CheckSame(f.clutch1_pressure, x.clutch1_pressure);
+  CheckSame(f.clutch2_pressure, x.clutch2_pressure);
+  CheckSame(f.drum_speed, x.drum_speed);
+  CheckSame(f.shaft1_speed, x.shaft1_speed);
+  CheckSame(f.engine_speed, x.engine_speed);
+  CheckSame(f.engine_torque, x.engine_torque);
+  CheckSame(f.throttle_position, x.throttle_position);
+  CheckSame(f.shaft2_speed, x.shaft2_speed);
+  CheckSame(f.output_speed, x.output_speed);
+  CheckSame(f.wheel_speed, x.wheel_speed);
+  CheckSame(f.pedal, x.pedal);
+  DCT_FUZZ_CHECK(f.idle_governor_active == x.idle_governor_active);
+  DCT_FUZZ_CHECK(f.brake_pressed == x.brake_pressed);
+  DCT_FUZZ_CHECK(f.launch_mode_request == x.launch_mode_request);
+  DCT_FUZZ_CHECK(f.pedal >= 0.0F && f.pedal <= 1.0F);
+  DCT_FUZZ_CHECK(f.throttle_position >= 0.0F && f.throttle_position <= 1.0F);
+}
+
+constexpr std::uint8_t kFdLengths[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16};
+
+enum Flag : std::uint8_t {
+  kSealCounter = 1U << 0U,  // write the next E2E counter of the message
+  kSealCrc = 1U << 1U,      // write the correct E2E CRC
+  kFd = 1U << 2U,           // a CAN FD frame
+  kCatalogueDlc = 1U << 3U  // the catalogue's length instead of the record's
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  dct::fuzz::FuzzInput in(data, size);
+  dct::tcu::RxMonitor<FloatArith> float_rx;
+  dct::tcu::RxMonitor<FixedArith> fixed_rx;
+  dct::sil::PlantBridge bridge;
+  dct::can::E2eSender senders[dct::can::kMessageCount];
+  std::uint64_t now_us = 0;
+  float_rx.Reset(now_us);
+  fixed_rx.Reset(now_us);
+  constexpr std::size_t kMaxFrames = 512;  // bounds the time per input
+  for (std::size_t n = 0; n < kMaxFrames && !in.empty(); ++n) {
+    const std::uint8_t selector = in.Byte();
+    const std::uint8_t flags = in.Byte();
+    const std::uint8_t length = in.Byte();
+    now_us += std::uint64_t{in.Byte()} * 250U;
+    dct::hal::CanFrame frame;
+    const std::size_t index = selector % 8U;
+    const dct::can::MessageSpec* spec =
+        index < dct::can::kMessageCount ? dct::can::kAllMessages[index] : nullptr;
+    frame.id = spec != nullptr ? spec->id : (in.U16() & dct::hal::kCanStandardIdMax);
+    frame.fd = (flags & kFd) != 0;
+    frame.dlc = frame.fd ? kFdLengths[length % sizeof(kFdLengths)]
+                         : static_cast<std::uint8_t>(length % (dct::hal::kCanMaxDlc + 1U));
+    if (spec != nullptr && (flags & kCatalogueDlc) != 0) frame.dlc = spec->dlc;
+    in.Bytes(frame.data, frame.dlc);
+    frame.timestamp_us = now_us;
+    if (spec != nullptr && spec->has_e2e && (flags & kSealCounter) != 0) {
+      senders[index].Protect(*spec, frame);  // counter and CRC
+    }
+    if (spec != nullptr && spec->has_e2e && (flags & kSealCrc) != 0) {
+      frame.data[0] = dct::can::E2eCrc(frame.data, spec->dlc, spec->e2e_data_id);
+    }
+
+    const dct::tcu::FrameFault f = float_rx.Accept(frame, now_us);
+    const dct::tcu::FrameFault x = fixed_rx.Accept(frame, now_us);
+    DCT_FUZZ_CHECK(f == x);
+    float_rx.CheckTimeouts(now_us);
+    fixed_rx.CheckTimeouts(now_us);
+    DCT_FUZZ_CHECK(float_rx.first_fault_code() == fixed_rx.first_fault_code());
+    CheckInputs(float_rx.inputs(), fixed_rx.inputs());
+
+    const dct::sil::TcuFrameResult r = bridge.ApplyTcuFrame(frame, now_us);
+    const dct::sil::TcuStatusView& status = bridge.tcu_status();
+    if (r == dct::sil::TcuFrameResult::kApplied) {
+      DCT_FUZZ_CHECK(std::isfinite(status.clutch1_torque_target_Nm) &&
+                     std::isfinite(status.clutch2_torque_target_Nm));
+    }
+    dct::plant::PlantInputs actuators;
+    bridge.UpdateActuators(now_us, actuators);
+    DCT_FUZZ_CHECK(std::isfinite(actuators.solenoid1_current_A) &&
+                   std::isfinite(actuators.solenoid2_current_A) &&
+                   std::isfinite(actuators.throttle_request) &&
+                   std::isfinite(actuators.engine_torque_request_Nm));
+  }
+  return 0;
+}

@@ -92,6 +92,8 @@ TEST(CandumpLog, RejectsWithReasons) {
   ExpectBad("(1.000000) vcan0 12#00", "3 (standard) or 8");
   ExpectBad("(1.000000) vcan0 1G3#00", "not hex");
   ExpectBad("(1.000000) vcan0 12345678#00", "extended frame");
+  ExpectBad("(1.000000) vcan0 800#00", "above 7FF");  // 3 hex digits, but not an 11-bit id
+  ExpectBad("(1.000000) vcan0 FFF#00", "above 7FF");
   ExpectBad("(1.000000) vcan0 123##", "flags digit");
   ExpectBad("(1.000000) vcan0 123##5DEAD", "flags digit");
   ExpectBad("(1.000000) vcan0 123##1000102030405060708", "CAN FD data");       // 9 bytes

@@ -121,6 +121,9 @@ ParsedCandumpLine ParseCandumpLine(std::string_view line) {
   if (id_text.size() == 8 && id > hal::kCanStandardIdMax) {
     return Bad("extended frame " + std::string(id_text) + " (this bus uses 11-bit ids only)");
   }
+  if (id > hal::kCanStandardIdMax) {  // 3 hex digits reach 0xFFF
+    return Bad("id '" + std::string(id_text) + "' is above 7FF, the largest 11-bit id");
+  }
   const bool fd = !data.empty() && data.front() == '#';
   if (fd) {  // "##F" + data: one hex digit of flags (BRS 1, ESI 2), then the payload
     if (data.size() < 2 || HexValue(data[1]) < 0 || HexValue(data[1]) > 3) {

@@ -149,6 +149,11 @@ TEST(ReplayFormat, RejectsDamagedFiles) {
   EXPECT_FALSE(ParseRecord(version, r, error));
   EXPECT_NE(error.find("version"), std::string::npos) << error;
 
+  std::vector<std::uint8_t> huge = good;
+  PutU32(&huge[16], 0xFFFFFFFFU);  // a header claiming 2^32 - 1 steps: refused, not allocated
+  EXPECT_FALSE(ParseRecord(huge, r, error));
+  EXPECT_NE(error.find("step count"), std::string::npos) << error;
+
   EXPECT_FALSE(ReadRecordFile(::testing::TempDir() + "does-not-exist.rec", r, error));
   EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
 }

@@ -58,7 +58,11 @@ bool ParseRecord(const std::vector<std::uint8_t>& bytes, Record& out, std::strin
   out = Record{};
   out.header = reader.header();
   out.nv.assign(nv, nv + out.header.nv_bytes);
-  out.steps.reserve(out.header.step_count);
+  // The header's count is not trusted for the allocation: every step takes at least its
+  // StepBegin tag, time and StepEnd tag, so the bytes left bound how many there can be.
+  constexpr std::size_t kMinStepBytes = 1 + kStepBeginBytes + 1;
+  const std::size_t fit = source.remaining() / kMinStepBytes;
+  out.steps.reserve(out.header.step_count < fit ? out.header.step_count : fit);
   for (;;) {
     Step step;
     bool done = false;

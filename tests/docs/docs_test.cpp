@@ -156,6 +156,10 @@ bool Exists(const std::string& path) {
   return false;
 }
 
+// build/fuzz/ is the fuzz preset's tree (clang, libFuzzer; docs/fuzzing.md): a gcc build has
+// none of it, so its paths and programs are not checked here.
+const std::string kFuzzBuild = "build/fuzz/";
+
 const std::regex kPathToken(
     R"((?:^|[\s(=:'"])((?:\.ci|cmake|docs|firmware|hal|plant|sil|tests|tools|build)/[A-Za-z0-9_.{},*/+-]*))");
 
@@ -170,6 +174,7 @@ std::vector<std::string> PathsIn(const std::string& code) {
       continue;
     }
     if (p == "build/" || p.find("...") != std::string::npos) continue;
+    if (p.rfind(kFuzzBuild, 0) == 0) continue;  // the fuzz preset's own tree (clang)
     if (p.rfind("build/", 0) == 0 && std::count(p.begin(), p.end(), '/') < 2) continue;
     out.push_back(p);
   }
@@ -312,6 +317,7 @@ TEST(Docs, EveryProgramExistsAndItsHelpListsTheFlagsTheDocsUse) {
   for (const Doc& d : Docs()) {
     for (const auto& code : Code(d)) {
       for (const auto& w : Commands(code)) {
+        if (w[0].rfind(kFuzzBuild, 0) == 0) continue;  // built by tools/run-fuzz, not here
         if (w[0].rfind("build/", 0) == 0 && w[0].find('/', 6) != std::string::npos &&
             std::count(w[0].begin(), w[0].end(), '/') >= 2 && w[0].find('.') == std::string::npos) {
           EXPECT_TRUE(fs::exists(ProjectProgram(w[0])))

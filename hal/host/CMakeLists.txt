@@ -14,6 +14,7 @@ endif()
 add_library(dct_hal_host STATIC
   src/address.cpp
   src/candump_log.cpp
+  src/file_flash.cpp
   src/inproc_bus.cpp
   src/input_file.cpp
   src/socketcan_transport.cpp

@@ -4,3 +4,5 @@ if(TARGET dct_calibration_file)
   dct_add_gtest(calibration_file_test unit SOURCES calibration_file_test.cpp
     LIBS dct_calibration_file)
 endif()
+dct_add_gtest(redundant_nv_test unit SOURCES redundant_nv_test.cpp
+  LIBS dct_hal_memory dct_hal_host dct_firmware_headers)

@@ -1,6 +1,8 @@
 #include "run_inproc.hpp"
 
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "app_common.hpp"
 #include "dct/sil/bench/bench.hpp"
@@ -14,6 +16,34 @@ constexpr const char* kProgram = "dct-sil";
 int Report(const char* what, const std::string& message, int code) {
   std::fprintf(stderr, "%s: %s%s\n", kProgram, what, message.c_str());
   return code;
+}
+
+// The adaptation's NV record the firmware left (metrics tcu.board.adaptation.nv_hex), binary.
+bool WriteAdaptation(const std::string& path, const nlohmann::json& metrics, std::string& error) {
+  const nlohmann::json* hex = &metrics;
+  for (const char* key : {"tcu", "board", "adaptation", "nv_hex"}) {
+    if (!hex->is_object() || !hex->contains(key)) {
+      error = "the run reported no adaptation record";
+      return false;
+    }
+    hex = &(*hex)[key];
+  }
+  const std::string text = hex->get<std::string>();
+  std::vector<unsigned char> bytes;
+  for (std::size_t i = 0; i + 1 < text.size(); i += 2) {
+    bytes.push_back(static_cast<unsigned char>(std::stoi(text.substr(i, 2), nullptr, 16)));
+  }
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) {
+    error = "cannot write " + path;
+    return false;
+  }
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (std::fclose(f) != 0 || !ok) {
+    error = "cannot write " + path;
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -30,6 +60,7 @@ int RunInProcess(const SilPlan& plan, const StopWatch& stop) {
   launch.faults = plan.faults;
   launch.corrupt_calibration = o.corrupt_calibration;
   launch.record_path = o.record_path;
+  launch.adaptation = plan.adaptation;
   launch.link = o.realtime ? Link::kInprocRealtime : Link::kInprocLockstep;
   launch.lockstep = o.lockstep.ToLockstepOptions();
   launch.metrics_extra = {{"sil", DescribeRun(plan)}};
@@ -52,6 +83,9 @@ int RunInProcess(const SilPlan& plan, const StopWatch& stop) {
   if (r.stopped) return Report("", stop.Describe() + "; " + r.error, kExitStopped);
   if (!r.ok) return Report("", r.error, kExitRunFailed);
   if (!r.record_error.empty()) return Report("--record-io: ", r.record_error, kExitWriteFailed);
+  if (!o.adaptation_out.empty() && !WriteAdaptation(o.adaptation_out, r.metrics, error)) {
+    return Report("--adaptation-out: ", error, kExitWriteFailed);
+  }
   return kExitOk;
 }
 

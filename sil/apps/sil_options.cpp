@@ -9,6 +9,7 @@
 #include "dct/hal_host/address.hpp"
 #include "dct/sil/plant_node/plant_core.hpp"
 #include "dct/sil/tcu/calibration_choice.hpp"
+#include "dct/tcu/adaptation_nv.hpp"
 #include "exit_codes.hpp"
 #include "output_folder.hpp"
 
@@ -98,7 +99,35 @@ void AddSilOptions(CLI::App& cli, SilOptions& o) {
       ->capture_default_str();
   AddLockstepOptions(cli, o.lockstep);
   AddRecordIoOption(cli, o.record_path);
+  cli.add_option("--adaptation-in", o.adaptation_in,
+                 "the TCU's adaptation NV record to start from, as --adaptation-out wrote it "
+                 "(successive launches of one vehicle; --inproc only)");
+  cli.add_option("--adaptation-out", o.adaptation_out,
+                 "write the TCU's adaptation NV record at the end of the run (--inproc only)");
 }
+
+namespace {
+// --adaptation-in's record: a regular file of exactly tcu::kAdaptationBlockBytes bytes (its
+// content is the firmware's to judge: a bad one falls back to the calibration).
+[[nodiscard]] bool ReadAdaptationOrReport(const std::string& path, std::vector<std::uint8_t>& out) {
+  if (!CheckInputFile(kProgram, "--adaptation-in", path, 4096)) return false;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    std::fprintf(stderr, "%s: --adaptation-in %s: cannot open\n", kProgram, path.c_str());
+    return false;
+  }
+  std::uint8_t buf[4096];
+  const std::size_t n = std::fread(buf, 1, sizeof buf, f);
+  std::fclose(f);
+  if (n != tcu::kAdaptationBlockBytes) {
+    std::fprintf(stderr, "%s: --adaptation-in %s: %zu bytes, an adaptation record is %zu\n",
+                 kProgram, path.c_str(), n, tcu::kAdaptationBlockBytes);
+    return false;
+  }
+  out.assign(buf, buf + n);
+  return true;
+}
+}  // namespace
 
 PlanOrExit MakePlan(SilOptions o, bool bus_given) {
   if (!RequireOption(kProgram, "--scenario", o.scenario_path)) return Fail(kExitUsage);
@@ -118,7 +147,18 @@ PlanOrExit MakePlan(SilOptions o, bool bus_given) {
     std::fprintf(stderr, "%s: %s: %s\n", kProgram, o.scenario_path.c_str(), cal.error.c_str());
     return Fail(kExitUsage);
   }
-  SilPlan plan{o, *scenario, *params, *faults, cal.block, "", false};
+  SilPlan plan{o, *scenario, *params, *faults, cal.block, "", false, {}};
+  if ((!o.adaptation_in.empty() || !o.adaptation_out.empty()) && !o.inproc) {
+    std::fprintf(stderr, "%s: --adaptation-in/--adaptation-out need --inproc\n", kProgram);
+    return Fail(kExitUsage);
+  }
+  if (!o.adaptation_in.empty() && !ReadAdaptationOrReport(o.adaptation_in, plan.adaptation)) {
+    return Fail(kExitUsage);
+  }
+  if (!o.adaptation_out.empty() &&
+      !CheckOutputFile(kProgram, "--adaptation-out", o.adaptation_out)) {
+    return Fail(kExitCannotOpen);
+  }
   if (const int code = CheckBus(plan, bus_given); code != kExitOk) return Fail(code);
   if (!o.record_path.empty() && !CheckOutputFile(kProgram, "--record-io", o.record_path)) {
     return Fail(kExitCannotOpen);

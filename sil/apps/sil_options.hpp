@@ -3,6 +3,7 @@
 // the two processes' options derived from them: every option means the same in-process
 // (--inproc) and over a bus.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ struct SilOptions {
   double timeout_s = 300.0;
   LockstepSettings lockstep;
   std::string record_path;
+  std::string adaptation_in;   // the TCU's adaptation NV record to start from (--inproc)
+  std::string adaptation_out;  // where to write it at the end of the run (--inproc)
 };
 
 void AddSilOptions(CLI::App& cli, SilOptions& o);
@@ -46,6 +49,7 @@ struct SilPlan {
   tcu::CalibrationBlock calibration;
   std::string address;  // the resolved bus address; "inproc" with --inproc
   bool show_progress = false;
+  std::vector<std::uint8_t> adaptation;  // --adaptation-in's record (empty: blank NV)
 };
 
 // Checks everything a run needs before anything starts, in this order: options and input

@@ -77,7 +77,16 @@ def run_all(client, specs, progress):
     from distributed import as_completed
     token = uuid.uuid4().hex[:8]  # two campaigns on one scheduler never share a key
     keys = {f"launch-{token}-{i}": s["id"] for i, s in enumerate(specs)}
-    futures = client.map(campaign_launch.run_launch, specs, key=list(keys), pure=False)
+    # A vehicle's launches run one after the other, each from the NV record the previous one
+    # left (spec "after": the index of that launch); different vehicles run in parallel.
+    futures = []
+    for key, spec in zip(keys, specs):
+        after = spec.get("after")
+        if after is None:
+            futures.append(client.submit(campaign_launch.run_launch, spec, key=key, pure=False))
+        else:
+            futures.append(client.submit(campaign_launch.run_launch_after, spec, futures[after],
+                                         key=key, pure=False))
     rows = {}
     for future in as_completed(futures):
         try:

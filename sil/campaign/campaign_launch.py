@@ -96,8 +96,17 @@ def _reason(code, stderr):
     return f"dct-sil exit {code}" + (f": {last}" if last else "")
 
 
+def run_launch_after(spec, previous_row):
+    """The next launch of a vehicle: starts from the TCU adaptation NV record its previous
+    launch left (metrics tcu.board.adaptation.nv_hex), as a power cycle keeps it; blank NV
+    when that launch failed."""
+    record = (previous_row.get("metrics") or {}).get("tcu.board.adaptation.nv_hex") or ""
+    return run_launch(dict(spec, adaptation_hex=record))
+
+
 def run_launch(spec):
-    """spec: dict with id, dct_sil, scenario_text, timeout_s, keep_dir (or None).
+    """spec: dict with id, dct_sil, scenario_text, timeout_s, keep_dir (or None), optional
+    adaptation_hex (the TCU's NV adaptation record to start from).
     Returns {"id", "status", "reason", "exit_code", "metrics"}."""
     row = {"id": spec["id"], "status": "failed", "reason": "", "exit_code": None, "metrics": {}}
     work = tempfile.mkdtemp(prefix="dct-campaign-")
@@ -108,6 +117,11 @@ def run_launch(spec):
         out = os.path.join(work, "run")
         cmd = [spec["dct_sil"], "--inproc", "--quiet", "--scenario", scenario, "--out", out,
                "--timeout", str(spec["timeout_s"])]
+        if spec.get("adaptation_hex"):  # the vehicle's previous launch left this NV record
+            record = os.path.join(work, "adaptation.bin")
+            with open(record, "wb") as f:
+                f.write(bytes.fromhex(spec["adaptation_hex"]))
+            cmd += ["--adaptation-in", record]
         try:
             proc = subprocess.run(cmd, capture_output=True, text=True,
                                   timeout=spec["timeout_s"] + 30)

@@ -2,6 +2,9 @@
 dct_add_gtest(firmware_application_test firmware
   SOURCES application_test.cpp
   LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
+dct_add_gtest(firmware_adaptation_test firmware
+  SOURCES adaptation_test.cpp
+  LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
 
 # Closed-loop launches, the development probe, issue 11's launch targets and the step
 # benchmarks run on the bench (sil/bench: the firmware on the SIL board against the plant,
@@ -58,6 +61,9 @@ if(_fw_bench)
   dct_add_gtest(firmware_prefill_safety_test firmware
     SOURCES prefill_safety_test.cpp LIBS dct_sil_bench)
   target_compile_definitions(firmware_prefill_safety_test PRIVATE ${_fw_scenarios})
+  dct_add_gtest(firmware_adaptation_bench_test firmware
+    SOURCES adaptation_bench_test.cpp LIBS dct_sil_bench)
+  target_compile_definitions(firmware_adaptation_bench_test PRIVATE ${_fw_scenarios})
 endif()
 
 # No allocation at run time (operator new replaced, malloc/calloc/realloc wrapped at link time).

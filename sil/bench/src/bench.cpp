@@ -102,7 +102,7 @@ LaunchResult RunLaunch(const Launch& launch, const Observers& observers) {
   auto core = PlantCore::Create(launch.scenario, launch.params, launch.faults, result.error);
   if (!core) return result;
   FirmwareInit fw = MakeFirmware(launch.arithmetic, launch.calibration, launch.corrupt_calibration,
-                                 launch.record_path);
+                                 launch.record_path, launch.adaptation);
   result.calibration_ok = fw.calibration_ok;
   result.tcu.reserve(static_cast<std::size_t>(core->duration_ticks()));
   ProbedStepper tcu(*fw.stepper, result.tcu);

@@ -1,5 +1,8 @@
 #include "dct/sil/tcu/firmware_stepper.hpp"
 
+#include <cstdio>
+#include <cstring>
+#include <string>
 #include <type_traits>
 
 #include "dct/replay_host/recorder.hpp"
@@ -22,10 +25,17 @@ class FirmwareStepper final : public TcuStepper {
  public:
   explicit FirmwareStepper(std::string record_path) : record_path_(std::move(record_path)) {}
 
-  bool Init(const tcu::CalibrationBlock& calibration, bool corrupt_nv) {
-    std::uint8_t bytes[tcu::kCalibrationBlockBytes] = {};
-    tcu::SerialiseCalibration(calibration, bytes);
-    if (corrupt_nv) bytes[tcu::kCalibrationHeaderBytes] ^= 0x01U;
+  bool Init(const tcu::CalibrationBlock& calibration, bool corrupt_nv,
+            const std::vector<std::uint8_t>& adaptation) {
+    // The NV image: the calibration block at 0, the adaptation's record behind it.
+    std::uint8_t bytes[tcu::kAdaptationNvOffset + tcu::kAdaptationBlockBytes] = {};
+    std::uint8_t calibration_bytes[tcu::kCalibrationBlockBytes] = {};
+    tcu::SerialiseCalibration(calibration, calibration_bytes);
+    if (corrupt_nv) calibration_bytes[tcu::kCalibrationHeaderBytes] ^= 0x01U;
+    std::memcpy(bytes, calibration_bytes, sizeof calibration_bytes);
+    if (adaptation.size() == tcu::kAdaptationBlockBytes) {
+      std::memcpy(bytes + tcu::kAdaptationNvOffset, adaptation.data(), adaptation.size());
+    }
     hal::IgnoreError(board_.nv.Write(0, bytes, sizeof bytes));
     if constexpr (kRecord) {
       rec_.Open(std::is_same_v<Arith, tcu::FixedArith> ? replay::Arithmetic::kFixed
@@ -97,7 +107,32 @@ class FirmwareStepper final : public TcuStepper {
             {"final_phase", static_cast<int>(app_.phase())},
             {"fault_latched", app_.fault_latched()},
             {"diagnostic_code", app_.diagnostic()},
-            {"recorded_steps", kRecord ? rec_.step_count() : 0U}};
+            {"recorded_steps", kRecord ? rec_.step_count() : 0U},
+            {"adaptation", Adaptation()}};
+  }
+
+  // What the adaptation holds at the end of the run, and its NV record as hex (the input of
+  // the next run of the same vehicle: dct-sil --adaptation-in).
+  [[nodiscard]] nlohmann::json Adaptation() const {
+    const tcu::Adaptation<Arith>& a = app_.adaptation();
+    nlohmann::json j = {{"source", static_cast<int>(app_.adaptation_source())}};
+    for (int k = 0; k < 2; ++k) {
+      j["clutch" + std::to_string(k + 1)] = {
+          {"kiss_pressure_Pa", tcu::ToDouble(a.kiss_pressure(k))},
+          {"friction_factor", tcu::ToDouble(a.friction(k))},
+          {"launches", a.launches(k)}};
+    }
+    std::uint8_t nv[tcu::kAdaptationBlockBytes] = {};
+    std::string hex;
+    if (hal::IsOk(board_.nv.Read(tcu::kAdaptationNvOffset, nv, sizeof nv))) {
+      char two[3];
+      for (std::uint8_t b : nv) {
+        std::snprintf(two, sizeof two, "%02x", b);
+        hex += two;
+      }
+    }
+    j["nv_hex"] = hex;
+    return j;
   }
 
  private:
@@ -118,26 +153,27 @@ class FirmwareStepper final : public TcuStepper {
 
 template <class Arith, bool kRecord>
 FirmwareInit Make(const tcu::CalibrationBlock& calibration, bool corrupt_nv,
-                  const std::string& record_path) {
+                  const std::string& record_path, const std::vector<std::uint8_t>& adaptation) {
   auto stepper = std::make_unique<FirmwareStepper<Arith, kRecord>>(record_path);
-  const bool ok = stepper->Init(calibration, corrupt_nv);
+  const bool ok = stepper->Init(calibration, corrupt_nv, adaptation);
   return {std::move(stepper), ok};
 }
 
 template <class Arith>
 FirmwareInit MakeFor(const tcu::CalibrationBlock& calibration, bool corrupt_nv,
-                     const std::string& record_path) {
-  return record_path.empty() ? Make<Arith, false>(calibration, corrupt_nv, record_path)
-                             : Make<Arith, true>(calibration, corrupt_nv, record_path);
+                     const std::string& record_path, const std::vector<std::uint8_t>& adaptation) {
+  return record_path.empty() ? Make<Arith, false>(calibration, corrupt_nv, record_path, adaptation)
+                             : Make<Arith, true>(calibration, corrupt_nv, record_path, adaptation);
 }
 
 }  // namespace
 
 FirmwareInit MakeFirmware(Arithmetic arithmetic, const tcu::CalibrationBlock& calibration,
-                          bool corrupt_nv, const std::string& record_path) {
+                          bool corrupt_nv, const std::string& record_path,
+                          const std::vector<std::uint8_t>& adaptation) {
   return arithmetic == Arithmetic::kFixed
-             ? MakeFor<tcu::FixedArith>(calibration, corrupt_nv, record_path)
-             : MakeFor<tcu::FloatArith>(calibration, corrupt_nv, record_path);
+             ? MakeFor<tcu::FixedArith>(calibration, corrupt_nv, record_path, adaptation)
+             : MakeFor<tcu::FloatArith>(calibration, corrupt_nv, record_path, adaptation);
 }
 
 }  // namespace dct::sil

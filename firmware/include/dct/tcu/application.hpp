@@ -31,6 +31,8 @@
 #include "dct/can/messages.hpp"
 #include "dct/hal/board.hpp"
 #include "dct/hal/status.hpp"
+#include "dct/tcu/adaptation.hpp"
+#include "dct/tcu/adaptation_nv.hpp"
 #include "dct/tcu/arithmetic.hpp"
 #include "dct/tcu/calibration.hpp"
 #include "dct/tcu/controller_params.hpp"
@@ -98,18 +100,26 @@ class Application {
   [[nodiscard]] const ControllerState<A>& controller() const { return ctl_.state(); }
   [[nodiscard]] const ControllerParams<A>& params() const { return params_; }
   [[nodiscard]] const CalibrationBlock& calibration() const { return calibration_; }
+  [[nodiscard]] const Adaptation<A>& adaptation() const { return adapt_; }
+  [[nodiscard]] AdaptationSource adaptation_source() const { return adapt_source_; }
 
  private:
   void Latch(std::uint8_t code);
   void DrainReceived(std::uint64_t now_us);
   void WriteSolenoids();
   void SendSlowFrames();
+  void LoadAdaptation();
+  void Adapt(const SensorInputs<A>& in);
 
   Board& board_;
   CalibrationBlock calibration_ = DefaultCalibration();
   ControllerParams<A> params_{};
   RxMonitor<A> rx_{};
   LaunchController<A> ctl_{};
+  Adaptation<A> adapt_{};
+  AdaptationSource adapt_source_ = AdaptationSource::kCalibration;
+  bool adapt_apply_pending_ = false;  // a launch moved the estimates: apply them in ready
+  bool adapt_write_pending_ = false;  // ... and write them to NV (on a run without frames)
   can::E2eSender engine_request_tx_{};
   can::E2eSender status_tx_{};
   bool initialised_ = false;
@@ -146,6 +156,8 @@ hal::Status Application<Board, Arith>::Init() {
     hal::IgnoreError(board_.can.SetAcceptanceFilter(i, ids[i], hal::kCanStandardIdMax));
   }
   params_ = DeriveParams<A>(calibration_);  // the defaults when the block was bad
+  adapt_.Reset(calibration_, params_);
+  if (d == Diagnostic::kNone) LoadAdaptation();
   ctl_.Reset(params_);
   if (d != Diagnostic::kNone) {
     Latch(static_cast<std::uint8_t>(d));
@@ -153,6 +165,52 @@ hal::Status Application<Board, Arith>::Init() {
   }
   initialised_ = true;
   return hal::Status::kOk;
+}
+
+// The stored adaptation (adaptation_nv.hpp) if its block and every value pass their checks;
+// otherwise the calibration's values stand.
+template <class Board, class Arith>
+void Application<Board, Arith>::LoadAdaptation() {
+  std::uint8_t bytes[kAdaptationBlockBytes] = {};
+  adapt_source_ = AdaptationSource::kCalibration;
+  if (board_.nv.size() < kAdaptationNvOffset + kAdaptationBlockBytes ||
+      !hal::IsOk(board_.nv.Read(kAdaptationNvOffset, bytes, kAdaptationBlockBytes))) {
+    return;
+  }
+  ClutchAdaptationRecord records[2];
+  adapt_source_ = ParseAdaptation(bytes, records);
+  if (adapt_source_ != AdaptationSource::kStored) return;
+  if (!adapt_.Load(records)) {
+    adapt_source_ = AdaptationSource::kRejected;
+    return;
+  }
+  adapt_.Apply(params_);
+}
+
+// After the clutch task: the 10 ms observation; new estimates are applied in ready (never
+// under a launch) and written on a 1 ms run half-way between two strategy runs, so the CRC
+// does not add to the run that sends the frames.
+template <class Board, class Arith>
+void Application<Board, Arith>::Adapt(const SensorInputs<A>& in) {
+  if (fault_latched_) return;
+  if (runs_ % kStrategyDivider == 0 && adapt_.Observe(in, ctl_.state())) {
+    adapt_apply_pending_ = adapt_write_pending_ = true;
+  }
+  if (adapt_apply_pending_ && ctl_.state().phase == Phase::kReady) {
+    adapt_.Apply(params_);
+    adapt_apply_pending_ = false;
+  }
+  if (adapt_write_pending_ && runs_ % kStrategyDivider == kStrategyDivider / 2) {
+    ClutchAdaptationRecord records[2];
+    adapt_.Store(records);
+    std::uint8_t bytes[kAdaptationBlockBytes] = {};
+    SerialiseAdaptation(records, bytes);
+    if (board_.nv.size() < kAdaptationNvOffset + kAdaptationBlockBytes ||
+        !hal::IsOk(board_.nv.Write(kAdaptationNvOffset, bytes, kAdaptationBlockBytes))) {
+      ++send_failures_;
+    }
+    adapt_write_pending_ = false;
+  }
 }
 
 template <class Board, class Arith>
@@ -188,6 +246,7 @@ void Application<Board, Arith>::Poll() {
   ctl_.ClutchStep(in, params_);
   WriteSolenoids();
   if (strategy_due) SendSlowFrames();
+  Adapt(in);
   board_.watchdog.Kick();
   ++runs_;
   next_due_us_ += kClutchTaskPeriod_us;

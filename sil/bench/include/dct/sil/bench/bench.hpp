@@ -44,8 +44,9 @@ struct Launch {
   tcu::CalibrationBlock calibration = tcu::DefaultCalibration();
   Arithmetic arithmetic = Arithmetic::kFloat;
   std::vector<FaultSpec> faults;
-  bool corrupt_calibration = false;  // flips a byte of the stored block (the CRC check)
-  std::string record_path;           // non-empty: the I/O recorder writes this file
+  bool corrupt_calibration = false;      // flips a byte of the stored block (the CRC check)
+  std::string record_path;               // non-empty: the I/O recorder writes this file
+  std::vector<std::uint8_t> adaptation;  // the TCU's adaptation NV record (empty: blank)
   Link link = Link::kDirect;
   LockstepOptions lockstep;      // kInprocLockstep (pacing: max_speed)
   nlohmann::json metrics_extra;  // blocks merged into metrics.json (dct-sil's "sil" block)

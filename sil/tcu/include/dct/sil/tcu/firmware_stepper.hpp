@@ -2,8 +2,10 @@
 // The firmware (tcu::Application) on the SIL board, as a TcuStepper: one build per
 // arithmetic, both compiled into dct-tcu and chosen with --arithmetic.
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dct/replay_host/record_file.hpp"
 #include "dct/sil/tcu_runner.hpp"
@@ -23,11 +25,14 @@ struct FirmwareInit {
 
 // Writes `calibration` into NV (serialised with its CRC) and runs Init().
 // corrupt_nv flips one byte of the stored block first (tests the firmware's CRC check).
+// adaptation: the adaptation's NV record (tcu::kAdaptationBlockBytes, as a previous run's
+// Stats()["adaptation"]["nv_hex"] left it) written at tcu::kAdaptationNvOffset; empty: blank.
 // record_path non-empty: every HAL call of Init() and each Poll() is recorded (hal/replay
 // format, docs/porting.md) and written by TcuStepper::Finish().
 [[nodiscard]] FirmwareInit MakeFirmware(Arithmetic arithmetic,
                                         const tcu::CalibrationBlock& calibration,
                                         bool corrupt_nv = false,
-                                        const std::string& record_path = "");
+                                        const std::string& record_path = "",
+                                        const std::vector<std::uint8_t>& adaptation = {});
 
 }  // namespace dct::sil

@@ -1,0 +1,278 @@
+#pragma once
+// Kiss-point and friction adaptation per clutch (issue 12 part 2; docs/controller.md,
+// "Adaptation"). During the slip of a launch the clutch torque is measured from the engine,
+//   y = T_c = T_e - J_e dw_d/dt                    (ECU torque estimate, drum acceleration)
+// and the controller's own model predicts it from the measured clutch pressure p,
+//   x = (p - p_kiss^) / c^,   c^ = 1 / (N_s R_m mu^ A)   (actuation.hpp, adapted values)
+// A least-squares line y = f x + b over the launch (exact integer sums, 10 ms samples) gives
+// the friction factor f (true / model torque per pressure) and, from its intercept, the kiss
+// point's shift  dp = c^ (mean(x) - mean(y) / f). At the end of the launch (lock-up) both
+// move towards the launch's value by a gain 1, 1/2, 1/3 then 1/4 (the first launches count
+// most, later ones average out noise), within bounds around the calibration. Only a clutch
+// that carries the torque alone is sampled (in TWO_CLUTCH: clutch 1 after clutch 2's release).
+//
+// Allocation-free, fixed size (about 100 bytes), the same integer fit in both arithmetics;
+// the 64-bit divisions run once per launch, never in a 1 ms step without a lock-up.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "dct/tcu/arithmetic.hpp"
+#include "dct/tcu/calibration.hpp"
+#include "dct/tcu/controller_params.hpp"
+#include "dct/tcu/launch_controller.hpp"
+#include "dct/tcu/sensor_inputs.hpp"
+
+namespace dct::tcu {
+
+// Integer encodings of the fit and of the NV record.
+struct DeciNewtonMetreScale {  // 0.1 Nm
+  static constexpr double kScale = 0.1;
+  static constexpr double kOffset = 0.0;
+  static constexpr std::int64_t kRawMin = -100000;
+  static constexpr std::int64_t kRawMax = 100000;
+};
+struct PascalScale {  // 1 Pa
+  static constexpr double kScale = 1.0;
+  static constexpr double kOffset = 0.0;
+  static constexpr std::int64_t kRawMin = -4000000;
+  static constexpr std::int64_t kRawMax = 4000000;
+};
+struct TenThousandthScale {  // 1e-4
+  static constexpr double kScale = 1e-4;
+  static constexpr double kOffset = 0.0;
+  static constexpr std::int64_t kRawMin = 0;
+  static constexpr std::int64_t kRawMax = 100000;
+};
+
+namespace adapt_detail {
+// Bounds of the adapted values around the calibration: the kiss point +-100 kPa (twice the
+// +-50 kPa shift of issue 12's target; a larger one is a fault, not wear), the friction factor
+// 0.6 .. 1.5 (mu 0.078 .. 0.195 for the calibration's 0.13). Assumed, because they bound the
+// issue's spread (+-20 % friction, plus the oil temperature's -7 %) with margin.
+inline constexpr double kKissRange_Pa = 100.0e3;
+inline constexpr std::int32_t kFrictionMin_e4 = 6000;
+inline constexpr std::int32_t kFrictionMax_e4 = 15000;
+// A launch's fit is used only with >= 20 samples (0.2 s of sole slip), a model-torque spread
+// (standard deviation) of >= 10 Nm, a per-launch factor within 0.5 .. 2 and the slip above
+// 10 rad/s (sliding friction, away from the lock-up). Assumed, because they reject launches
+// too short or too flat to separate slope and intercept (tuned on the bench's launches).
+inline constexpr std::int32_t kMinSamples = 20;
+inline constexpr std::int32_t kMaxSamples = 1000;  // keeps every sum far inside int64
+inline constexpr std::int64_t kMinSpread_dNm = 100;
+inline constexpr std::int64_t kLaunchFactorMin_e4 = 5000;
+inline constexpr std::int64_t kLaunchFactorMax_e4 = 20000;
+inline constexpr double kMinSlip_rad_s = 10.0;
+// Only samples where the clutch carries more than 5 Nm and the model predicts torque: under
+// its kiss point a clutch carries nothing whatever the model says (a dead zone, not a line).
+// Assumed, because well above the ECU estimate's resolution and the idle ripple.
+inline constexpr double kMinTorque_Nm = 5.0;
+inline constexpr double kStrategyPeriod_s = 0.010;
+inline constexpr std::uint8_t kGainLaunches = 4;  // gain 1/min(launches + 1, 4)
+}  // namespace adapt_detail
+
+// What survives a reset, per clutch (NV record, adaptation_nv.hpp).
+struct ClutchAdaptationRecord {
+  std::int32_t kiss_pressure_Pa = 0;
+  std::int32_t friction_e4 = 10000;  // friction factor x 1e4
+  std::uint8_t launches = 0;         // launches adapted (the confidence), saturating at 255
+};
+
+template <class A>
+class Adaptation {
+ public:
+  using Pressure = typename A::Pressure;
+  using Torque = typename A::Torque;
+  using Ratio = typename A::Ratio;
+
+  // Estimates = the calibration's (derived parameters p, engine inertia from the block).
+  void Reset(const CalibrationBlock& c, const ControllerParams<A>& p) {
+    *this = Adaptation{};
+    inertia_per_period_ = FromFloat<typename A::SpeedGain>(
+        c.Get(Param::kEngineInertia_kg_m2) / static_cast<float>(adapt_detail::kStrategyPeriod_s));
+    for (int k = 0; k < 2; ++k) {
+      cal_[k].kiss = p.clutch[k].kiss_pressure;
+      cal_[k].per_torque = p.clutch[k].pressure_per_torque;
+      est_[k].kiss = cal_[k].kiss;
+      est_[k].friction = Lit<Ratio>(1.0);
+      est_[k].per_torque = cal_[k].per_torque;
+    }
+  }
+
+  // Takes a stored record if every value lies inside the bounds; false (nothing changed) if not.
+  [[nodiscard]] bool Load(const ClutchAdaptationRecord (&r)[2]) {
+    for (int k = 0; k < 2; ++k) {
+      const Pressure kiss = FromScaled<Pressure, PascalScale>(r[k].kiss_pressure_Pa);
+      if (r[k].friction_e4 < adapt_detail::kFrictionMin_e4 ||
+          r[k].friction_e4 > adapt_detail::kFrictionMax_e4 || !InKissRange(k, kiss)) {
+        return false;
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      est_[k].kiss = FromScaled<Pressure, PascalScale>(r[k].kiss_pressure_Pa);
+      est_[k].friction = FromScaled<Ratio, TenThousandthScale>(r[k].friction_e4);
+      est_[k].launches = r[k].launches;
+      est_[k].per_torque = Slope(k);
+    }
+    return true;
+  }
+
+  void Store(ClutchAdaptationRecord (&r)[2]) const {
+    for (int k = 0; k < 2; ++k) {
+      r[k].kiss_pressure_Pa = ToScaled<PascalScale>(est_[k].kiss);
+      r[k].friction_e4 = ToScaled<TenThousandthScale>(est_[k].friction);
+      r[k].launches = est_[k].launches;
+    }
+  }
+
+  // The adapted kiss point and torque-to-pressure slope into the controller's parameters.
+  void Apply(ControllerParams<A>& p) const {
+    for (int k = 0; k < 2; ++k) {
+      p.clutch[k].kiss_pressure = est_[k].kiss;
+      p.clutch[k].pressure_per_torque = est_[k].per_torque;
+    }
+  }
+
+  // 10 ms, after the clutch task. True when a launch just locked and an estimate moved (the
+  // caller applies and persists them).
+  [[nodiscard]] bool Observe(const SensorInputs<A>& in, const ControllerState<A>& s) {
+    const bool sliding = s.phase == Phase::kSlip || s.phase == Phase::kSync;
+    const typename A::Speed drum = s.slip_mean + s.hub_mean;  // 40 ms mean drum speed
+    bool updated = false;
+    if (sliding) {
+      if (last_phase_ != Phase::kSlip && last_phase_ != Phase::kSync) ClearSums();  // a new launch
+      constexpr typename A::Speed kMinSlip = Lit<typename A::Speed>(adapt_detail::kMinSlip_rad_s);
+      constexpr Torque kMinTorque = Lit<Torque>(adapt_detail::kMinTorque_Nm);
+      const Torque inertial = Cast<Torque>(inertia_per_period_ * (drum - last_drum_));
+      const Torque measured = delayed_engine_torque_ - inertial;
+      for (int k = 0; k < 2; ++k) {
+        const bool alone = s.engaged[k] && !s.engaged[1 - k];
+        const Pressure p = k == 0 ? in.clutch1_pressure : in.clutch2_pressure;
+        const Torque model = alone ? Div<Torque>(p - est_[k].kiss, est_[k].per_torque) : Torque{};
+        if (history_ >= 2 && alone && delayed_alone_[k] && s.slip_mean > kMinSlip &&
+            !s.pressure_open_loop[k] && measured > kMinTorque && delayed_model_[k] > Torque{}) {
+          Add(k, delayed_model_[k], measured);
+        }
+        // The 40 ms mean's difference is centred 25 ms back: pair it with the 20 ms-old
+        // pressure and engine torque.
+        delayed_model_[k] = previous_model_[k];
+        previous_model_[k] = model;
+        delayed_alone_[k] = previous_alone_[k];
+        previous_alone_[k] = alone && s.slip_mean > kMinSlip;
+      }
+      if (history_ < 2) ++history_;
+    } else {
+      history_ = 0;
+      if (s.phase == Phase::kLocked && last_phase_ != Phase::kLocked) {
+        for (int k = 0; k < 2; ++k) updated = Fit(k) || updated;
+      }
+      if (s.phase != Phase::kLocked) ClearSums();
+    }
+    delayed_engine_torque_ = previous_engine_torque_;
+    previous_engine_torque_ = s.engine_torque;
+    last_drum_ = drum;
+    last_phase_ = s.phase;
+    return updated;
+  }
+
+  [[nodiscard]] Pressure kiss_pressure(int k) const { return est_[k].kiss; }
+  [[nodiscard]] Ratio friction(int k) const { return est_[k].friction; }
+  [[nodiscard]] std::uint8_t launches(int k) const { return est_[k].launches; }
+  [[nodiscard]] std::int32_t samples(int k) const { return sums_[k].n; }
+
+ private:
+  struct Sums {
+    std::int32_t n = 0;
+    std::int64_t sx = 0, sy = 0, sxx = 0, sxy = 0;  // 0.1 Nm, 0.01 Nm^2
+  };
+  struct Estimate {
+    Pressure kiss{};
+    Ratio friction{};
+    typename A::PressurePerTorque per_torque{};  // Pa/Nm, the calibration's / friction
+    std::uint8_t launches = 0;
+  };
+  struct Calibration {
+    Pressure kiss{};
+    typename A::PressurePerTorque per_torque{};
+  };
+
+  [[nodiscard]] typename A::PressurePerTorque Slope(int k) const {
+    return Div<typename A::PressurePerTorque>(cal_[k].per_torque, est_[k].friction);
+  }
+  [[nodiscard]] bool InKissRange(int k, Pressure kiss) const {
+    constexpr Pressure kRange = Lit<Pressure>(adapt_detail::kKissRange_Pa);
+    return kiss >= cal_[k].kiss - kRange && kiss <= cal_[k].kiss + kRange;
+  }
+  void Add(int k, Torque model, Torque measured) {
+    Sums& s = sums_[k];
+    if (s.n >= adapt_detail::kMaxSamples) return;
+    const std::int64_t x = ToScaled<DeciNewtonMetreScale>(model);
+    const std::int64_t y = ToScaled<DeciNewtonMetreScale>(measured);
+    ++s.n;
+    s.sx += x;
+    s.sy += y;
+    s.sxx += x * x;
+    s.sxy += x * y;
+  }
+  void ClearSums() {
+    for (Sums& s : sums_) s = Sums{};
+  }
+
+  // The launch's line y = f x + b and the bounded update of clutch k's estimate.
+  bool Fit(int k) {
+    using adapt_detail::kMinSamples;
+    const Sums& s = sums_[k];
+    if (s.n < kMinSamples) return false;
+    const std::int64_t n = s.n;
+    const std::int64_t denominator = n * s.sxx - s.sx * s.sx;  // n^2 var(x)
+    if (denominator < n * n * adapt_detail::kMinSpread_dNm * adapt_detail::kMinSpread_dNm) {
+      return false;
+    }
+    const std::int64_t factor_e4 = (n * s.sxy - s.sx * s.sy) * 10000 / denominator;
+    if (factor_e4 < adapt_detail::kLaunchFactorMin_e4 ||
+        factor_e4 > adapt_detail::kLaunchFactorMax_e4) {
+      return false;
+    }
+    // Kiss shift in model torque: mean(x) - mean(y) / f, 0.1 Nm.
+    const std::int64_t shift_dNm = (s.sx - s.sy * 10000 / factor_e4) / n;
+    Estimate& e = est_[k];
+    constexpr Ratio kGain[adapt_detail::kGainLaunches] = {Lit<Ratio>(1.0), Lit<Ratio>(0.5),
+                                                          Lit<Ratio>(1.0 / 3.0), Lit<Ratio>(0.25)};
+    const Ratio gain =
+        kGain[e.launches < adapt_detail::kGainLaunches ? e.launches
+                                                       : adapt_detail::kGainLaunches - 1];
+    const Torque shift =
+        FromScaled<Torque, DeciNewtonMetreScale>(static_cast<std::int32_t>(Clamp<std::int64_t>(
+            shift_dNm, DeciNewtonMetreScale::kRawMin, DeciNewtonMetreScale::kRawMax)));
+    const Pressure kiss_shift = Cast<Pressure>(e.per_torque * shift);
+    constexpr Pressure kRange = Lit<Pressure>(adapt_detail::kKissRange_Pa);
+    e.kiss = Clamp(e.kiss + Cast<Pressure>(gain * kiss_shift), cal_[k].kiss - kRange,
+                   cal_[k].kiss + kRange);
+    constexpr Ratio kOne = Lit<Ratio>(1.0);
+    const Ratio launch_factor =
+        FromScaled<Ratio, TenThousandthScale>(static_cast<std::int32_t>(factor_e4));
+    const Ratio step = kOne + Cast<Ratio>(gain * (launch_factor - kOne));
+    e.friction = Clamp(Cast<Ratio>(e.friction * step),
+                       FromScaled<Ratio, TenThousandthScale>(adapt_detail::kFrictionMin_e4),
+                       FromScaled<Ratio, TenThousandthScale>(adapt_detail::kFrictionMax_e4));
+    e.per_torque = Slope(k);
+    if (e.launches < 255U) ++e.launches;
+    return true;
+  }
+
+  Calibration cal_[2]{};
+  Estimate est_[2]{};
+  Sums sums_[2]{};
+  typename A::SpeedGain inertia_per_period_{};  // J_e / 10 ms, Nm per rad/s of change
+  typename A::Speed last_drum_{};
+  Torque previous_engine_torque_{};
+  Torque delayed_engine_torque_{};
+  Torque previous_model_[2]{};
+  Torque delayed_model_[2]{};
+  bool previous_alone_[2] = {false, false};
+  bool delayed_alone_[2] = {false, false};
+  std::uint8_t history_ = 0;
+  Phase last_phase_ = Phase::kReady;
+};
+
+}  // namespace dct::tcu

@@ -1,0 +1,82 @@
+#pragma once
+// The adaptation's NV record: what the kiss-point and friction adaptation learned, kept over
+// a reset. It lives behind the calibration block, at kAdaptationNvOffset.
+//
+// Serialised layout (little-endian, kAdaptationBlockBytes bytes):
+//   0   u32  magic 'DCTA' (0x41544344)
+//   4   u16  layout version (kAdaptationVersion)
+//   6   u16  payload bytes (kAdaptationPayloadBytes)
+//   8   per clutch 1, 2: i32 kiss pressure (Pa), i32 friction factor x 1e4, u8 launches adapted
+//   26  u32  CRC-32 (as the calibration block's) over every byte before it
+// A block that fails any check is not used: the calibration's values stand (adaptation from
+// scratch), which is always safe.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "dct/bytes/crc32.hpp"
+#include "dct/bytes/little_endian.hpp"
+#include "dct/tcu/adaptation.hpp"
+#include "dct/tcu/calibration.hpp"
+
+namespace dct::tcu {
+
+inline constexpr std::uint32_t kAdaptationMagic = 0x41544344U;  // "DCTA" little-endian
+inline constexpr std::uint16_t kAdaptationVersion = 1;
+inline constexpr std::size_t kAdaptationPayloadBytes = 2 * 9;
+inline constexpr std::size_t kAdaptationBlockBytes = 8 + kAdaptationPayloadBytes + 4;
+// Behind the calibration block, on a 32-byte boundary.
+inline constexpr std::size_t kAdaptationNvOffset = (kCalibrationBlockBytes + 31U) / 32U * 32U;
+
+// Where the adaptation's start values came from (TCU_ADAPT.Source).
+enum class AdaptationSource : std::uint8_t {
+  kCalibration = 0,  // no record (blank NV): the calibration's values
+  kStored = 1,       // the stored record
+  kRejected = 2,     // a record failed its check (magic, version, size, CRC or a bound)
+};
+
+constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
+                                   std::uint8_t (&out)[kAdaptationBlockBytes]) {
+  dct::bytes::PutU32(&out[0], kAdaptationMagic);
+  out[4] = static_cast<std::uint8_t>(kAdaptationVersion & 0xFFU);
+  out[5] = static_cast<std::uint8_t>(kAdaptationVersion >> 8);
+  out[6] = static_cast<std::uint8_t>(kAdaptationPayloadBytes & 0xFFU);
+  out[7] = static_cast<std::uint8_t>(kAdaptationPayloadBytes >> 8);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::size_t at = 8 + 9 * k;
+    dct::bytes::PutU32(&out[at], static_cast<std::uint32_t>(r[k].kiss_pressure_Pa));
+    dct::bytes::PutU32(&out[at + 4], static_cast<std::uint32_t>(r[k].friction_e4));
+    out[at + 8] = r[k].launches;
+  }
+  constexpr std::size_t kCrcAt = kAdaptationBlockBytes - 4;
+  dct::bytes::PutU32(&out[kCrcAt], dct::bytes::Crc32Of(out, kCrcAt));
+}
+
+// kCalibration for an erased or never-written record (every byte 0x00 or 0xFF), kRejected
+// for any other failing block, kStored with `out` filled otherwise (bounds are checked by
+// Adaptation::Load).
+[[nodiscard]] constexpr AdaptationSource ParseAdaptation(
+    const std::uint8_t (&bytes)[kAdaptationBlockBytes], ClutchAdaptationRecord (&out)[2]) {
+  bool blank = true;
+  for (std::size_t i = 0; i < kAdaptationBlockBytes; ++i) {
+    blank = blank && (bytes[i] == 0x00U || bytes[i] == 0xFFU);
+  }
+  if (blank) return AdaptationSource::kCalibration;
+  const std::uint16_t version = static_cast<std::uint16_t>(bytes[4] | (bytes[5] << 8));
+  const std::uint16_t length = static_cast<std::uint16_t>(bytes[6] | (bytes[7] << 8));
+  constexpr std::size_t kCrcAt = kAdaptationBlockBytes - 4;
+  if (dct::bytes::GetU32(&bytes[0]) != kAdaptationMagic || version != kAdaptationVersion ||
+      length != kAdaptationPayloadBytes ||
+      dct::bytes::Crc32Of(bytes, kCrcAt) != dct::bytes::GetU32(&bytes[kCrcAt])) {
+    return AdaptationSource::kRejected;
+  }
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::size_t at = 8 + 9 * k;
+    out[k].kiss_pressure_Pa = static_cast<std::int32_t>(dct::bytes::GetU32(&bytes[at]));
+    out[k].friction_e4 = static_cast<std::int32_t>(dct::bytes::GetU32(&bytes[at + 4]));
+    out[k].launches = bytes[at + 8];
+  }
+  return AdaptationSource::kStored;
+}
+
+}  // namespace dct::tcu

@@ -1,0 +1,191 @@
+// Kiss-point and friction adaptation (firmware/include/dct/tcu/adaptation.hpp) on synthetic
+// launches with known answers, both arithmetics; the NV record's round trip through the
+// Application on the in-memory board, and a corrupted or out-of-bounds record falling back
+// to the calibration's values.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "dct/hal/memory/memory_board.hpp"
+#include "dct/tcu/adaptation.hpp"
+#include "dct/tcu/adaptation_nv.hpp"
+#include "dct/tcu/application.hpp"
+#include "dct/tcu/calibration.hpp"
+#include "dct/tcu/controller_params.hpp"
+
+namespace dct::tcu {
+namespace {
+
+// Clutch 1 of the default calibration: 8 x 0.090 m x 0.13 x 2.941e-3 m^2 = 2.753e-4 Nm/Pa.
+constexpr double kTorquePerPressure1 = 8 * 0.090 * 0.13 * 2.941e-3;
+constexpr double kEngineInertia = 0.8;  // kg m^2, the calibration's
+
+template <class A>
+class AdaptationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    c = DefaultCalibration();
+    p = DeriveParams<A>(c);
+    a.Reset(c, p);
+  }
+  // One synthetic ONE_CLUTCH launch on a clutch whose kiss point is kiss_Pa and whose torque
+  // per pressure is friction x the calibration's: 1.2 s of slip with the pressure ramping
+  // 220 -> 520 kPa; the engine accelerates at accel_rad_s2, so the ECU torque is the clutch
+  // torque plus J_e accel. Then lock-up. Returns Observe's result at the lock-up.
+  bool Launch(double kiss_Pa, double friction, double accel_rad_s2 = 20.0) {
+    ControllerState<A> s;
+    SensorInputs<A> in;
+    s.engaged[0] = true;
+    s.phase = Phase::kSlip;
+    double drum = 100.0;
+    for (int i = 0; i < 120; ++i) {
+      const double pressure = 220e3 + 300e3 * i / 120.0;
+      // a clutch carries nothing under its kiss point
+      const double torque = std::max(0.0, friction * kTorquePerPressure1 * (pressure - kiss_Pa));
+      in.clutch1_pressure = Lit<typename A::Pressure>(pressure);
+      s.engine_torque = Lit<typename A::Torque>(torque + kEngineInertia * accel_rad_s2);
+      // the 40 ms mean drum speed lags the instant by 20 ms: what the estimator pairs with
+      drum += accel_rad_s2 * 0.010;
+      s.slip_mean = Lit<typename A::Speed>(drum - 40.0);
+      s.hub_mean = Lit<typename A::Speed>(40.0);
+      (void)a.Observe(in, s);
+    }
+    s.phase = Phase::kLocked;
+    return a.Observe(in, s);
+  }
+  double kiss() const { return ToDouble(a.kiss_pressure(0)); }
+  double friction() const { return ToDouble(a.friction(0)); }
+
+  CalibrationBlock c;
+  ControllerParams<A> p;
+  Adaptation<A> a;
+};
+using Arithmetics = ::testing::Types<FloatArith, FixedArith>;
+TYPED_TEST_SUITE(AdaptationTest, Arithmetics);
+
+TYPED_TEST(AdaptationTest, StartsAtTheCalibration) {
+  EXPECT_NEAR(this->kiss(), 2.0e5, 1.0);
+  EXPECT_NEAR(this->friction(), 1.0, 1e-6);
+  EXPECT_EQ(this->a.launches(0), 0);
+}
+
+// A kiss point 50 kPa lower and friction 20 % higher than the calibration's: the first
+// launch (gain 1) finds both, to the integer fit's resolution (0.1 Nm samples).
+TYPED_TEST(AdaptationTest, OneLaunchFindsAShiftedKissPointAndFriction) {
+  EXPECT_TRUE(this->Launch(150e3, 1.2));
+  EXPECT_NEAR(this->kiss(), 150e3, 1.0e3);
+  EXPECT_NEAR(this->friction(), 1.2, 0.005);
+  EXPECT_EQ(this->a.launches(0), 1);
+  EXPECT_EQ(this->a.launches(1), 0);  // clutch 2 never carried the torque alone
+  EXPECT_NEAR(ToDouble(this->a.kiss_pressure(1)), 2.0e5, 1.0);
+}
+
+// Kiss point +50 kPa, friction -20 %: converges over launches and stays.
+TYPED_TEST(AdaptationTest, RepeatedLaunchesStayOnTheAnswer) {
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(this->Launch(250e3, 0.8));
+  EXPECT_NEAR(this->kiss(), 250e3, 1.0e3);
+  EXPECT_NEAR(this->friction(), 0.8, 0.005);
+  EXPECT_EQ(this->a.launches(0), 5);
+}
+
+// The estimates move within bounds: a launch whose fit says friction x 3 is refused, and a
+// kiss point 200 kPa away stops at the +-100 kPa bound.
+TYPED_TEST(AdaptationTest, ImplausibleLaunchesAreRefusedAndEstimatesBounded) {
+  EXPECT_FALSE(this->Launch(200e3, 3.0));
+  EXPECT_NEAR(this->friction(), 1.0, 1e-6);
+  EXPECT_EQ(this->a.launches(0), 0);
+  EXPECT_TRUE(this->Launch(0.0, 1.0, 0.0));
+  EXPECT_NEAR(this->kiss(), 1.0e5, 1.0);
+}
+
+// A launch too short to fit (under 20 samples of sole slip) changes nothing.
+TYPED_TEST(AdaptationTest, AShortLaunchChangesNothing) {
+  ControllerState<TypeParam> s;
+  SensorInputs<TypeParam> in;
+  s.engaged[0] = true;
+  s.phase = Phase::kSlip;
+  s.slip_mean = Lit<typename TypeParam::Speed>(60.0);
+  for (int i = 0; i < 10; ++i) (void)this->a.Observe(in, s);
+  s.phase = Phase::kLocked;
+  EXPECT_FALSE(this->a.Observe(in, s));
+  EXPECT_EQ(this->a.launches(0), 0);
+}
+
+TYPED_TEST(AdaptationTest, ApplyMovesTheActuationChain) {
+  ASSERT_TRUE(this->Launch(150e3, 1.2));
+  ControllerParams<TypeParam> q = this->p;
+  this->a.Apply(q);
+  EXPECT_NEAR(ToDouble(q.clutch[0].kiss_pressure), 150e3, 1.0e3);
+  EXPECT_NEAR(ToDouble(q.clutch[0].pressure_per_torque),
+              ToDouble(this->p.clutch[0].pressure_per_torque) / 1.2, 5.0);
+}
+
+// --- NV: the record over a reset, and the fallback ---------------------------------------
+
+using hal::memory::MemoryBoard;
+
+void StoreCalibration(MemoryBoard& board) {
+  std::uint8_t bytes[kCalibrationBlockBytes] = {};
+  SerialiseCalibration(DefaultCalibration(), bytes);
+  ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, sizeof bytes)));
+}
+
+void StoreRecord(MemoryBoard& board, std::int32_t kiss1_Pa, std::int32_t friction1_e4) {
+  ClutchAdaptationRecord r[2];
+  r[0] = {kiss1_Pa, friction1_e4, 3};
+  r[1] = {200000, 10000, 0};
+  std::uint8_t bytes[kAdaptationBlockBytes] = {};
+  SerialiseAdaptation(r, bytes);
+  ASSERT_TRUE(hal::IsOk(board.nv.Write(kAdaptationNvOffset, bytes, sizeof bytes)));
+}
+
+TYPED_TEST(AdaptationTest, RecordSurvivesAResetAndMovesTheParameters) {
+  MemoryBoard board;
+  StoreCalibration(board);
+  StoreRecord(board, 160000, 11500);
+  Application<MemoryBoard, TypeParam> app{board};
+  ASSERT_TRUE(hal::IsOk(app.Init()));
+  EXPECT_EQ(app.adaptation_source(), AdaptationSource::kStored);
+  EXPECT_NEAR(ToDouble(app.adaptation().kiss_pressure(0)), 160e3, 1.0);
+  EXPECT_NEAR(ToDouble(app.adaptation().friction(0)), 1.15, 1e-4);
+  EXPECT_EQ(app.adaptation().launches(0), 3);
+  EXPECT_NEAR(ToDouble(app.params().clutch[0].kiss_pressure), 160e3, 1.0);
+  EXPECT_NEAR(ToDouble(app.params().clutch[0].pressure_per_torque),
+              1.0 / kTorquePerPressure1 / 1.15, 5.0);
+  ClutchAdaptationRecord back[2];
+  app.adaptation().Store(back);
+  EXPECT_EQ(back[0].kiss_pressure_Pa, 160000);
+  EXPECT_EQ(back[0].friction_e4, 11500);
+}
+
+// A flipped bit (CRC), a wrong magic or a value out of bounds: the calibration's values,
+// no fault (adaptation starts again from scratch), and the source says why.
+TYPED_TEST(AdaptationTest, BadRecordFallsBackToTheCalibration) {
+  for (int kind = 0; kind < 3; ++kind) {
+    MemoryBoard board;
+    StoreCalibration(board);
+    StoreRecord(board, kind == 2 ? 50000 : 160000, 11500);  // 50 kPa: 150 kPa off, refused
+    if (kind == 0) board.nv.data()[kAdaptationNvOffset + 9] ^= 0x04U;
+    if (kind == 1) board.nv.data()[kAdaptationNvOffset] = 0x00U;
+    Application<MemoryBoard, TypeParam> app{board};
+    ASSERT_TRUE(hal::IsOk(app.Init())) << kind;
+    EXPECT_FALSE(app.fault_latched());
+    EXPECT_EQ(app.adaptation_source(), AdaptationSource::kRejected) << kind;
+    EXPECT_NEAR(ToDouble(app.params().clutch[0].kiss_pressure), 2.0e5, 1.0) << kind;
+    EXPECT_NEAR(ToDouble(app.adaptation().friction(0)), 1.0, 1e-6) << kind;
+  }
+}
+
+TYPED_TEST(AdaptationTest, BlankNvIsTheCalibration) {
+  MemoryBoard board;
+  StoreCalibration(board);
+  Application<MemoryBoard, TypeParam> app{board};
+  ASSERT_TRUE(hal::IsOk(app.Init()));
+  EXPECT_EQ(app.adaptation_source(), AdaptationSource::kCalibration);
+  EXPECT_NEAR(ToDouble(app.params().clutch[0].kiss_pressure), 2.0e5, 1.0);
+}
+
+}  // namespace
+}  // namespace dct::tcu

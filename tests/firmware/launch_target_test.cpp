@@ -86,7 +86,7 @@ TEST_P(LaunchTarget, ComfortStrategyMeetsItsBounds) {
 
 // The paper's strategy fails the bounds: the response delay on every launch, the peak jerk on
 // every flat launch (on the grade the peak is set by the roll-back at the brake release:
-// 32.2..35.8 in the baseline, 32.7..34.3 with the arrest), the RMS jerk on every launch but
+// 32.2..35.8 in the baseline, 32.2..32.9 with the arrest), the RMS jerk on every launch but
 // 100_grade10_one (7.58 against a bound of 1.1 x 7.10 = 7.81). The p2p, friction-work, lock-time,
 // stall and pressure bounds are met by the baseline in some or all cases: they guard regressions
 // only (docs/controller.md).

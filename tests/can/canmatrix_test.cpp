@@ -10,6 +10,7 @@
 #include <string>
 
 #include "dct/can/bench_messages.hpp"
+#include "dct/can/diagnostic_messages.hpp"
 #include "dct/can/messages.hpp"
 #include "support/child_process.hpp"
 
@@ -120,6 +121,7 @@ TEST_F(Canmatrix, ReadsEveryMessageAndSignalOfTheDbc) {
   ASSERT_EQ(test::RunProcess({"/usr/bin/python3", "-c", kDumpScript, kDbc}, dump, kToolTimeout), 0)
       << dump;
   CheckDump(dump, "dct.dbc", true, kAllMessages);
+  CheckDump(dump, "dct.dbc", true, diag::kAllMessages);
 }
 
 TEST_F(Canmatrix, ReadsEveryFrameOfTheBenchDbc) {
@@ -138,7 +140,10 @@ TEST_F(Canmatrix, CanconvertToJsonAndSymSucceedsAndSymReadsBackTheSame) {
     std::string log;
     const int rc = test::RunProcess({"/usr/bin/canconvert", kDbc, out_file}, log, kToolTimeout);
     ASSERT_EQ(rc, 0) << "canconvert " << kDbc << " " << out_file << ":\n" << log;
-    EXPECT_NE(log.find(std::to_string(kMessageCount) + " Frames found"), std::string::npos) << log;
+    // The cyclic messages and the diagnostic frames (dct/can/diagnostic_messages.hpp).
+    EXPECT_NE(log.find(std::to_string(kMessageCount + diag::kMessageCount) + " Frames found"),
+              std::string::npos)
+        << log;
     EXPECT_EQ(access(out_file.c_str(), R_OK), 0) << out_file;
   }
   std::string dump;

@@ -10,6 +10,7 @@
 
 #include "dbc_writer.hpp"
 #include "dct/can/bench_messages.hpp"
+#include "dct/can/diagnostic_messages.hpp"
 #include "dct/can/messages.hpp"
 #include "markdown_tables.hpp"
 #include "values_json.hpp"
@@ -46,7 +47,8 @@ TEST(Dbc, CommittedBenchFileEqualsTheGeneratedOne) {
 // The vehicle DBC names the ECUs and nothing of the bench; the bench DBC only the bench.
 TEST(Dbc, NodesAreTheEcusAndTheBenchStaysApart) {
   const std::string dbc = GenerateDbc();
-  EXPECT_NE(dbc.find("\nBU_: TCU ECM ESP DCT_IO\n"), std::string::npos) << dbc.substr(0, 900);
+  EXPECT_NE(dbc.find("\nBU_: TCU ECM ESP DCT_IO TESTER\n"), std::string::npos)
+      << dbc.substr(0, 900);
   EXPECT_EQ(dbc.find("SIL_"), std::string::npos);
   EXPECT_EQ(dbc.find("Plant"), std::string::npos);
   const std::string bench = GenerateBenchDbc();
@@ -128,7 +130,8 @@ void ExpectLinesMatch(const std::string& dbc, const can::MessageSpec* const (&me
     const std::size_t at = dbc.find(bo);
     ASSERT_NE(at, std::string::npos) << "no BO_ line for " << m->name;
     const std::size_t end = dbc.find("\n\n", at + 1);
-    const std::string block = dbc.substr(at + bo.size(), end - at - bo.size());
+    const std::size_t body = at + bo.size();  // a message without signals has an empty block
+    const std::string block = end >= body ? dbc.substr(body, end - body) : std::string();
     std::size_t lines = 0;
     for (std::size_t i = 0; i < m->signal_count; ++i) {
       const can::SignalSpec& s = *m->signals[i];
@@ -159,7 +162,10 @@ void ExpectLinesMatch(const std::string& dbc, const can::MessageSpec* const (&me
       EXPECT_EQ(line.substr(q2 + 2), can::NodeName(m->receiver)) << s.name;
       ++lines;
     }
-    EXPECT_EQ(static_cast<std::size_t>(std::count(block.begin(), block.end(), '\n') + 1), lines)
+    EXPECT_EQ(block.empty()
+                  ? 0U
+                  : static_cast<std::size_t>(std::count(block.begin(), block.end(), '\n') + 1),
+              lines)
         << m->name << ": extra SG_ lines";
     EXPECT_NE(dbc.find("BA_ \"GenMsgCycleTime\" BO_ " + std::to_string(m->id) + " " +
                        std::to_string(m->cycle_ms) + ";"),
@@ -170,6 +176,7 @@ void ExpectLinesMatch(const std::string& dbc, const can::MessageSpec* const (&me
 
 TEST(Dbc, EveryMessageAndSignalLineMatchesTheCatalogue) {
   ExpectLinesMatch(GenerateDbc(), can::kAllMessages);
+  ExpectLinesMatch(GenerateDbc(), can::diag::kAllMessages);
   ExpectLinesMatch(GenerateBenchDbc(), can::bench::kAllMessages);
 }
 

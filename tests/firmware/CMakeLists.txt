@@ -1,6 +1,6 @@
 # tests/firmware: the TCU firmware (label firmware).
 dct_add_gtest(firmware_application_test firmware
-  SOURCES application_test.cpp
+  SOURCES application_test.cpp diagnostic_port_test.cpp
   LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
 dct_add_gtest(firmware_adaptation_test firmware
   SOURCES adaptation_test.cpp

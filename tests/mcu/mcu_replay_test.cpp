@@ -4,7 +4,8 @@
 //   float build on the Cortex-M4F (mps2-an386): bit-identical (both sides -ffp-contract=off)
 //   fixed build on the Cortex-M3 (lm3s6965evb): bit-identical
 //   the fixed build's image also on the M4 (mps2-an386), for its instruction counts
-// and the instructions per Poll() step (QEMU TCG plugin) stay within the budget of 5000.
+// and the instructions per Poll() step (QEMU TCG plugin) stay within the budget of 5000,
+// also with a scripted UDS session running during the launch (docs/diagnostics.md).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -49,6 +50,41 @@ Stats StepStats(const std::vector<std::uint64_t>& windows) {
   return s;
 }
 
+// A tester's UDS session in the middle of the launch (slip phase from about 0.45 s): the VIN
+// (segmented), the extended session, all 24 DTCs (99 bytes, 14 CFs), five live DIDs in one
+// segmented request and a segmented answer, an ECUReset refused while launching, a seed.
+// Each flow control comes 2 ms after the TCU's first frame, as a fast tester's would.
+std::vector<sil::TesterFrame> DiagnosticSession() {
+  struct Scripted {
+    std::uint64_t tick;
+    std::uint32_t id;
+    std::vector<std::uint8_t> bytes;
+  };
+  const std::vector<Scripted> script = {
+      {500, 0x7E1, {0x03, 0x22, 0xF1, 0x90}},  // served at 501 (500 is a strategy run)
+      {503, 0x7E1, {0x30, 0x00, 0x00}},
+      {520, 0x7E1, {0x02, 0x10, 0x03}},
+      {531, 0x7E1, {0x02, 0x19, 0x0A}},
+      {533, 0x7E1, {0x30, 0x00, 0x00}},
+      {560, 0x7E1, {0x10, 0x0B, 0x22, 0x01, 0x00, 0x01, 0x01, 0x01}},
+      {561, 0x7E1, {0x21, 0x04, 0x01, 0x05, 0x01, 0x06}},
+      {564, 0x7E1, {0x30, 0x00, 0x00}},
+      {600, 0x7E1, {0x02, 0x11, 0x01}},
+      {615, 0x7DF, {0x02, 0x3E, 0x80}},
+      {621, 0x7E1, {0x02, 0x27, 0x01}},
+  };
+  std::vector<sil::TesterFrame> frames;
+  for (const Scripted& s : script) {
+    sil::TesterFrame f;
+    f.tick = s.tick;
+    f.frame.id = s.id;
+    f.frame.dlc = 8;
+    for (std::size_t i = 0; i < 8; ++i) f.frame.data[i] = i < s.bytes.size() ? s.bytes[i] : 0xCC;
+    frames.push_back(f);
+  }
+  return frames;
+}
+
 class McuReplay : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -59,6 +95,11 @@ class McuReplay : public ::testing::Test {
       o.out_path = RecordPath(a);
       const sil::RecordResult r = sil::RecordLaunch(o);
       (a == replay::Arithmetic::kFloat ? float_error_ : fixed_error_) = r.ok ? "" : r.error;
+      o.out_path = RecordPath(a, true);
+      o.tester = DiagnosticSession();
+      const sil::RecordResult d = sil::RecordLaunch(o);
+      (a == replay::Arithmetic::kFloat ? float_diag_error_ : fixed_diag_error_) =
+          d.ok ? "" : d.error;
       if (r.ok) {
         std::printf("recorded %s: %u steps, clutch 1 locked at %.3f s, final phase %u\n",
                     o.out_path.c_str(), r.steps, r.clutch1_lock_time_s, r.final_phase);
@@ -70,22 +111,38 @@ class McuReplay : public ::testing::Test {
   static std::string Scratch(const std::string& name) {
     return ::testing::TempDir() + "mcu_" + std::to_string(getpid()) + "_" + name;
   }
-  static std::string RecordPath(replay::Arithmetic a) {
-    return Scratch(std::string("launch_") + replay::ArithmeticName(a) + ".rec");
+  static std::string RecordPath(replay::Arithmetic a, bool diagnostics = false) {
+    return Scratch(std::string("launch_") + replay::ArithmeticName(a) +
+                   (diagnostics ? "_uds" : "") + ".rec");
   }
 
   // Replays `record` on `machine`; checks bit-exactness and returns per-step instructions.
   static Stats ReplayBitExact(const std::string& machine, const std::string& elf,
-                              replay::Arithmetic a, const char* label) {
+                              replay::Arithmetic a, const char* label, bool diagnostics = false) {
     Stats stats;
-    const std::string& error = a == replay::Arithmetic::kFloat ? float_error_ : fixed_error_;
+    const bool is_float = a == replay::Arithmetic::kFloat;
+    const std::string& error = diagnostics ? (is_float ? float_diag_error_ : fixed_diag_error_)
+                                           : (is_float ? float_error_ : fixed_error_);
     EXPECT_TRUE(error.empty()) << "recording failed: " << error;
     if (!error.empty()) return stats;
     replay::Record record;
     std::string read_error;
-    EXPECT_TRUE(replay::ReadRecordFile(RecordPath(a), record, read_error)) << read_error;
+    const std::string path = RecordPath(a, diagnostics);
+    EXPECT_TRUE(replay::ReadRecordFile(path, record, read_error)) << read_error;
+    if (diagnostics) {  // the record holds the TCU's answers: the session really ran
+      std::size_t answers = 0;
+      for (const replay::Step& step : record.steps) {
+        for (std::size_t i = 0; i < step.output_count; ++i) {
+          if (step.outputs[i].tag == replay::Tag::kSent && step.outputs[i].frame.id == 0x7E9) {
+            ++answers;
+          }
+        }
+      }
+      // VIN 3, session 1, DTCs 15, our FC + 33-byte answer 6, NRC 1, seed 1.
+      EXPECT_EQ(answers, 27U) << "the scripted session's frames are in the record";
+    }
     const std::string counts = Scratch(std::string("counts_") + label + ".txt");
-    const CountedRun r = RunCounted({machine, elf, {RecordPath(a)}, ""}, counts);
+    const CountedRun r = RunCounted({machine, elf, {path}, ""}, counts);
     EXPECT_TRUE(r.error.empty()) << r.error;
     EXPECT_EQ(r.run.exit_code, 0) << r.run.output;
     const std::string expect = "replay steps " + std::to_string(record.steps.size()) + " outputs ";
@@ -104,6 +161,8 @@ class McuReplay : public ::testing::Test {
 
   static inline std::string float_error_ = "not recorded";
   static inline std::string fixed_error_ = "not recorded";
+  static inline std::string float_diag_error_ = "not recorded";
+  static inline std::string fixed_diag_error_ = "not recorded";
 };
 
 TEST_F(McuReplay, RecordingIsALaunchThatTheHostReplaysExactly) {
@@ -153,6 +212,26 @@ TEST_F(McuReplay, FixedBuildOnCortexM4IsBitIdenticalAndWithinBudget) {
   const std::string missing = MissingForRun(elf);
   if (!missing.empty()) GTEST_SKIP() << missing;
   const Stats s = ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFixed, "fixed-m4");
+  EXPECT_GT(s.min, 0U);
+  EXPECT_LE(s.max, kInstructionBudgetPerStep);
+}
+
+TEST_F(McuReplay, FloatBuildWithAUdsSessionOnCortexM4fIsBitIdenticalAndWithinBudget) {
+  const std::string elf = M4fImage("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  const Stats s =
+      ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFloat, "float-m4f-uds", true);
+  EXPECT_GT(s.min, 0U);
+  EXPECT_LE(s.max, kInstructionBudgetPerStep);
+}
+
+TEST_F(McuReplay, FixedBuildWithAUdsSessionOnCortexM4IsBitIdenticalAndWithinBudget) {
+  const std::string elf = M3Image("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  const Stats s =
+      ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFixed, "fixed-m4-uds", true);
   EXPECT_GT(s.min, 0U);
   EXPECT_LE(s.max, kInstructionBudgetPerStep);
 }

@@ -36,6 +36,10 @@ endif()
 # The behaviour digest of every standard scenario in lockstep (trace_digest_test.cpp).
 if(TARGET dct_sil_bench)
   dct_add_gtest(sil_digest_test sil SOURCES trace_digest_test.cpp LIBS dct_sil_bench)
+  # A UDS session during the standard launch leaves its trace byte-identical.
+  dct_add_gtest(uds_bench_test sil SOURCES uds_bench_test.cpp LIBS dct_sil_bench)
+  target_compile_definitions(uds_bench_test PRIVATE
+    DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios")
   target_compile_definitions(sil_digest_test PRIVATE
     DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
     DCT_SIL_DIGEST_FILE="${CMAKE_CURRENT_SOURCE_DIR}/trace_digests.txt")
@@ -47,4 +51,15 @@ add_test(NAME sil_report_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(sil_report_test PROPERTIES LABELS sil)
 if(TARGET dct-sil)
   set_tests_properties(sil_report_test PROPERTIES ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
+endif()
+
+# The diagnostics against python3-scapy's UDS / ISO-TP client on the UDP bus, during a
+# dct-sil run at real-time pace, in a private network namespace (docs/diagnostics.md).
+if(TARGET dct-sil)
+  dct_add_gtest(uds_scapy_test sil SOURCES uds_scapy_test.cpp LIBS dct_can_test_support
+                TIMEOUT 300)
+  target_compile_definitions(uds_scapy_test PRIVATE
+    DCT_SIL_BIN_DIR="${DCT_SIL_BIN_DIR}"
+    DCT_UDS_SCAPY_CLIENT="${CMAKE_CURRENT_SOURCE_DIR}/uds_scapy_client.py")
+  add_dependencies(uds_scapy_test dct-sil dct-plant dct-tcu)
 endif()

@@ -10,7 +10,9 @@ if(TARGET ${_fw})
   target_compile_options(${_fw} PRIVATE -fcallgraph-info=su)
   dct_board_image(dct-replay SOURCES ${CMAKE_CURRENT_LIST_DIR}/replay_main.cpp
                   LIBS ${_fw} dct_replay
-                  CI_DIRS ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/${_fw}.dir)
+                  CI_DIRS ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/${_fw}.dir
+                          ${CMAKE_BINARY_DIR}/firmware/isotp/CMakeFiles/dct_isotp.dir
+                          ${CMAKE_BINARY_DIR}/firmware/uds/CMakeFiles/dct_uds.dir)
   target_include_directories(dct-replay-${DCT_BOARD} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 else()
   message(STATUS "firmware/boards: ${_fw} not defined; dct-replay-${DCT_BOARD} not built")

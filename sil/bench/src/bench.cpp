@@ -11,14 +11,25 @@
 namespace dct::sil {
 namespace {
 
-// The stepper with its probe taken after every step.
+// The stepper with its probe taken after every step, and the scripted tester's frames added
+// to the tick they are due in.
 class ProbedStepper final : public TcuStepper {
  public:
-  ProbedStepper(TcuStepper& inner, std::vector<TcuProbe>& probes)
-      : inner_(inner), probes_(probes) {}
+  ProbedStepper(TcuStepper& inner, std::vector<TcuProbe>& probes,
+                const std::vector<TesterFrame>& tester)
+      : inner_(inner), probes_(probes), tester_(tester) {}
   void Step(std::uint64_t now_us, std::span<const hal::CanFrame> rx,
             std::vector<hal::CanFrame>& tx) override {
-    inner_.Step(now_us, rx, tx);
+    constexpr std::uint64_t kTickPeriod_us = 1000;
+    if (next_ < tester_.size() && tester_[next_].tick * kTickPeriod_us <= now_us) {
+      rx_.assign(rx.begin(), rx.end());
+      while (next_ < tester_.size() && tester_[next_].tick * kTickPeriod_us <= now_us) {
+        rx_.push_back(tester_[next_++].frame);
+      }
+      inner_.Step(now_us, rx_, tx);
+    } else {
+      inner_.Step(now_us, rx, tx);
+    }
     probes_.push_back(inner_.Probe());
   }
   [[nodiscard]] nlohmann::json Stats() const override { return inner_.Stats(); }
@@ -28,6 +39,9 @@ class ProbedStepper final : public TcuStepper {
  private:
   TcuStepper& inner_;
   std::vector<TcuProbe>& probes_;
+  const std::vector<TesterFrame>& tester_;
+  std::size_t next_ = 0;
+  std::vector<hal::CanFrame> rx_;
 };
 
 struct Ran {
@@ -105,7 +119,7 @@ LaunchResult RunLaunch(const Launch& launch, const Observers& observers) {
                                  launch.record_path, launch.adaptation);
   result.calibration_ok = fw.calibration_ok;
   result.tcu.reserve(static_cast<std::size_t>(core->duration_ticks()));
-  ProbedStepper tcu(*fw.stepper, result.tcu);
+  ProbedStepper tcu(*fw.stepper, result.tcu, launch.tester);
   RowCollector rows;
   Observers all = observers;
   all.push_back(&rows);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dct/can/bench_messages.hpp"
+#include "dct/can/diagnostic_messages.hpp"
 #include "dct/can/messages.hpp"
 #include "dct/can/signal_codec.hpp"
 
@@ -13,6 +14,7 @@ using Clock = std::chrono::steady_clock;
 constexpr std::uint64_t kTickModulo = 1U << 16;  // SIL_SYNC / SIL_ACK Tick field
 constexpr int kIdlePumpsBeforeResend = 2;        // in-process: peer had its chance
 constexpr std::size_t kMaxPendingFrames = 64;    // a tick has 3 sensor frames
+constexpr std::size_t kMaxTesterFrames = 64;     // requests between two ticks (ISO-TP BS 8)
 
 std::string HexId(std::uint32_t id) {
   static constexpr char kDigits[] = "0123456789ABCDEF";
@@ -144,6 +146,8 @@ LockstepPlantLink::Wait LockstepPlantLink::AwaitAck(std::uint64_t tick,
     }
     if (can::bench::IsSentBy(f.id, can::bench::Side::kTcu)) {
       tcu_frames.push_back(f);
+    } else if (can::diag::FindMessage(f.id) != nullptr) {
+      ++counters_.diagnostic_frames;
     } else {
       ++counters_.foreign_frames;
     }
@@ -198,6 +202,8 @@ LockstepTcuLink::Sync LockstepTcuLink::OnSync(const hal::CanFrame& sync,
     }
     frames.swap(pending_);
     pending_.clear();
+    frames.insert(frames.end(), tester_.begin(), tester_.end());
+    tester_.clear();
     current_ = expected_;
     return Sync::kDeliver;
   }
@@ -231,6 +237,11 @@ LinkResult LockstepTcuLink::WaitTick(std::vector<hal::CanFrame>& frames,
       if (s == Sync::kError) return LinkResult::kTransportError;
       continue;
     }
+    if (can::diag::IsRequest(f.id)) {
+      ++counters_.diagnostic_frames;
+      if (tester_.size() < kMaxTesterFrames) tester_.push_back(f);
+      continue;
+    }
     if (!can::bench::IsSentBy(f.id, can::bench::Side::kPlant)) {
       ++counters_.foreign_frames;
       continue;
@@ -251,8 +262,20 @@ bool LockstepTcuLink::SendAnswer() {
 }
 
 LinkResult LockstepTcuLink::CompleteTick(std::span<const hal::CanFrame> outputs) {
-  answer_.assign(outputs.begin(), outputs.end());
-  answer_.push_back(MakeAck(current_, outputs.size()));
+  answer_.clear();
+  for (const hal::CanFrame& f : outputs) {
+    if (can::diag::FindMessage(f.id) == nullptr) {
+      answer_.push_back(f);
+      continue;
+    }
+    ++counters_.diagnostic_frames;  // once, never part of a resent answer
+    if (bus_.Send(f) != hal_host::Status::kOk) {
+      error_ = "lockstep: sending a diagnostic response in tick " + std::to_string(current_) +
+               " failed: " + bus_.last_error();
+      return LinkResult::kTransportError;
+    }
+  }
+  answer_.push_back(MakeAck(current_, answer_.size()));
   have_answer_ = true;
   expected_ = current_ + 1;
   ++counters_.ticks;

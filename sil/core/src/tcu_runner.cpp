@@ -16,7 +16,8 @@ nlohmann::json CountersJson(const LockstepCounters& c) {
           {"count_mismatches", c.count_mismatches},
           {"duplicate_ticks", c.duplicate_ticks},
           {"out_of_sequence", c.out_of_sequence},
-          {"foreign_frames", c.foreign_frames}};
+          {"foreign_frames", c.foreign_frames},
+          {"diagnostic_frames", c.diagnostic_frames}};
 }
 
 }  // namespace

@@ -40,6 +40,7 @@ nlohmann::json CountersJson(const LockstepCounters& c) {
           {"count_mismatches", c.count_mismatches},
           {"stale_acks", c.stale_acks},
           {"foreign_frames", c.foreign_frames},
+          {"diagnostic_frames", c.diagnostic_frames},
           {"injected_losses", c.injected_losses}};
 }
 

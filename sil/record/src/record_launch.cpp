@@ -14,6 +14,7 @@ RecordResult RecordLaunch(const RecordOptions& options) {
   if (options.duration_s > 0) launch->scenario.duration_s = options.duration_s;
   launch->arithmetic = options.arithmetic;
   launch->record_path = options.out_path;
+  launch->tester = options.tester;
   const LaunchResult r = RunLaunch(*launch);
   if (!r.ok || !r.write_error.empty()) {
     result.error = r.ok ? r.write_error : r.error;

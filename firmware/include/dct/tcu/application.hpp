@@ -22,12 +22,17 @@
 // skipped, never caught up in a burst.
 //
 // Order inside a 1 ms run: drain and check received frames -> timeouts -> (10 ms) strategy ->
-// clutch task -> solenoid currents -> (10 ms) TCU_ENGINE_REQUEST, TCU_STATUS -> watchdog kick.
-// A fault found in a run sets the safe state in that same run (currents 0 at once).
+// clutch task -> solenoid currents -> (10 ms) TCU_ENGINE_REQUEST, TCU_STATUS -> diagnostics
+// (dct/tcu/diagnostic_port.hpp: UDS on 0x7E1 / 0x7E9 and 0x7DF, at most one frame a run) ->
+// watchdog kick. A fault found in a run sets the safe state in that same run (currents 0 at
+// once). An accepted ECUReset restarts the application at the start of the run after its
+// response went out, as a power-on would (the fault memory is kept).
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
+#include "dct/bytes/little_endian.hpp"
 #include "dct/can/messages.hpp"
 #include "dct/hal/board.hpp"
 #include "dct/hal/status.hpp"
@@ -37,10 +42,12 @@
 #include "dct/tcu/calibration.hpp"
 #include "dct/tcu/controller_params.hpp"
 #include "dct/tcu/diagnostic.hpp"
+#include "dct/tcu/diagnostic_port.hpp"
 #include "dct/tcu/launch_controller.hpp"
 #include "dct/tcu/rx_monitor.hpp"
 #include "dct/tcu/signal_scale.hpp"
 #include "dct/tcu/tx_frames.hpp"
+#include "dct/uds/live_data.hpp"
 
 namespace dct::tcu {
 
@@ -61,6 +68,7 @@ static_assert(can::kTcuSolenoidCmd.cycle_ms == can::kPtClutchFast.cycle_ms &&
                   can::kTcuStatus.cycle_ms % can::kPtClutchFast.cycle_ms == 0,
               "the two tasks' periods come from these messages' cycles");
 inline constexpr std::size_t kMaxRxFramesPerRun = 16;  // bounded drain per 1 ms run
+inline constexpr std::uint32_t kDtcRecordPhase = 5;    // fault memory on the 6th, 16th ... run
 
 template <class Board, class Arith = BuildArith>
 class Application {
@@ -102,9 +110,13 @@ class Application {
   [[nodiscard]] const CalibrationBlock& calibration() const { return calibration_; }
   [[nodiscard]] const Adaptation<A>& adaptation() const { return adapt_; }
   [[nodiscard]] AdaptationSource adaptation_source() const { return adapt_source_; }
+  [[nodiscard]] const DiagnosticPort& diagnostics() const { return diag_; }
+  [[nodiscard]] std::uint32_t launches() const { return launches_; }
 
  private:
   void Latch(std::uint8_t code);
+  void Restart();
+  void FillLiveData(uds::LiveData& v) const;
   void DrainReceived(std::uint64_t now_us);
   void WriteSolenoids();
   void SendSlowFrames();
@@ -131,6 +143,13 @@ class Application {
   std::uint32_t overruns_ = 0;
   std::uint32_t send_failures_ = 0;
   std::uint32_t current_uA_[2] = {0, 0};
+  // Diagnostics. diag_ms_ counts 1 ms periods since power-on and is never reset (the UDS
+  // timers, e.g. the security delay, run across an ECUReset).
+  DiagnosticPort diag_{};
+  std::uint32_t diag_ms_ = 0;
+  std::uint32_t calibration_crc_ = 0;
+  std::uint32_t launches_ = 0;
+  Phase last_phase_ = Phase::kReady;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -149,12 +168,18 @@ hal::Status Application<Board, Arith>::Init() {
     calibration_ = DefaultCalibration();
   } else {
     d = ParseCalibration(bytes, kCalibrationBlockBytes, calibration_);
+    calibration_crc_ = dct::bytes::GetU32(&bytes[kCalibrationBlockBytes - 4]);
   }
   const std::uint16_t ids[kRxMessageCount] = {can::kPtClutchFast.id, can::kEngineStatus.id,
                                               can::kVehicleStatus.id};
   for (std::uint8_t i = 0; i < kRxMessageCount; ++i) {
     hal::IgnoreError(board_.can.SetAcceptanceFilter(i, ids[i], hal::kCanStandardIdMax));
   }
+  hal::IgnoreError(board_.can.SetAcceptanceFilter(kRxMessageCount, can::diag::kTcuRequest.id,
+                                                  hal::kCanStandardIdMax));
+  hal::IgnoreError(board_.can.SetAcceptanceFilter(
+      kRxMessageCount + 1, can::diag::kFunctionalRequest.id, hal::kCanStandardIdMax));
+  diag_.RecordInit(static_cast<std::uint8_t>(d));
   params_ = DeriveParams<A>(calibration_);  // the defaults when the block was bad
   adapt_.Reset(calibration_, params_);
   if (d == Diagnostic::kNone) LoadAdaptation();
@@ -223,7 +248,23 @@ void Application<Board, Arith>::Latch(std::uint8_t code) {
 }
 
 template <class Board, class Arith>
+void Application<Board, Arith>::Restart() {
+  started_ = false;
+  runs_ = 0;
+  overruns_ = 0;
+  send_failures_ = 0;
+  current_uA_[0] = current_uA_[1] = 0;
+  engine_request_tx_ = can::E2eSender{};
+  status_tx_ = can::E2eSender{};
+  launches_ = 0;
+  last_phase_ = Phase::kReady;
+  diag_.OnReset(diag_ms_);   // a new operation cycle before Init records the calibration's tests
+  hal::IgnoreError(Init());  // a bad block is the safe state again, as at power-on
+}
+
+template <class Board, class Arith>
 void Application<Board, Arith>::Poll() {
+  if (diag_.reset_due()) Restart();
   const std::uint64_t now = board_.tick.NowUs();
   if (!started_) {
     started_ = true;
@@ -233,6 +274,7 @@ void Application<Board, Arith>::Poll() {
   const std::uint64_t missed = (now - next_due_us_) / kClutchTaskPeriod_us;
   if (missed > 0) {
     overruns_ += static_cast<std::uint32_t>(missed);
+    diag_ms_ += static_cast<std::uint32_t>(missed);
     next_due_us_ += missed * kClutchTaskPeriod_us;
   }
   const bool strategy_due = runs_ % kStrategyDivider == 0;
@@ -247,6 +289,13 @@ void Application<Board, Arith>::Poll() {
   WriteSolenoids();
   if (strategy_due) SendSlowFrames();
   Adapt(in);
+  if (ctl_.state().phase == Phase::kFill && last_phase_ != Phase::kFill) ++launches_;
+  last_phase_ = ctl_.state().phase;
+  if (runs_ % kStrategyDivider == kDtcRecordPhase) diag_.RecordMonitors(rx_, diagnostic_);
+  // A request is served on a run without the strategy task (at most 1 ms later), so its cost
+  // never adds to the heaviest runs.
+  diag_.Step(board_.can, diag_ms_, !strategy_due, [this](uds::LiveData& v) { FillLiveData(v); });
+  ++diag_ms_;
   board_.watchdog.Kick();
   ++runs_;
   next_due_us_ += kClutchTaskPeriod_us;
@@ -257,6 +306,10 @@ void Application<Board, Arith>::DrainReceived(std::uint64_t now_us) {
   hal::CanFrame frame;
   for (std::size_t i = 0; i < kMaxRxFramesPerRun; ++i) {
     if (!hal::IsOk(board_.can.Receive(frame))) break;
+    if (DiagnosticPort::Handles(frame.id)) {
+      diag_.OnFrame(frame, diag_ms_);
+      continue;
+    }
     const FrameFault f = rx_.Accept(frame, now_us);
     (void)f;  // kept in rx_ (first fault) and latched by Poll
   }
@@ -293,6 +346,81 @@ void Application<Board, Arith>::SendSlowFrames() {
   const hal::CanFrame status_frame = PackStatus<A>(status, status_tx_);
   if (!hal::IsOk(board_.can.Send(request))) ++send_failures_;
   if (!hal::IsOk(board_.can.Send(status_frame))) ++send_failures_;
+}
+
+// Integer views of the firmware's values for the DIDs (docs/diagnostics.md), only when a
+// request is served.
+namespace live_scale {
+struct KiloPascal {
+  static constexpr double kScale = 1000.0;
+  static constexpr double kOffset = 0.0;
+  static constexpr std::int64_t kRawMin = 0;
+  static constexpr std::int64_t kRawMax = 65535;
+};
+struct Tenth {  // 0.1 of the unit, unsigned 16 bit (rad/s, Nm)
+  static constexpr double kScale = 0.1;
+  static constexpr double kOffset = 0.0;
+  static constexpr std::int64_t kRawMin = 0;
+  static constexpr std::int64_t kRawMax = 65535;
+};
+struct HundredthSigned {  // 0.01 of the unit, signed 16 bit (rad/s)
+  static constexpr double kScale = 0.01;
+  static constexpr double kOffset = 0.0;
+  static constexpr std::int64_t kRawMin = -32768;
+  static constexpr std::int64_t kRawMax = 32767;
+};
+struct HalfPercent {
+  static constexpr double kScale = 0.005;
+  static constexpr double kOffset = 0.0;
+  static constexpr std::int64_t kRawMin = 0;
+  static constexpr std::int64_t kRawMax = 200;
+};
+}  // namespace live_scale
+
+template <class Board, class Arith>
+void Application<Board, Arith>::FillLiveData(uds::LiveData& v) const {
+  const ControllerState<A>& s = ctl_.state();
+  const SensorInputs<A>& in = rx_.inputs();
+  constexpr typename A::Speed kStandstill = Lit<typename A::Speed>(0.5);  // rad/s, assumed
+  v.vehicle_moving = kStandstill < Abs(in.wheel_speed) || kStandstill < Abs(in.output_speed);
+  v.launch_active = s.phase != Phase::kReady && s.phase != Phase::kSafe;
+  v.phase = static_cast<std::uint8_t>(s.phase);
+  v.mode = static_cast<std::uint8_t>(s.mode);
+  v.fault_latched = fault_latched_;
+  v.diagnostic = diagnostic_;
+  const typename A::Pressure measured[2] = {in.clutch1_pressure, in.clutch2_pressure};
+  const typename A::Speed hub[2] = {in.shaft1_speed, in.shaft2_speed};
+  for (int k = 0; k < 2; ++k) {
+    v.clutch_pressure_kPa[k] =
+        static_cast<std::uint16_t>(ToScaled<live_scale::KiloPascal>(measured[k]));
+    v.pressure_target_kPa[k] =
+        static_cast<std::uint16_t>(ToScaled<live_scale::KiloPascal>(s.pressure_target[k]));
+    constexpr std::uint32_t kMaxTenthMilliamp = 65535;
+    const std::uint32_t tenth_mA = current_uA_[k] / 100U;
+    v.solenoid_current_100uA[k] =
+        static_cast<std::uint16_t>(tenth_mA > kMaxTenthMilliamp ? kMaxTenthMilliamp : tenth_mA);
+    v.slip_speed_10mrad_s[k] =
+        static_cast<std::int16_t>(ToScaled<live_scale::HundredthSigned>(in.drum_speed - hub[k]));
+    v.torque_target_100mNm[k] =
+        static_cast<std::uint16_t>(ToScaled<live_scale::Tenth>(s.clutch_torque[k]));
+  }
+  v.engine_speed_100mrad_s =
+      static_cast<std::uint16_t>(ToScaled<live_scale::Tenth>(in.engine_speed));
+  v.output_speed_10mrad_s =
+      static_cast<std::int16_t>(ToScaled<live_scale::HundredthSigned>(in.output_speed));
+  v.wheel_speed_10mrad_s =
+      static_cast<std::int16_t>(ToScaled<live_scale::HundredthSigned>(in.wheel_speed));
+  v.pedal_half_percent = static_cast<std::uint8_t>(ToScaled<live_scale::HalfPercent>(in.pedal));
+  v.brake_pressed = in.brake_pressed;
+  v.clutch_task_runs = runs_;
+  v.overruns = overruns_;
+  v.send_failures = send_failures_;
+  v.launches = static_cast<std::uint16_t>(launches_ > 0xFFFFU ? 0xFFFFU : launches_);
+  v.arithmetic = std::is_same_v<A, FixedArith> ? 1U : 0U;
+  v.calibration_version = calibration_.version;
+  v.calibration_crc = calibration_crc_;
+  v.strategy = static_cast<std::uint8_t>(calibration_.Get(Param::kLaunchStrategy));
+  v.calibration_ok = initialised_;
 }
 
 }  // namespace dct::tcu

@@ -7,6 +7,7 @@
 
 #include "dct/can/bench_messages.hpp"
 #include "dct/can/bus.hpp"
+#include "dct/can/diagnostic_messages.hpp"
 #include "dct/can/messages.hpp"
 
 namespace dct::dbc {
@@ -81,6 +82,8 @@ const char* NodeComment(Node n) {
       return "SIL bench only: the plant process (dct-plant) closing a lockstep tick";
     case Node::kSilTcu:
       return "SIL bench only: the TCU process (dct-tcu) acknowledging a tick";
+    case Node::kTester:
+      return "A diagnostic tester (scan tool) speaking UDS over ISO-TP (docs/diagnostics.md)";
   }
   return "";
 }
@@ -122,7 +125,7 @@ void WriteComments(std::ostringstream& out, const std::vector<const MessageSpec*
   }
   for (const MessageSpec* m : messages) {
     std::string text = m->comment;
-    text += ". Cycle " + std::to_string(m->cycle_ms) + " ms";
+    text += m->cycle_ms > 0 ? ". Cycle " + std::to_string(m->cycle_ms) + " ms" : ". Event-driven";
     if (m->timeout_ms > 0) text += ", receiver timeout " + std::to_string(m->timeout_ms) + " ms";
     if (m->has_e2e) text += ", E2E profile 01";
     out << "CM_ BO_ " << m->id << " " << Quoted(text) << ";\n";
@@ -189,7 +192,10 @@ std::string Generate(const std::vector<const MessageSpec*>& messages, const char
 }  // namespace
 
 std::string GenerateDbc() {
-  return Generate(ById(can::kAllMessages), "DCT launch-control TCU vehicle bus");
+  std::vector<const MessageSpec*> messages = ById(can::kAllMessages);
+  const std::vector<const MessageSpec*> diag = ById(can::diag::kAllMessages);
+  messages.insert(messages.end(), diag.begin(), diag.end());  // 0x7DF.. above every cyclic id
+  return Generate(messages, "DCT launch-control TCU vehicle bus");
 }
 
 std::string GenerateBenchDbc() {

@@ -8,6 +8,7 @@
 
 #include "dct/can/bench_messages.hpp"
 #include "dct/can/bus.hpp"
+#include "dct/can/diagnostic_messages.hpp"
 #include "dct/can/messages.hpp"
 
 namespace dct::dbc {
@@ -47,8 +48,9 @@ void MessageTable(std::ostringstream& out, const std::vector<const MessageSpec*>
   out << "| id | message | dlc | cycle | timeout | sender -> receiver | E2E Data ID | content |\n"
       << "|---|---|---|---|---|---|---|---|\n";
   for (const MessageSpec* m : messages) {
-    out << "| " << Hex(m->id, 3) << " | " << m->name << " | " << int{m->dlc} << " | " << m->cycle_ms
-        << " ms | " << (m->timeout_ms > 0 ? std::to_string(m->timeout_ms) + " ms" : "-") << " | "
+    out << "| " << Hex(m->id, 3) << " | " << m->name << " | " << int{m->dlc} << " | "
+        << (m->cycle_ms > 0 ? std::to_string(m->cycle_ms) + " ms" : std::string("event")) << " | "
+        << (m->timeout_ms > 0 ? std::to_string(m->timeout_ms) + " ms" : "-") << " | "
         << can::NodeName(m->sender) << " -> " << can::NodeName(m->receiver) << " | "
         << (m->has_e2e ? Hex(m->e2e_data_id, 4) : std::string("none")) << " | " << m->comment
         << " |\n";
@@ -117,6 +119,8 @@ std::string GenerateMarkdownTables() {
   MessageTable(out, messages);
   out << "\n### Bench frames (SIL only; docs/sil-bench.dbc)\n\n";
   MessageTable(out, bench);
+  out << "\n### Diagnostic frames (ISO-TP / UDS, docs/diagnostics.md; in docs/dct.dbc)\n\n";
+  MessageTable(out, ById(can::diag::kAllMessages));
   out << "\n### Signals (all Intel byte order, DBC @1; physical = raw x scale + offset)\n\n";
   std::vector<const MessageSpec*> both = messages;
   both.insert(both.end(), bench.begin(), bench.end());

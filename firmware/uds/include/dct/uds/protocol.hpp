@@ -39,8 +39,8 @@ enum class Nrc : std::uint8_t {
 
 enum class Session : std::uint8_t { kDefault = 0x01, kProgramming = 0x02, kExtended = 0x03 };
 
-// Server timing (ISO 14229-2 Table 4 defaults; every request is answered within the 1 ms
-// step in which its last frame arrived, so P2 is never close and 0x78 is never needed).
+// Server timing (ISO 14229-2 Table 4 defaults; every request is answered in the 1 ms step in
+// which its last frame arrived or the next, so P2 is never close and 0x78 is never needed).
 inline constexpr std::uint16_t kP2Server_ms = 50;
 inline constexpr std::uint16_t kP2StarServer_ms = 5000;  // sent in units of 10 ms
 inline constexpr std::uint16_t kS3Server_ms = 5000;      // non-default session without requests

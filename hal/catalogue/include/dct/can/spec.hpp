@@ -21,6 +21,7 @@ enum class Node : std::uint8_t {
   kDctIo,     // DCT_IO: the transmission's sensors and solenoid driver (the SIL's I/O stand-in)
   kSilPlant,  // bench only: the plant process closing a lockstep tick
   kSilTcu,    // bench only: the TCU process acknowledging a tick
+  kTester,  // a diagnostic tester (scan tool) on the vehicle bus (dct/can/diagnostic_messages.hpp)
 };
 
 // The DBC node name (BU_).
@@ -38,6 +39,8 @@ enum class Node : std::uint8_t {
       return "SIL_PLANT";
     case Node::kSilTcu:
       return "SIL_TCU";
+    case Node::kTester:
+      return "TESTER";
   }
   return "?";
 }

@@ -7,6 +7,13 @@
 // and SIL_ACK{Tick = k} (plus FramesInTick when the catalogue's SIL_ACK has that field).
 // The plant integrates only after the matching ACK.
 //
+// Diagnostic frames (dct/can/diagnostic_messages.hpp: a tester's requests on 0x7DF / 0x7E1,
+// the TCU's responses on 0x7E9) are no part of a tick: the TCU link keeps every request that
+// arrives and delivers it with the next tick's frames, after the plant's, so the firmware sees
+// it between two ticks like any frame and a run without requests is the same bit for bit; the
+// TCU's responses go out once, before the tick's answer, are not counted in SIL_ACK and are
+// never resent. Both sides count them (diagnostic_frames).
+//
 // Losses are detected, never ignored: a count mismatch or a missing ACK makes the plant
 // resend the whole tick (identical bytes, so E2E counters do not advance); a SYNC for the
 // tick the TCU already stepped means its answer was lost, so it resends the stored answer.
@@ -36,15 +43,16 @@ struct LockstepOptions {
 };
 
 struct LockstepCounters {
-  std::uint64_t ticks = 0;             // ticks completed
-  std::uint64_t resends = 0;           // ticks sent again (plant side)
-  std::uint64_t ack_timeouts = 0;      // no matching ACK within ack_timeout
-  std::uint64_t count_mismatches = 0;  // frames received != FramesInTick
-  std::uint64_t stale_acks = 0;        // ACKs (and their frames) of an older tick, dropped
-  std::uint64_t duplicate_ticks = 0;   // TCU side: SYNC of a tick already stepped
-  std::uint64_t out_of_sequence = 0;   // TCU side: SYNC of an unexpected tick
-  std::uint64_t foreign_frames = 0;    // frames of neither side of the protocol
-  std::uint64_t injected_losses = 0;   // frames the fault injection kept off the wire
+  std::uint64_t ticks = 0;              // ticks completed
+  std::uint64_t resends = 0;            // ticks sent again (plant side)
+  std::uint64_t ack_timeouts = 0;       // no matching ACK within ack_timeout
+  std::uint64_t count_mismatches = 0;   // frames received != FramesInTick
+  std::uint64_t stale_acks = 0;         // ACKs (and their frames) of an older tick, dropped
+  std::uint64_t duplicate_ticks = 0;    // TCU side: SYNC of a tick already stepped
+  std::uint64_t out_of_sequence = 0;    // TCU side: SYNC of an unexpected tick
+  std::uint64_t foreign_frames = 0;     // frames of neither side of the protocol
+  std::uint64_t diagnostic_frames = 0;  // UDS / ISO-TP frames seen (not part of any tick)
+  std::uint64_t injected_losses = 0;    // frames the fault injection kept off the wire
 };
 
 enum class LinkResult : std::uint8_t { kOk, kTimeout, kTransportError };
@@ -111,6 +119,7 @@ class LockstepTcuLink {
   std::uint64_t current_ = 0;   // tick being stepped (valid between WaitTick and Complete)
   bool have_answer_ = false;
   std::vector<hal::CanFrame> pending_;  // plant frames since the last SYNC
+  std::vector<hal::CanFrame> tester_;   // diagnostic requests for the next tick
   std::vector<hal::CanFrame> answer_;   // last tick's outputs + ACK
   std::string error_;
 };

@@ -38,6 +38,13 @@ enum class Link : std::uint8_t {
   kInprocRealtime,  // 1 kHz wall time, plant and TCU in two threads on the in-process bus
 };
 
+// A frame a diagnostic tester puts on the bus for the TCU at the start of tick `tick` (before
+// that tick's Poll, after the plant's frames): a scripted UDS session during a launch.
+struct TesterFrame {
+  std::uint64_t tick = 0;
+  hal::CanFrame frame;
+};
+
 struct Launch {
   Scenario scenario;
   plant::PlantParams params = plant::DefaultParams();
@@ -47,6 +54,7 @@ struct Launch {
   bool corrupt_calibration = false;      // flips a byte of the stored block (the CRC check)
   std::string record_path;               // non-empty: the I/O recorder writes this file
   std::vector<std::uint8_t> adaptation;  // the TCU's adaptation NV record (empty: blank)
+  std::vector<TesterFrame> tester;       // diagnostic requests to the TCU, in tick order
   Link link = Link::kDirect;
   LockstepOptions lockstep;      // kInprocLockstep (pacing: max_speed)
   nlohmann::json metrics_extra;  // blocks merged into metrics.json (dct-sil's "sil" block)

@@ -5,16 +5,19 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "dct/replay/format.hpp"
+#include "dct/sil/bench/bench.hpp"
 
 namespace dct::sil {
 
 struct RecordOptions {
   std::string scenario_path;  // a SIL scenario (sil/scenarios/*.toml)
   replay::Arithmetic arithmetic = replay::Arithmetic::kFloat;
-  std::string out_path;     // the record file
-  double duration_s = 0.0;  // 0: the scenario's duration
+  std::string out_path;             // the record file
+  double duration_s = 0.0;          // 0: the scenario's duration
+  std::vector<TesterFrame> tester;  // diagnostic requests during the launch (dct/sil/bench)
 };
 
 struct RecordResult {

@@ -1,0 +1,176 @@
+#pragma once
+// The TCU's diagnostic port: the ISO-TP connection on 0x7E1 / 0x7E9, the functional channel
+// 0x7DF, the UDS server and the fault memory, glued to the application (docs/diagnostics.md).
+//
+// Per 1 ms run of the application:
+//   DrainReceived: frames on 0x7E1 / 0x7DF go to OnFrame (never to the receive supervision)
+//   Step (after the control work, before the watchdog kick): ISO-TP timers, at most one
+//     request served on a run without the strategy task (its response written in place into
+//     the send buffer), S3, and at most one diagnostic frame sent (FC first), so a transfer
+//     adds at most 13.5 % to the 1 Mbit/s bus
+//   RecordMonitors (every 10 ms, on the run between two strategy runs): the receive monitors
+//     and the latched diagnostic into the fault memory
+// Nothing runs beyond a few comparisons while no tester talks, and no frame is sent.
+// Freestanding C++17, allocation-free: RAM is the 64-byte request and 128-byte response
+// buffers plus about 130 bytes of state.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "dct/can/diagnostic_messages.hpp"
+#include "dct/hal/can_frame.hpp"
+#include "dct/hal/status.hpp"
+#include "dct/isotp/functional.hpp"
+#include "dct/isotp/link.hpp"
+#include "dct/tcu/diagnostic.hpp"
+#include "dct/tcu/rx_monitor.hpp"
+#include "dct/uds/dtc_memory.hpp"
+#include "dct/uds/live_data.hpp"
+#include "dct/uds/server.hpp"
+
+namespace dct::tcu {
+
+inline constexpr std::size_t kDiagRequestBytes = 64;    // largest request (ISO-TP FF_DL)
+inline constexpr std::size_t kDiagResponseBytes = 128;  // largest response
+
+// The fault memory's layout for the receive monitors: index = first + 5 * message + fault - 1.
+inline constexpr std::size_t kFirstRxDtc = 8;
+inline constexpr std::uint8_t kRxFaultKinds = 5;
+[[nodiscard]] constexpr std::size_t RxDtcIndex(std::uint8_t message, std::uint8_t fault) {
+  return kFirstRxDtc + kRxFaultKinds * message + fault - 1U;
+}
+namespace diag_detail {
+constexpr bool RxTableMatches() {
+  constexpr std::uint8_t kBases[kRxMessageCount] = {
+      kDiagnosticPtClutchFastBase, kDiagnosticEngineStatusBase, kDiagnosticVehicleStatusBase};
+  for (std::uint8_t m = 0; m < kRxMessageCount; ++m) {
+    for (std::uint8_t f = 1; f <= kRxFaultKinds; ++f) {
+      const auto code = FrameDiagnostic(kBases[m], static_cast<FrameFault>(f));
+      if (uds::DtcIndexOf(code) != RxDtcIndex(m, f)) return false;
+    }
+  }
+  return true;
+}
+}  // namespace diag_detail
+static_assert(diag_detail::RxTableMatches(),
+              "uds::kDtcTable must list the receive DTCs from index 8, message by message");
+
+class DiagnosticPort {
+ public:
+  using Link = isotp::Link<kDiagRequestBytes, kDiagResponseBytes>;
+
+  [[nodiscard]] static constexpr bool Handles(std::uint32_t id) { return can::diag::IsRequest(id); }
+
+  // A frame on 0x7E1 or 0x7DF (classic CAN only: an FD frame is ignored).
+  void OnFrame(const hal::CanFrame& frame, std::uint32_t now_ms) {
+    if (frame.fd) {
+      ++ignored_frames_;
+      return;
+    }
+    if (frame.id == can::diag::kTcuRequest.id) {
+      link_.OnFrame(now_ms, frame.data, frame.dlc);
+    } else {
+      functional_.OnFrame(frame.data, frame.dlc);
+    }
+  }
+
+  // may_serve: this run may serve a request (the application keeps the strategy runs free).
+  // fill(uds::LiveData&) is called only when a request is served.
+  template <class Can, class FillLive>
+  void Step(Can& can, std::uint32_t now_ms, bool may_serve, FillLive&& fill) {
+    link_.Poll(now_ms);
+    if (may_serve && !link_.sending() && server_.pending_reset() == uds::ResetRequest::kNone) {
+      Serve(now_ms, fill);
+    }
+    server_.Poll(now_ms, link_.receiving() || link_.sending());
+    isotp::Frame f;
+    if (!link_.PendingFrame(now_ms, f)) return;
+    hal::CanFrame out;
+    out.id = can::diag::kTcuResponse.id;
+    out.dlc = f.length;
+    for (std::size_t i = 0; i < isotp::kCanFrameBytes; ++i) out.data[i] = f.data[i];
+    if (hal::IsOk(can.Send(out))) {
+      link_.Confirm(now_ms);
+    } else {
+      ++send_failures_;  // offered again next run until N_As / N_Ar expire
+    }
+  }
+
+  // After Init(): the calibration's result (kNone: every calibration test passed).
+  void RecordInit(std::uint8_t diagnostic) {
+    if (diagnostic == static_cast<std::uint8_t>(Diagnostic::kNone)) {
+      for (std::size_t i = 0; i < kFirstRxDtc; ++i) dtcs_.Record(i, false);
+      return;
+    }
+    dtcs_.Record(uds::DtcIndexOf(diagnostic), true);
+  }
+
+  // The receive monitors and the latched diagnostic: a message's five tests have run once a
+  // frame of it was good or a fault was found; the fault found failed, the others passed.
+  template <class A>
+  void RecordMonitors(const RxMonitor<A>& rx, std::uint8_t latched) {
+    for (std::uint8_t m = 0; m < kRxMessageCount; ++m) {
+      const RxHealth& h = rx.health(static_cast<RxMessage>(m));
+      const auto fault = static_cast<std::uint8_t>(h.fault);
+      for (std::uint8_t f = 1; f <= kRxFaultKinds; ++f) {
+        if (f == fault) {
+          dtcs_.Record(RxDtcIndex(m, f), true);
+        } else if (h.ever_good) {
+          dtcs_.Record(RxDtcIndex(m, f), false);
+        }
+      }
+    }
+    const std::size_t internal = uds::DtcIndexOf(static_cast<std::uint8_t>(Diagnostic::kInternal));
+    dtcs_.Record(internal, latched == static_cast<std::uint8_t>(Diagnostic::kInternal));
+    if (latched != 0 && (latched & 0xF0U) == 0) dtcs_.Record(uds::DtcIndexOf(latched), true);
+  }
+
+  // An accepted ECUReset whose response has gone out: the application resets now.
+  [[nodiscard]] bool reset_due() const {
+    return server_.pending_reset() != uds::ResetRequest::kNone && !link_.sending();
+  }
+  // The reset: connection idle, default session, a new operation cycle (the fault memory is
+  // kept, as retained RAM would keep it).
+  void OnReset(std::uint32_t now_ms) {
+    link_.Reset();
+    functional_.Reset();
+    server_.OnReset(now_ms);
+    dtcs_.StartOperationCycle();
+  }
+
+  [[nodiscard]] const Link& link() const { return link_; }
+  [[nodiscard]] const uds::Server& server() const { return server_; }
+  [[nodiscard]] const uds::DtcMemory& dtcs() const { return dtcs_; }
+  [[nodiscard]] std::uint32_t requests_served() const { return served_; }
+  [[nodiscard]] std::uint32_t send_failures() const { return send_failures_; }
+
+ private:
+  template <class FillLive>
+  void Serve(std::uint32_t now_ms, FillLive& fill) {
+    const bool physical = link_.has_message();
+    if (!physical && !functional_.has_message()) return;
+    uds::LiveData live;
+    fill(live);
+    const std::uint8_t* request = physical ? link_.message() : functional_.message();
+    const std::size_t length = physical ? link_.message_length() : functional_.message_length();
+    const std::size_t n = server_.Handle(now_ms, request, length, !physical, live, dtcs_,
+                                         link_.send_buffer(), kDiagResponseBytes);
+    if (physical) {
+      link_.Release();
+    } else {
+      functional_.Release();
+    }
+    ++served_;
+    if (n > 0) (void)link_.SendInPlace(n, now_ms);
+  }
+
+  Link link_{};
+  isotp::FunctionalReceiver functional_{};
+  uds::Server server_{};
+  uds::DtcMemory dtcs_{};
+  std::uint32_t served_ = 0;
+  std::uint32_t send_failures_ = 0;
+  std::uint32_t ignored_frames_ = 0;
+};
+
+}  // namespace dct::tcu

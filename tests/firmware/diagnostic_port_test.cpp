@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "dct/bytes/little_endian.hpp"
 #include "dct/can/diagnostic_messages.hpp"
 #include "dct/hal/memory/memory_board.hpp"
 #include "dct/tcu/application.hpp"
@@ -172,10 +173,7 @@ TYPED_TEST(DiagnosticPortTest, LiveValuesComeFromTheFirmware) {
   ASSERT_EQ(cal.size(), 11U);
   std::uint8_t bytes[kCalibrationBlockBytes] = {};
   SerialiseCalibration(DefaultCalibration(), bytes);
-  const std::uint32_t crc = bytes[kCalibrationBlockBytes - 4] |
-                            (bytes[kCalibrationBlockBytes - 3] << 8) |
-                            (bytes[kCalibrationBlockBytes - 2] << 16) |
-                            (static_cast<std::uint32_t>(bytes[kCalibrationBlockBytes - 1]) << 24);
+  const std::uint32_t crc = dct::bytes::GetU32(&bytes[kCalibrationBlockBytes - 4]);
   EXPECT_EQ(Bytes(cal.begin() + 5, cal.begin() + 9),
             (Bytes{static_cast<std::uint8_t>(crc >> 24), static_cast<std::uint8_t>(crc >> 16),
                    static_cast<std::uint8_t>(crc >> 8), static_cast<std::uint8_t>(crc)}));

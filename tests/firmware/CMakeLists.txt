@@ -45,7 +45,7 @@ dct_add_gtest(firmware_blocks_test firmware
   LIBS dct_firmware_float dct_firmware_fixed)
 
 dct_add_gtest(firmware_rx_test firmware
-  SOURCES rx_monitor_test.cpp
+  SOURCES rx_monitor_test.cpp task_supervisor_test.cpp
   LIBS dct_firmware_float dct_firmware_fixed)
 
 dct_add_gtest(firmware_launch_test firmware

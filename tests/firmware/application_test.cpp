@@ -2,11 +2,14 @@
 // TCU sends, and the time from a missing or corrupt frame to the safe state.
 #include <gtest/gtest.h>
 
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "dct/can/signal_physical.hpp"
 #include "dct/hal/memory/memory_board.hpp"
 #include "dct/tcu/application.hpp"
+#include "dct/uds/dtc_memory.hpp"
 #include "test_frames.hpp"
 
 namespace dct::tcu {
@@ -121,6 +124,8 @@ TYPED_TEST(ApplicationTest, OneClutchTaskPerMillisecondAndSlowFramesEveryTenth) 
   EXPECT_EQ(requests, 10);
   EXPECT_EQ(statuses, 10);
   EXPECT_EQ(this->board.watchdog.kicks(), 100U);
+  EXPECT_EQ(this->board.watchdog.bites(), 0U) << "every kick inside the window";
+  EXPECT_EQ(this->app.withheld_kicks(), 0U);
   EXPECT_EQ(this->board.solenoids.writes(hal::SolenoidChannel::kClutch1), 100U);
   EXPECT_EQ(this->app.overrun_count(), 0U);
 }
@@ -133,6 +138,85 @@ TYPED_TEST(ApplicationTest, MissedPeriodsAreCountedAsOverrunsNotCaughtUp) {
   this->app.Poll();
   EXPECT_EQ(this->app.overrun_count(), 3U);
   EXPECT_EQ(this->app.clutch_task_runs(), 3U);
+}
+
+// The 10 ms task follows tick time: a missed period moves it within its window, and the next
+// window starts on time (counting runs would send TCU_STATUS at 0, 11, 21, 31: 1 ms late for
+// ever after each overrun).
+TYPED_TEST(ApplicationTest, StrategyCadenceFollowsTimeAfterAnOverrun) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  std::vector<std::uint64_t> status_at;
+  for (std::uint64_t k = 0; k < 40; ++k) {
+    if (k == 10) continue;  // period 10 passes without a Poll
+    this->Tick(k);
+    if (this->Sent(can::kTcuStatus.id) > 0) status_at.push_back(k);
+  }
+  EXPECT_EQ(status_at, (std::vector<std::uint64_t>{0, 11, 20, 30}));
+  EXPECT_EQ(this->app.overrun_count(), 1U);
+  EXPECT_EQ(this->app.strategy_runs(), 4U);
+  EXPECT_EQ(this->app.withheld_kicks(), 0U);
+  EXPECT_FALSE(this->app.fault_latched());
+}
+
+// Long gaps between Polls (a loaded host): the strategy runs in every 10 ms window that has
+// a run, the supervisor never mistakes lateness for a stuck task, and the overruns are counted.
+TYPED_TEST(ApplicationTest, LateRunsAreOverrunsNotAStuckTask) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  for (std::uint64_t k = 0; k < 400; k += 7) this->Tick(k);
+  EXPECT_EQ(this->app.clutch_task_runs(), 58U);
+  EXPECT_EQ(this->app.overrun_count(), 57U * 6U);
+  EXPECT_EQ(this->app.strategy_runs(), 40U) << "one per 10 ms window 0 .. 39";
+  EXPECT_EQ(this->app.withheld_kicks(), 0U);
+  EXPECT_NE(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kTaskSupervision));
+}
+
+// A start after the watchdog reset the core: WATCHDOG_RESET latched at Init (safe state,
+// clutches open, DTC P0606-47 confirmed), whatever the driver asks; a power-on start passes.
+TYPED_TEST(ApplicationTest, AStartAfterAWatchdogResetLatchesTheSafeState) {
+  this->board.watchdog.set_reset_cause(hal::ResetCause::kWatchdog);
+  EXPECT_EQ(this->app.Init(), hal::Status::kFailedPrecondition);
+  EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kWatchdogReset));
+  this->v.brake = false;
+  this->v.pedal = 0.5;
+  for (std::uint64_t k = 0; k < 100; ++k) this->Tick(k);
+  EXPECT_EQ(this->app.phase(), Phase::kSafe);
+  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
+  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch2), 0U);
+  const std::size_t dtc = uds::DtcIndexOf(static_cast<std::uint8_t>(Diagnostic::kWatchdogReset));
+  ASSERT_NE(dtc, uds::kNoDtc);
+  EXPECT_EQ(uds::kDtcTable[dtc].dtc, 0x060647U);
+  EXPECT_NE(this->app.diagnostics().dtcs().status(dtc) & uds::kConfirmedDtc, 0U);
+  EXPECT_EQ(this->board.watchdog.bites(), 0U) << "still kicked: the loop itself is healthy";
+}
+
+TYPED_TEST(ApplicationTest, APowerOnStartPassesTheResetCauseTest) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  for (std::uint64_t k = 0; k < 20; ++k) this->Tick(k);
+  const std::size_t dtc = uds::DtcIndexOf(static_cast<std::uint8_t>(Diagnostic::kWatchdogReset));
+  EXPECT_EQ(this->app.diagnostics().dtcs().status(dtc) & uds::kTestFailed, 0U);
+  EXPECT_EQ(this->app.diagnostics().dtcs().status(dtc) & uds::kTestNotCompletedThisOperationCycle,
+            0U)
+      << "the test ran at Init";
+}
+
+// The memory watchdog itself: a kick inside the window or after the timeout is a bite, and
+// no kick for longer than the timeout is expired (what a target would reset on).
+TEST(WindowedWatchdog, EarlyAndLateKicksBite) {
+  MemoryBoard board;
+  board.tick.Set(1000);
+  board.watchdog.Kick();
+  board.tick.Set(1400);  // 400 us after: before the window opens
+  board.watchdog.Kick();
+  EXPECT_EQ(board.watchdog.bites(), 1U);
+  board.tick.Set(1400 + hal::kWatchdogTimeout_us);
+  EXPECT_FALSE(board.watchdog.expired());
+  board.tick.Advance(1);
+  EXPECT_TRUE(board.watchdog.expired());
+  board.watchdog.Kick();
+  EXPECT_EQ(board.watchdog.bites(), 2U);
+  board.tick.Advance(1000);
+  board.watchdog.Kick();
+  EXPECT_EQ(board.watchdog.bites(), 2U);
 }
 
 TYPED_TEST(ApplicationTest, SentFramesCarryValidE2eAndTheStatus) {
@@ -214,7 +298,7 @@ TYPED_TEST(ApplicationTest, NvStorageTooSmallIsAReadFailure) {
     hal::memory::MemoryCan<> can;
     hal::memory::ManualTick tick;
     hal::memory::MemorySolenoids solenoids;
-    hal::memory::CountingWatchdog watchdog;
+    hal::memory::WindowedWatchdog watchdog{tick};
     hal::memory::MemoryNv<16> nv;
   } small;
   Application<SmallBoard, TypeParam> small_app(small);

@@ -138,8 +138,9 @@ class McuReplay : public ::testing::Test {
           }
         }
       }
-      // VIN 3, session 1, DTCs 15, our FC + 33-byte answer 6, NRC 1, seed 1.
-      EXPECT_EQ(answers, 27U) << "the scripted session's frames are in the record";
+      // VIN 3, session 1, DTCs 16 (26 DTCs: a 107-byte report), our FC + 33-byte answer 6,
+      // NRC 1, seed 1.
+      EXPECT_EQ(answers, 28U) << "the scripted session's frames are in the record";
     }
     const std::string counts = Scratch(std::string("counts_") + label + ".txt");
     const CountedRun r = RunCounted({machine, elf, {path}, ""}, counts);

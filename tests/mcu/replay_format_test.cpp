@@ -67,6 +67,7 @@ struct HostBoard {
   } solenoids;
   struct Wd {
     void Kick() {}
+    hal::ResetCause LastResetCause() const { return hal::ResetCause::kPowerOn; }
   } watchdog;
   struct Nv {
     std::size_t size() const { return 4; }

@@ -73,6 +73,7 @@ TEST(UdsBench, ASessionDuringTheLaunchChangesNothingItDoes) {
           Request(510, 0x7E1, {0x30, 0x02, 0x03}), Request(517, 0x7E1, {0x30, 0x02, 0x03}),
           Request(524, 0x7E1, {0x30, 0x02, 0x03}), Request(531, 0x7E1, {0x30, 0x02, 0x03}),
           Request(538, 0x7E1, {0x30, 0x02, 0x03}), Request(545, 0x7E1, {0x30, 0x02, 0x03}),
+          Request(552, 0x7E1, {0x30, 0x02, 0x03}),  // 26 DTCs: 107 bytes, 15 CFs
           Request(611, 0x7E1, {0x02, 0x11, 0x01}),  // ECUReset during the launch: 0x22
           Request(631, 0x7E1, {0x02, 0x10, 0x02}),  // programming session: 0x22
           Request(651, 0x7DF, {0x02, 0x3E, 0x80}),  // functional, no answer
@@ -88,7 +89,7 @@ TEST(UdsBench, ASessionDuringTheLaunchChangesNothingItDoes) {
     if ((f.data[0] >> 4) == 0) singles.emplace_back(f.data + 1, f.data + 1 + (f.data[0] & 0x0F));
     if ((f.data[0] >> 4) == 2) ++consecutive;
   }
-  EXPECT_EQ(consecutive, 2U + 14U) << "VIN and the DTC report arrived whole";
+  EXPECT_EQ(consecutive, 2U + 15U) << "VIN and the DTC report arrived whole";
   const std::vector<std::vector<std::uint8_t>> expected = {
       {0x50, 0x03, 0x00, 0x32, 0x01, 0xF4},
       {0x7F, 0x11, 0x22},

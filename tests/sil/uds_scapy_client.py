@@ -237,15 +237,15 @@ def run(group, port):
             nonlocal phys
             phys = client.isotp(PHYSICAL)
             records = dtc_records(raw)
-            check(len(records) == 24, "24 supported DTCs, got %d" % len(records))
+            check(len(records) == 26, "26 supported DTCs, got %d" % len(records))
             check(all(s in (0x50, 0x10, 0x40, 0x00) for _, s in records),
                   "no DTC failed before the fault: %s" % raw.hex())
             time.sleep(0.2)
             frames = [f for f in sniff.frames if f[0] >= t0]
             cfs = [sent for t, i, d, sent in frames if i == RESPONSE and d[0] >> 4 == 2]
             fcs = [d for t, i, d, _ in frames if i == PHYSICAL and d[0] >> 4 == 3]
-            check(len(cfs) == 14, "99 bytes: FF + 14 CFs, saw %d CFs" % len(cfs))
-            check(len(fcs) == 7 and all(d[1] == 2 and d[2] == 5 for d in fcs),
+            check(len(cfs) == 15, "107 bytes: FF + 15 CFs, saw %d CFs" % len(cfs))
+            check(len(fcs) == 8 and all(d[1] == 2 and d[2] == 5 for d in fcs),
                   "one FC(BS 2, STmin 5) after the FF and after every 2nd CF: %s" % fcs)
             gaps = [b - a for a, b in zip(cfs, cfs[1:])]
             inside = [g for k, g in enumerate(gaps) if k % 2 == 0]  # CF pairs within a block

@@ -16,16 +16,22 @@
 //   each 1 ms of tick time: push received frames into board.can, advance board.tick, app.Poll()
 //
 // Scheduling: the first Poll() runs the 1 ms task at once (at whatever NowUs() says, t = 0 in
-// the SIL) and every 1000 us of tick time after that; the 10 ms strategy task runs on the
-// 1st, 11th, 21st ... 1 ms run, before that run's clutch task. One 1 ms run per Poll at most:
-// periods that passed without a run are counted as overruns (TCU_STATUS.OverrunCount) and
-// skipped, never caught up in a burst.
+// the SIL) and every 1000 us of tick time after that. One 1 ms run per Poll at most: periods
+// that passed without a run are counted as overruns (TCU_STATUS.OverrunCount) and skipped,
+// never caught up in a burst. The cadence follows tick time, not the count of runs: period k
+// (k = runs + overruns) belongs to 10 ms window k / 10, and the strategy task runs, before the
+// clutch task, on the first run in each window (periods 0, 10, 20 ... when none is missed; a
+// missed period 10 moves it to period 11, never to period 20), so overruns do not stretch it.
 //
 // Order inside a 1 ms run: drain and check received frames -> timeouts -> (10 ms) strategy ->
 // clutch task -> solenoid currents -> (10 ms) TCU_ENGINE_REQUEST, TCU_STATUS -> diagnostics
 // (dct/tcu/diagnostic_port.hpp: UDS on 0x7E1 / 0x7E9 and 0x7DF, at most one frame a run) ->
-// watchdog kick. A fault found in a run sets the safe state in that same run (currents 0 at
-// once). An accepted ECUReset restarts the application at the start of the run after its
+// task check-in -> watchdog kick. The kick is withheld when a task did not check in
+// (dct/tcu/task_supervisor.hpp): that latches TASK_SUPERVISION, and on a target the watchdog
+// then resets the core; a start after a watchdog reset latches WATCHDOG_RESET (the safe state
+// for that operation cycle: a TCU that reset itself does not launch again until the next
+// power-on or ECUReset). A fault found in a run sets the safe state in that same run (currents
+// 0 at once). An accepted ECUReset restarts the application at the start of the run after its
 // response went out, as a power-on would (the fault memory is kept).
 
 #include <cstddef>
@@ -46,6 +52,7 @@
 #include "dct/tcu/launch_controller.hpp"
 #include "dct/tcu/rx_monitor.hpp"
 #include "dct/tcu/signal_scale.hpp"
+#include "dct/tcu/task_supervisor.hpp"
 #include "dct/tcu/tx_frames.hpp"
 #include "dct/uds/live_data.hpp"
 
@@ -81,7 +88,8 @@ class Application {
 
   // Reads and checks the calibration from board.nv, derives the controller parameters and
   // sets the CAN acceptance filters. A bad block: safe state with the diagnostic latched,
-  // returns kDataLoss (the application keeps running and reporting; it never crashes).
+  // returns kDataLoss (the application keeps running and reporting; it never crashes). The
+  // first Init after a watchdog reset: WATCHDOG_RESET latched, returns kFailedPrecondition.
   [[nodiscard]] hal::Status Init();
 
   // Runs whatever is due at board.tick.NowUs(); see the scheduling notes above.
@@ -101,6 +109,9 @@ class Application {
   [[nodiscard]] typename A::Ratio throttle_request() const { return ctl_.state().throttle; }
   [[nodiscard]] bool throttle_request_active() const { return ctl_.state().throttle_active; }
   [[nodiscard]] std::uint32_t overrun_count() const { return overruns_; }
+  [[nodiscard]] std::uint32_t strategy_runs() const { return strategy_runs_; }
+  [[nodiscard]] std::uint32_t withheld_kicks() const { return withheld_kicks_; }
+  [[nodiscard]] const TaskSupervisor& supervisor() const { return supervisor_; }
   [[nodiscard]] std::uint32_t clutch_task_runs() const { return runs_; }
   [[nodiscard]] std::uint32_t send_failures() const { return send_failures_; }
   [[nodiscard]] const SensorInputs<A>& inputs() const { return rx_.inputs(); }
@@ -121,7 +132,8 @@ class Application {
   void WriteSolenoids();
   void SendSlowFrames();
   void LoadAdaptation();
-  void Adapt(const SensorInputs<A>& in);
+  void Adapt(const SensorInputs<A>& in, bool strategy_ran, std::uint32_t window_slot);
+  void SuperviseAndKick();
 
   Board& board_;
   CalibrationBlock calibration_ = DefaultCalibration();
@@ -141,6 +153,11 @@ class Application {
   std::uint64_t next_due_us_ = 0;
   std::uint32_t runs_ = 0;
   std::uint32_t overruns_ = 0;
+  std::uint32_t next_strategy_period_ = 0;  // first period of the next 10 ms window
+  std::uint32_t strategy_runs_ = 0;
+  std::uint32_t withheld_kicks_ = 0;
+  TaskSupervisor supervisor_{{1, kStrategyDivider}};
+  bool reset_cause_checked_ = false;  // the reset cause is a power-on question, asked once
   std::uint32_t send_failures_ = 0;
   std::uint32_t current_uA_[2] = {0, 0};
   // Diagnostics. diag_ms_ counts 1 ms periods since power-on and is never reset (the UDS
@@ -184,9 +201,19 @@ hal::Status Application<Board, Arith>::Init() {
   adapt_.Reset(calibration_, params_);
   if (d == Diagnostic::kNone) LoadAdaptation();
   ctl_.Reset(params_);
+  supervisor_.Reset();
   if (d != Diagnostic::kNone) {
     Latch(static_cast<std::uint8_t>(d));
     return hal::Status::kDataLoss;
+  }
+  if (!reset_cause_checked_) {
+    reset_cause_checked_ = true;
+    const bool bitten = board_.watchdog.LastResetCause() == hal::ResetCause::kWatchdog;
+    diag_.RecordResetCause(bitten);
+    if (bitten) {
+      Latch(static_cast<std::uint8_t>(Diagnostic::kWatchdogReset));
+      return hal::Status::kFailedPrecondition;
+    }
   }
   initialised_ = true;
   return hal::Status::kOk;
@@ -216,16 +243,17 @@ void Application<Board, Arith>::LoadAdaptation() {
 // under a launch) and written on a 1 ms run half-way between two strategy runs, so the CRC
 // does not add to the run that sends the frames.
 template <class Board, class Arith>
-void Application<Board, Arith>::Adapt(const SensorInputs<A>& in) {
+void Application<Board, Arith>::Adapt(const SensorInputs<A>& in, bool strategy_ran,
+                                      std::uint32_t window_slot) {
   if (fault_latched_) return;
-  if (runs_ % kStrategyDivider == 0 && adapt_.Observe(in, ctl_.state())) {
+  if (strategy_ran && adapt_.Observe(in, ctl_.state())) {
     adapt_apply_pending_ = adapt_write_pending_ = true;
   }
   if (adapt_apply_pending_ && ctl_.state().phase == Phase::kReady) {
     adapt_.Apply(params_);
     adapt_apply_pending_ = false;
   }
-  if (adapt_write_pending_ && runs_ % kStrategyDivider == kStrategyDivider / 2) {
+  if (adapt_write_pending_ && window_slot == kStrategyDivider / 2) {
     ClutchAdaptationRecord records[2];
     adapt_.Store(records);
     std::uint8_t bytes[kAdaptationBlockBytes] = {};
@@ -252,6 +280,7 @@ void Application<Board, Arith>::Restart() {
   started_ = false;
   runs_ = 0;
   overruns_ = 0;
+  next_strategy_period_ = 0;
   send_failures_ = 0;
   current_uA_[0] = current_uA_[1] = 0;
   engine_request_tx_ = can::E2eSender{};
@@ -277,28 +306,55 @@ void Application<Board, Arith>::Poll() {
     diag_ms_ += static_cast<std::uint32_t>(missed);
     next_due_us_ += missed * kClutchTaskPeriod_us;
   }
-  const bool strategy_due = runs_ % kStrategyDivider == 0;
+  supervisor_.BeginRun();
+  const std::uint32_t period = runs_ + overruns_;  // 1 ms periods since the start
+  const std::uint32_t window_slot = period % kStrategyDivider;
+  const bool strategy_due = period >= next_strategy_period_;
+  if (strategy_due) next_strategy_period_ = (period / kStrategyDivider + 1) * kStrategyDivider;
   DrainReceived(now);
   rx_.CheckTimeouts(now);
   if (!initialised_ && !fault_latched_)
     Latch(static_cast<std::uint8_t>(Diagnostic::kNotInitialised));
   if (rx_.faulted() && !fault_latched_) Latch(rx_.first_fault_code());
   const SensorInputs<A>& in = rx_.inputs();
-  if (strategy_due) ctl_.StrategyStep(in, params_);
+  if (strategy_due) {
+    ctl_.StrategyStep(in, params_);
+    ++strategy_runs_;
+  }
   ctl_.ClutchStep(in, params_);
   WriteSolenoids();
-  if (strategy_due) SendSlowFrames();
-  Adapt(in);
+  supervisor_.CheckIn(SupervisedTask::kClutch);
+  if (strategy_due) {
+    SendSlowFrames();
+    supervisor_.CheckIn(SupervisedTask::kStrategy);
+  }
+  Adapt(in, strategy_due, window_slot);
   if (ctl_.state().phase == Phase::kFill && last_phase_ != Phase::kFill) ++launches_;
   last_phase_ = ctl_.state().phase;
-  if (runs_ % kStrategyDivider == kDtcRecordPhase) diag_.RecordMonitors(rx_, diagnostic_);
+  if (window_slot == kDtcRecordPhase) diag_.RecordMonitors(rx_, diagnostic_);
   // A request is served on a run without the strategy task (at most 1 ms later), so its cost
   // never adds to the heaviest runs.
   diag_.Step(board_.can, diag_ms_, !strategy_due, [this](uds::LiveData& v) { FillLiveData(v); });
   ++diag_ms_;
-  board_.watchdog.Kick();
+  SuperviseAndKick();
   ++runs_;
   next_due_us_ += kClutchTaskPeriod_us;
+}
+
+// A task that did not check in: the safe state now (the clutches open in this run, before
+// the watchdog's reset would open them) and no kick, so a target resets within the timeout.
+template <class Board, class Arith>
+void Application<Board, Arith>::SuperviseAndKick() {
+  if (supervisor_.AllAlive()) {
+    board_.watchdog.Kick();
+    return;
+  }
+  ++withheld_kicks_;
+  if (!fault_latched_) Latch(static_cast<std::uint8_t>(Diagnostic::kTaskSupervision));
+  ctl_.EnterSafe();
+  current_uA_[0] = current_uA_[1] = 0;
+  hal::IgnoreError(board_.solenoids.SetCurrentCommand(hal::SolenoidChannel::kClutch1, 0));
+  hal::IgnoreError(board_.solenoids.SetCurrentCommand(hal::SolenoidChannel::kClutch2, 0));
 }
 
 template <class Board, class Arith>

@@ -105,6 +105,13 @@ class DiagnosticPort {
     dtcs_.Record(uds::DtcIndexOf(diagnostic), true);
   }
 
+  // After the first Init(): whether this start followed a watchdog reset (a power-on test,
+  // once per power cycle; an ECUReset does not run it again).
+  void RecordResetCause(bool watchdog_reset) {
+    dtcs_.Record(uds::DtcIndexOf(static_cast<std::uint8_t>(Diagnostic::kWatchdogReset)),
+                 watchdog_reset);
+  }
+
   // The receive monitors and the latched diagnostic: a message's five tests have run once a
   // frame of it was good or a fault was found; the fault found failed, the others passed.
   template <class A>
@@ -120,8 +127,11 @@ class DiagnosticPort {
         }
       }
     }
-    const std::size_t internal = uds::DtcIndexOf(static_cast<std::uint8_t>(Diagnostic::kInternal));
-    dtcs_.Record(internal, latched == static_cast<std::uint8_t>(Diagnostic::kInternal));
+    constexpr Diagnostic kRunTimeInternal[] = {Diagnostic::kInternal, Diagnostic::kTaskSupervision};
+    for (const Diagnostic d : kRunTimeInternal) {
+      const auto code = static_cast<std::uint8_t>(d);
+      dtcs_.Record(uds::DtcIndexOf(code), latched == code);
+    }
     if (latched != 0 && (latched & 0xF0U) == 0) dtcs_.Record(uds::DtcIndexOf(latched), true);
   }
 

@@ -59,6 +59,8 @@ inline constexpr DtcEntry kDtcTable[] = {
     {0x34, 0xC41581},  // U0415-81 invalid data from ABS/ESP: invalid serial data
     {0x35, 0xC41586},  // U0415-86 invalid data from ABS/ESP: signal invalid
     {0x40, 0x060648},  // P0606-48 internal error (assert hook): supervision software failure
+    {0x41, 0x060647},  // P0606-47 started after a watchdog reset: watchdog / safety uC failure
+    {0x42, 0x060692},  // P0606-92 a task missed its check-in: performance / incorrect operation
 };
 inline constexpr std::size_t kDtcCount = sizeof(kDtcTable) / sizeof(kDtcTable[0]);
 inline constexpr std::size_t kNoDtc = kDtcCount;

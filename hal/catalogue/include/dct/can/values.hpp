@@ -87,6 +87,8 @@ enum class Diagnostic : std::uint8_t {
   kNotInitialised = 0x07,         // Poll() before a successful Init()
   kCalibrationStrategy = 0x08,    // LaunchStrategy names no strategy this firmware has
   kInternal = 0x40,               // programmer error caught by the assert hook
+  kWatchdogReset = 0x41,          // the start after a watchdog reset (hal/watchdog.hpp)
+  kTaskSupervision = 0x42,        // a task missed its check-in: the watchdog kick is withheld
 };
 
 namespace values_detail {
@@ -135,7 +137,9 @@ inline constexpr ValueName kDiagnosticValues[] = {
                          "VEHICLE_STATUS_WRONG_LENGTH"),
     values_detail::Frame(kDiagnosticVehicleStatusBase, FrameFault::kOutOfRange,
                          "VEHICLE_STATUS_OUT_OF_RANGE"),
-    {Raw(Diagnostic::kInternal), "INTERNAL"}};
+    {Raw(Diagnostic::kInternal), "INTERNAL"},
+    {Raw(Diagnostic::kWatchdogReset), "WATCHDOG_RESET"},
+    {Raw(Diagnostic::kTaskSupervision), "TASK_SUPERVISION"}};
 
 // Two-valued signals: what 0 and 1 mean.
 inline constexpr ValueName kBrakeValues[] = {{0, "RELEASED"}, {1, "PRESSED"}};

@@ -18,6 +18,7 @@
 #include "dct/hal/can_frame.hpp"
 #include "dct/hal/solenoid_driver.hpp"
 #include "dct/hal/status.hpp"
+#include "dct/hal/watchdog.hpp"
 #include "dct/replay/format.hpp"
 #include "dct/replay/step.hpp"
 
@@ -200,6 +201,8 @@ class ReplayWatchdog {
  public:
   explicit ReplayWatchdog(ReplaySession& s) : s_(s) {}
   void Kick() { s_.NextOutput().tag = Tag::kWatchdogKick; }
+  // Recordings are of sessions that start at power-on (the SIL board's cause).
+  [[nodiscard]] hal::ResetCause LastResetCause() const { return hal::ResetCause::kPowerOn; }
 
  private:
   ReplaySession& s_;

@@ -1,8 +1,9 @@
 #pragma once
 // In-memory HAL backends for host tests: a CAN controller with fixed-capacity receive and
 // transmit queues and real acceptance filtering, a manual tick that never advances by itself
-// (Pigweed's simulated clock), recording solenoid outputs, a counting watchdog and a byte-array
-// NV storage. No heap; what happens when a queue is full is a returned status (ETL style).
+// (Pigweed's simulated clock), recording solenoid outputs, a windowed watchdog on that tick and a
+// byte-array NV storage. No heap; what happens when a queue is full is a returned status (ETL
+// style).
 
 #include <cstddef>
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include "dct/hal/frame_queue.hpp"
 #include "dct/hal/solenoid_driver.hpp"
 #include "dct/hal/status.hpp"
+#include "dct/hal/watchdog.hpp"
 
 namespace dct::hal::memory {
 
@@ -90,13 +92,46 @@ class MemorySolenoids {
   std::uint32_t writes_[kSolenoidChannelCount] = {};
 };
 
-class CountingWatchdog {
+// A windowed watchdog on the manual tick: counts kicks, and counts a bite for every kick before
+// the window opens or after the timeout (hal/watchdog.hpp), as a target's watchdog would reset.
+// expired() says whether the timeout has run out since the last kick (or since t = 0).
+class WindowedWatchdog {
  public:
-  void Kick() { ++kicks_; }
+  explicit WindowedWatchdog(const ManualTick& tick) : tick_(&tick) {}
+  // A board assigned from another (a test resetting its board) keeps watching its own tick.
+  WindowedWatchdog(const WindowedWatchdog&) = delete;
+  WindowedWatchdog& operator=(const WindowedWatchdog& other) {
+    last_kick_us_ = other.last_kick_us_;
+    kicks_ = other.kicks_;
+    bites_ = other.bites_;
+    reset_cause_ = other.reset_cause_;
+    return *this;
+  }
+  ~WindowedWatchdog() = default;
+
+  void Kick() {
+    const std::uint64_t now = tick_->NowUs();
+    const std::uint64_t since = now - last_kick_us_;
+    if ((kicks_ > 0 && since < kWatchdogWindowOpen_us) || since > kWatchdogTimeout_us) ++bites_;
+    last_kick_us_ = now;
+    ++kicks_;
+  }
+  [[nodiscard]] ResetCause LastResetCause() const { return reset_cause_; }
+
+  // --- the test side ---
+  void set_reset_cause(ResetCause cause) { reset_cause_ = cause; }
   [[nodiscard]] std::uint32_t kicks() const { return kicks_; }
+  [[nodiscard]] std::uint32_t bites() const { return bites_; }
+  [[nodiscard]] bool expired() const {
+    return tick_->NowUs() - last_kick_us_ > kWatchdogTimeout_us;
+  }
 
  private:
+  const ManualTick* tick_;
+  std::uint64_t last_kick_us_ = 0;
   std::uint32_t kicks_ = 0;
+  std::uint32_t bites_ = 0;
+  ResetCause reset_cause_ = ResetCause::kPowerOn;
 };
 
 template <std::size_t kBytes>
@@ -125,7 +160,7 @@ struct MemoryBoard {
   MemoryCan<> can;
   ManualTick tick;
   MemorySolenoids solenoids;
-  CountingWatchdog watchdog;
+  WindowedWatchdog watchdog{tick};
   MemoryNv<kMemoryNvBytes> nv;
 };
 static_assert(IsBoard<MemoryBoard>(), "MemoryBoard satisfies hal/board.hpp");

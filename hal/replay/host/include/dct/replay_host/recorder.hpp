@@ -24,6 +24,7 @@
 #include "dct/hal/can_frame.hpp"
 #include "dct/hal/solenoid_driver.hpp"
 #include "dct/hal/status.hpp"
+#include "dct/hal/watchdog.hpp"
 #include "dct/replay/format.hpp"
 #include "dct/replay/step.hpp"
 
@@ -130,6 +131,8 @@ class RecordingWatchdog {
     inner_.Kick();
     rec_.WatchdogKick();
   }
+  // Replay boards answer kPowerOn (replay_board.hpp): a recording starts at power-on.
+  [[nodiscard]] hal::ResetCause LastResetCause() const { return inner_.LastResetCause(); }
 
  private:
   Inner& inner_;

@@ -17,6 +17,7 @@
 #include "dct/hal/frame_queue.hpp"
 #include "dct/hal/solenoid_driver.hpp"
 #include "dct/hal/status.hpp"
+#include "dct/hal/watchdog.hpp"
 
 namespace dct::sil {
 
@@ -75,6 +76,8 @@ class SilSolenoids {
 class SilWatchdog {
  public:
   void Kick() { ++kicks_; }
+  // The TCU process starts as a power-on does (an ECUReset restarts inside the process).
+  [[nodiscard]] hal::ResetCause LastResetCause() const { return hal::ResetCause::kPowerOn; }
   [[nodiscard]] std::uint64_t kicks() const { return kicks_; }
 
  private:

@@ -19,6 +19,7 @@ target_link_libraries(dct_catalogue INTERFACE dct_hal)
 
 if(NOT CMAKE_CROSSCOMPILING AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/host/CMakeLists.txt)
   add_subdirectory(host)
+  target_link_libraries(dct_hal INTERFACE dct_assert_abort)  # DCT_ASSERT's host handler
 endif()
 
 # In-memory backends for tests (firmware work).

@@ -28,8 +28,9 @@ endif()
 
 set(_common ${CMAKE_CURRENT_SOURCE_DIR}/common)
 add_library(dct_board_runtime OBJECT
-  common/startup.cpp common/semihosting.cpp common/console.cpp)
+  common/startup.cpp common/semihosting.cpp common/console.cpp common/assert_handler.cpp)
 target_include_directories(dct_board_runtime PUBLIC ${_common})
+target_link_libraries(dct_board_runtime PRIVATE dct_hal)  # dct/hal/assert.hpp
 target_compile_options(dct_board_runtime PRIVATE -fcallgraph-info=su)
 dct_set_warnings(dct_board_runtime)
 

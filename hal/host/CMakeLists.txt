@@ -28,6 +28,12 @@ target_compile_definitions(dct_hal_host PRIVATE MSGPACK_NO_BOOST)
 target_compile_features(dct_hal_host PUBLIC cxx_std_20)
 dct_set_warnings(dct_hal_host)
 
+# The host builds' DCT_ASSERT handler (dct/hal/assert.hpp): file, line, condition, abort().
+# Every host user of dct_hal links it (hal/CMakeLists.txt); cross builds link the board's.
+add_library(dct_assert_abort STATIC src/assert_abort.cpp)
+target_include_directories(dct_assert_abort PRIVATE ${PROJECT_SOURCE_DIR}/hal/include)
+dct_set_warnings(dct_assert_abort)
+
 # dct-dbc: the catalogue as a DBC file (docs/dct.dbc). The writer is a library so the unit
 # test can compare its output with the committed file.
 add_library(dct_dbc_writer STATIC tools/dbc/dbc_writer.cpp tools/dbc/markdown_tables.cpp

@@ -114,3 +114,14 @@ dct_set_warnings(firmware_param_table)
 dct_add_gtest(firmware_docs_test firmware SOURCES docs_test.cpp LIBS dct_firmware_headers)
 target_compile_definitions(firmware_docs_test PRIVATE
   DCT_CONTROLLER_DOC="${PROJECT_SOURCE_DIR}/docs/controller.md")
+
+# DCT_ASSERT's compile-time half: Lit<Q<F>> of a value outside Q<F> does not compile; the same
+# file with a literal that fits does (so the failing compile fails for that reason).
+set(_lit_cmd ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only
+    -I${PROJECT_SOURCE_DIR}/firmware/include -I${PROJECT_SOURCE_DIR}/hal/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/lit_out_of_range.cpp)
+add_test(NAME firmware_lit_out_of_range_does_not_compile COMMAND ${_lit_cmd})
+set_tests_properties(firmware_lit_out_of_range_does_not_compile PROPERTIES LABELS firmware
+  PASS_REGULAR_EXPRESSION "LiteralOutOfRange")
+add_test(NAME firmware_lit_in_range_compiles COMMAND ${_lit_cmd} -DDCT_LITERAL_FITS)
+set_tests_properties(firmware_lit_in_range_compiles PROPERTIES LABELS firmware)

@@ -199,6 +199,15 @@ TYPED_TEST(ApplicationTest, APowerOnStartPassesTheResetCauseTest) {
       << "the test ran at Init";
 }
 
+// A clutch index other than 0 or 1 is a programmer error: DCT_ASSERT's handler names it
+// (the host handler aborts), it is never mapped to clutch 2's value.
+TYPED_TEST(ApplicationTest, ABadClutchIndexIsAnAssertNotClutchTwo) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  EXPECT_DEATH(static_cast<void>(this->app.clutch_torque_target(2)),
+               "DCT_ASSERT failed at .*application.hpp:[0-9]+: clutch == 0 \\|\\| clutch == 1");
+  EXPECT_DEATH(static_cast<void>(this->app.current_command_uA(-1)), "DCT_ASSERT failed");
+}
+
 // The memory watchdog itself: a kick inside the window or after the timeout is a bite, and
 // no kick for longer than the timeout is expired (what a target would reset on).
 TEST(WindowedWatchdog, EarlyAndLateKicksBite) {

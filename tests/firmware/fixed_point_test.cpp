@@ -45,10 +45,15 @@ TEST(FixedPoint, CastSaturatesWhenTheTargetRangeIsSmaller) {
   EXPECT_EQ(Cast<Q<16>>(Q16::Max() * Q16::Lowest()).raw(), fx::kRawMin);
 }
 
-TEST(FixedPoint, LiteralsRoundAndSaturate) {
+TEST(FixedPoint, LiteralsRoundAndOutOfRangeIsAnAssert) {
   EXPECT_EQ(Lit<Q16>(1.0 / 65536.0 * 0.5).raw(), 1);  // half an LSB rounds up
-  EXPECT_EQ(Lit<Q16>(1e9).raw(), fx::kRawMax);
-  EXPECT_EQ(Lit<Q16>(-1e9).raw(), fx::kRawMin);
+  // Outside the format: no compile in a constant expression (firmware_lit_out_of_range_
+  // does_not_compile), DCT_ASSERT at run time, never a silently saturated constant.
+  volatile double too_big = 1e9;
+  EXPECT_DEATH(static_cast<void>(Lit<Q16>(too_big)),
+               "DCT_ASSERT failed at .*arithmetic.hpp:[0-9]+: Lit<Q<F>>: the literal is outside");
+  volatile double too_small = -1e9;
+  EXPECT_DEATH(static_cast<void>(Lit<Q16>(too_small)), "DCT_ASSERT failed");
 }
 
 TEST(FixedPoint, DivisionScalesSaturatesAndDefinesDivideByZero) {

@@ -40,6 +40,7 @@
 
 #include "dct/bytes/little_endian.hpp"
 #include "dct/can/messages.hpp"
+#include "dct/hal/assert.hpp"
 #include "dct/hal/board.hpp"
 #include "dct/hal/status.hpp"
 #include "dct/tcu/adaptation.hpp"
@@ -100,11 +101,14 @@ class Application {
   [[nodiscard]] LaunchMode mode() const { return ctl_.state().mode; }
   [[nodiscard]] std::uint8_t diagnostic() const { return diagnostic_; }
   [[nodiscard]] bool fault_latched() const { return fault_latched_; }
+  // clutch: 0 or 1 (anything else is a programmer error: DCT_ASSERT).
   [[nodiscard]] typename A::Torque clutch_torque_target(int clutch) const {
-    return ctl_.state().clutch_torque[clutch == 0 ? 0 : 1];
+    DCT_ASSERT(clutch == 0 || clutch == 1);
+    return ctl_.state().clutch_torque[clutch];
   }
   [[nodiscard]] std::uint32_t current_command_uA(int clutch) const {
-    return current_uA_[clutch == 0 ? 0 : 1];
+    DCT_ASSERT(clutch == 0 || clutch == 1);
+    return current_uA_[clutch];
   }
   [[nodiscard]] typename A::Ratio throttle_request() const { return ctl_.state().throttle; }
   [[nodiscard]] bool throttle_request_active() const { return ctl_.state().throttle_active; }

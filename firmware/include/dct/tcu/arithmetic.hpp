@@ -8,7 +8,7 @@
 //   FixedArith  every signal a saturating fx::Q<F>, F chosen per signal below.
 //
 // Generic operations used by the algorithms (identical call sites for both):
-//   Lit<T>(double)        a constant (constexpr locals only)
+//   Lit<T>(double)        a constant (constexpr locals only); outside Q<F>: no compile
 //   Cast<T>(x)            rescale to T (identity in float), saturating in fixed point
 //   Div<T>(a, b)          a / b in T; b == 0 returns 0
 //   Abs, Min, Max, Clamp  ordinary meaning
@@ -24,6 +24,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "dct/hal/assert.hpp"
 #include "dct/tcu/fixed_point.hpp"
 
 namespace dct::tcu {
@@ -77,6 +78,10 @@ namespace detail {
 constexpr std::int64_t RoundToInt64(double v) {
   return static_cast<std::int64_t>(v >= 0 ? v + 0.5 : v - 0.5);
 }
+// Not constexpr on purpose: Lit<Q<F>> of a value outside Q<F> fails to compile.
+[[noreturn]] inline void LiteralOutOfRange() {
+  dct_assert_failed(__FILE__, __LINE__, "Lit<Q<F>>: the literal is outside the format's range");
+}
 constexpr double Pow2(int n) {
   double p = 1.0;
   for (int i = 0; i < n; ++i) p *= 2.0;
@@ -91,8 +96,11 @@ template <class T>
   } else {
     static_assert(fx::IsQ<T>::value, "Lit<T>: float or fx::Q<F>");
     const double r = v * detail::Pow2(T::kFracBits);
-    if (r >= static_cast<double>(fx::kRawMax)) return T::Max();
-    if (r <= static_cast<double>(fx::kRawMin)) return T::Lowest();
+    // Out of the format's range: in a constant expression the call below does not compile
+    // (it is not constexpr); evaluated at run time it is a DCT_ASSERT.
+    if (r >= static_cast<double>(fx::kRawMax) || r <= static_cast<double>(fx::kRawMin)) {
+      detail::LiteralOutOfRange();
+    }
     return T::FromRaw(static_cast<std::int32_t>(detail::RoundToInt64(r)));
   }
 }

@@ -13,7 +13,8 @@
 //                                     bits are dropped, saturating to the Q<G> range.
 //   Div<Q<G>>(Q<A>, Q<B>)             raw = round-toward-zero(a * 2^(G+B-A) / b), saturated;
 //                                     b == 0 returns 0 (callers validate divisors first).
-//   Lit<Q<F>>(double)                 round to nearest, saturated; use only in constant
+//   Lit<Q<F>>(double)                 round to nearest; out of range does not compile; use only in
+//   constant
 //                                     expressions (constexpr locals), so no double math runs.
 // Mixing formats without a Cast does not compile: that is the point of the type.
 // Freestanding C++17: no UB on any input (no signed overflow, no shift of negative values).

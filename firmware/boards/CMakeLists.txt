@@ -53,7 +53,7 @@ function(dct_board_image name)
   endforeach()
   add_custom_command(TARGET ${image} POST_BUILD
     COMMAND ${DCT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_budgets.py
-            --elf $<TARGET_FILE:${image}> --size-tool ${CMAKE_SIZE}
+            --elf $<TARGET_FILE:${image}> --size-tool ${CMAKE_SIZE} --nm-tool ${CMAKE_NM}
             --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${image}.dir
             --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/dct_board_runtime.dir ${ci_args}
             --flash-budget ${DCT_FLASH_BUDGET_BYTES} --ram-budget ${DCT_RAM_BUDGET_BYTES}

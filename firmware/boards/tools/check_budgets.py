@@ -6,7 +6,9 @@ files (-fcallgraph-info=su, one .ci per object), and fails (exit 1) when flash, 
 stack reservation is exceeded. Writes the figures as JSON for tests/mcu and docs/porting.md.
 
   flash = every allocated section loaded into FLASH (.isr_vector .text .ARM.* *_array .data)
-  ram   = .data + .bss + .stack (the stack is reserved in the linker script)
+  ram   = .data + .bss + .stack (the stack is reserved in the linker script); with --nm-tool
+          the report lists RAM by symbol (where it goes: the firmware's Application object
+          versus the image's harness buffers)
   stack = the deepest call chain from the roots (Reset_Handler and the other handlers):
           sum of static frames along it; a call out of the compiled objects (libgcc, newlib)
           costs EXTERNAL_CALL_BYTES, an indirect call fails the check (cannot be bounded),
@@ -31,6 +33,18 @@ def section_sizes(size_tool, elf):
         if len(parts) == 3 and parts[1].isdigit() and parts[0].startswith("."):
             sizes[parts[0]] = int(parts[1])
     return sizes
+
+
+def ram_symbols(nm_tool, elf):
+    """Where RAM goes: every .data / .bss object, largest first (demangled name, bytes)."""
+    out = subprocess.run([nm_tool, "-C", "-S", "--size-sort", elf], check=True,
+                         capture_output=True, text=True).stdout
+    symbols = []
+    for line in out.splitlines():
+        parts = line.split(maxsplit=3)
+        if len(parts) == 4 and parts[2] in "bBdD":
+            symbols.append({"name": parts[3], "bytes": int(parts[1], 16)})
+    return sorted(symbols, key=lambda x: (-x["bytes"], x["name"]))
 
 
 def parse_callgraph(ci_files):
@@ -98,6 +112,7 @@ def main():
     ap.add_argument("--flash-budget", type=int, required=True, help="bytes")
     ap.add_argument("--ram-budget", type=int, required=True, help="bytes")
     ap.add_argument("--report", required=True, help="JSON output")
+    ap.add_argument("--nm-tool", help="arm-none-eabi-nm: adds RAM by symbol to the report")
     args = ap.parse_args()
 
     print(subprocess.run([args.size_tool, args.elf], check=True, capture_output=True,
@@ -121,12 +136,18 @@ def main():
               "stack_reserved_bytes": stack_reserved, "stack_worst_bytes": stack,
               "stack_worst_path": path, "flash_budget_bytes": args.flash_budget,
               "ram_budget_bytes": args.ram_budget, "callgraph_files": len(ci_files)}
+    if args.nm_tool:
+        report["ram_symbols"] = ram_symbols(args.nm_tool, args.elf)
     with open(args.report, "w", encoding="utf-8") as f:
         json.dump(report, f, indent=2)
 
     name = args.elf.rsplit("/", 1)[-1]
     print(f"{name}: flash {flash} B of {args.flash_budget}, RAM {ram} B of {args.ram_budget} "
           f"(stack reserve {stack_reserved}), worst stack {stack} B via {' > '.join(path[:8])}")
+    if args.nm_tool:
+        top = ", ".join(f"{x['name']} {x['bytes']}" for x in report["ram_symbols"][:5])
+        print(f"{name}: RAM by symbol (largest 5 of {len(report['ram_symbols'])}): {top}; "
+              f"stack reserve {stack_reserved} for a worst {stack}")
     errors = []
     if flash > args.flash_budget:
         errors.append(f"flash {flash} B exceeds the budget of {args.flash_budget} B")

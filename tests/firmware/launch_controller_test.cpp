@@ -340,6 +340,8 @@ TYPED_TEST(LaunchTest, LockedHoldsWithMarginAndHandsTheThrottleBackWithoutAStep)
   this->RunUntil(Phase::kSync, 200);
   this->RunUntil(Phase::kLocked, 500);
   ASSERT_EQ(this->phase(), Phase::kLocked);
+  // The throttle as the ECU reports it (the comfort torque hold hands back from it).
+  this->in.throttle_position = Lit<typename TypeParam::Ratio>(0.5);
   this->in.pedal = Lit<typename TypeParam::Ratio>(0.8);  // pedal moved: the throttle follows
   double last = ToDouble(this->ctl.state().throttle);
   bool was_active = this->ctl.state().throttle_active;
@@ -354,6 +356,99 @@ TYPED_TEST(LaunchTest, LockedHoldsWithMarginAndHandsTheThrottleBackWithoutAStep)
   EXPECT_NEAR(last, 0.8, 0.005);
   this->Run(3000);  // hold capacity: 1.3 * 150 + 40 = 235 Nm
   EXPECT_NEAR(this->torque(0), 1.3 * 150 + 40, 0.01);
+}
+
+// Comfort torque hold (docs/controller.md): after lock-up a 'set' request at the lock-up
+// torque for ComfortTorqueHoldTime_s, whatever the estimate does meanwhile; then none, and the
+// throttle handed back from the reported throttle at ComfortHandbackRate_per_s.
+TYPED_TEST(LaunchTest, ComfortHoldsTheLockUpTorqueThenHandsBackSlowly) {
+  using Ratio = typename TypeParam::Ratio;
+  this->Launch();
+  this->Set(190, 190, 190, 150, 0.5, false);
+  this->in.throttle_position = Lit<Ratio>(0.5);
+  this->RunUntil(Phase::kSync, 200);
+  this->RunUntil(Phase::kLocked, 500);
+  ASSERT_EQ(this->phase(), Phase::kLocked);
+  this->in.engine_torque = Lit<typename TypeParam::Torque>(120);  // would fall with speed
+  this->in.throttle_position = Lit<Ratio>(0.7);                   // the ECU opened the throttle
+  const int hold_ms = 2500;                                       // the default hold time
+  this->Run(hold_ms - 20);
+  EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kSet);
+  EXPECT_NEAR(ToDouble(this->ctl.state().torque_request), 150.0, 1e-3);
+  EXPECT_TRUE(this->ctl.state().throttle_active);
+  this->Run(40);
+  EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kNone);
+  ASSERT_TRUE(this->ctl.state().throttle_active);
+  double last = ToDouble(this->ctl.state().throttle);
+  EXPECT_GT(last, 0.69);  // from the reported throttle, not from the pedal
+  const double step = ToDouble(this->p.comfort_handback_step);
+  EXPECT_NEAR(step, 0.003, 1e-6);  // 0.3 /s per 10 ms
+  int runs = 0;
+  while (this->ctl.state().throttle_active && runs < 200) {
+    this->Run(10);
+    const double now = ToDouble(this->ctl.state().throttle);
+    // the last run also closes the gap left under the release tolerance (as the baseline's)
+    const double bound =
+        this->ctl.state().throttle_active ? step : step + ToDouble(this->p.handback_tolerance);
+    EXPECT_LE(std::abs(now - last), bound + 1e-6);
+    EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kNone);
+    last = now;
+    ++runs;
+  }
+  EXPECT_FALSE(this->ctl.state().throttle_active);
+  EXPECT_GT(runs, 60);  // 0.2 of throttle at 0.003 per run
+}
+
+TYPED_TEST(LaunchTest, ComfortTorqueHoldEndsOnAPedalMoveAndNotAtFullPedal) {
+  using Ratio = typename TypeParam::Ratio;
+  this->Launch();
+  this->Set(190, 190, 190, 150, 0.5, false);
+  this->in.throttle_position = Lit<Ratio>(0.5);
+  this->RunUntil(Phase::kSync, 200);
+  this->RunUntil(Phase::kLocked, 500);
+  ASSERT_EQ(this->phase(), Phase::kLocked);
+  this->Run(20);
+  EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kSet);
+  this->in.pedal = Lit<Ratio>(0.2);  // the driver lifts: no torque above what he asks for
+  this->Run(10);  // the hold ends and the hand-back takes its first step at the baseline rate
+  EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kNone);
+  const double step = ToDouble(this->p.handback_step);
+  EXPECT_NEAR(ToDouble(this->ctl.state().throttle), 0.5 - step, 1e-6);
+  this->Run(10);
+  EXPECT_NEAR(ToDouble(this->ctl.state().throttle), 0.5 - 2.0 * step, 1e-6);
+
+  LaunchController<TypeParam> full;  // pedal over ComfortTorqueHoldPedalMax: no hold
+  full.Reset(this->p);
+  this->ctl = full;
+  this->tick_ = 0;
+  this->Set(84, 0, 84, 10, 1.0, true);
+  this->Run(100);
+  this->Set(84, 0, 84, 20, 1.0, false);
+  this->RunUntil(Phase::kSlip, 200);
+  this->Set(190, 190, 190, 150, 1.0, false);
+  this->RunUntil(Phase::kSync, 200);
+  this->RunUntil(Phase::kLocked, 500);
+  ASSERT_EQ(this->phase(), Phase::kLocked);
+  for (int i = 0; i < 50; ++i) {
+    this->Run(10);
+    EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kNone);
+  }
+}
+
+TYPED_TEST(LaunchTest, PaperBaselineNeverRequestsTorque) {
+  CalibrationBlock c = DefaultCalibration();
+  c.Set(Param::kLaunchStrategy, 0.0F);
+  this->p = DeriveParams<TypeParam>(c);
+  this->ctl.Reset(this->p);
+  this->Launch();
+  this->Set(190, 190, 190, 150, 0.5, false);
+  this->RunUntil(Phase::kSync, 200);
+  this->RunUntil(Phase::kLocked, 500);
+  ASSERT_EQ(this->phase(), Phase::kLocked);
+  for (int i = 0; i < 300; ++i) {
+    this->Run(10);
+    EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kNone);
+  }
 }
 
 TYPED_TEST(LaunchTest, StallGuardAbortsALockedLaunch) {

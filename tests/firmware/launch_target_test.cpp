@@ -31,14 +31,14 @@ struct Case {
 constexpr LaunchMode kOne = LaunchMode::kOneClutch;
 constexpr LaunchMode kTwo = LaunchMode::kTwoClutch;
 const Case kCases[] = {
-    {"30_flat_one", 0.3, 0.0, kOne, 9.4, 4.03, 0.300, 0.072, 0.82, 1.595},
-    {"30_flat_two", 0.3, 0.0, kTwo, 8.0, 3.24, 0.319, 0.077, 1.07, 1.666},
-    {"30_grade10_one", 0.3, 0.1, kOne, 32.2, 6.42, 0.244, 0.129, 1.15, 2.040},
-    {"30_grade10_two", 0.3, 0.1, kTwo, 32.2, 5.89, 0.252, 0.134, 1.72, 2.452},
-    {"50_flat_one", 0.5, 0.0, kOne, 9.5, 4.50, 0.735, 0.069, 0.69, 1.615},
-    {"50_flat_two", 0.5, 0.0, kTwo, 8.1, 3.58, 0.709, 0.074, 0.85, 1.686},
-    {"50_grade10_one", 0.5, 0.1, kOne, 32.2, 7.02, 0.553, 0.135, 0.99, 1.791},
-    {"50_grade10_two", 0.5, 0.1, kTwo, 32.2, 6.02, 0.640, 0.140, 1.20, 2.331},
+    {"30_flat_one", 0.3, 0.0, kOne, 9.4, 4.03, 0.030, 0.072, 0.82, 1.595},
+    {"30_flat_two", 0.3, 0.0, kTwo, 8.0, 3.24, 0.024, 0.077, 1.07, 1.666},
+    {"30_grade10_one", 0.3, 0.1, kOne, 32.2, 6.42, 0.034, 0.129, 1.15, 2.040},
+    {"30_grade10_two", 0.3, 0.1, kTwo, 32.2, 5.89, 0.031, 0.134, 1.72, 2.452},
+    {"50_flat_one", 0.5, 0.0, kOne, 9.5, 4.50, 0.030, 0.069, 0.69, 1.615},
+    {"50_flat_two", 0.5, 0.0, kTwo, 8.1, 3.58, 0.035, 0.074, 0.85, 1.686},
+    {"50_grade10_one", 0.5, 0.1, kOne, 32.2, 7.02, 0.027, 0.135, 0.99, 1.791},
+    {"50_grade10_two", 0.5, 0.1, kTwo, 32.2, 6.02, 0.031, 0.140, 1.20, 2.331},
     {"100_flat_one", 1.0, 0.0, kOne, 9.6, 4.53, 0.097, 0.063, 0.69, 2.424},
     {"100_flat_two", 1.0, 0.0, kTwo, 8.1, 3.58, 0.097, 0.068, 0.85, 2.528},
     {"100_grade10_one", 1.0, 0.1, kOne, 32.2, 7.10, 0.136, 0.139, 1.00, 2.699},
@@ -87,20 +87,41 @@ TEST_P(LaunchTarget, ComfortStrategyMeetsItsBounds) {
 // The paper's strategy fails the bounds: the response delay on every launch, the peak jerk on
 // every flat launch (on the grade the peak is set by the roll-back at the brake release:
 // 32.2..35.8 in the baseline, 32.2..32.9 with the arrest), the RMS jerk on every launch but
-// 100_grade10_one (7.58 against a bound of 1.1 x 7.10 = 7.81). The p2p, friction-work, lock-time,
-// stall and pressure bounds are met by the baseline in some or all cases: they guard regressions
-// only (docs/controller.md).
+// 100_grade10_one (7.58 against a bound of 1.1 x 7.10 = 7.81), the post-lock-up p2p on every
+// launch (0.181..0.716 against 0.15). The friction-work, lock-time, stall and pressure bounds are
+// met by the baseline in some or all cases: they guard regressions only (docs/controller.md).
 TEST_P(LaunchTarget, PaperBaselineFailsTheBounds) {
   const Case& c = GetParam();
   const LaunchFigures f = RunLaunchCase(c, Strategy::kPaperBaseline);
   ASSERT_TRUE(f.comfort.response_delay_s.has_value());
   EXPECT_GT(*f.comfort.response_delay_s, Bound(0.150, c.delay_s));
+  ASSERT_TRUE(f.comfort.post_lockup_accel_p2p_m_s2.has_value());
+  EXPECT_GT(*f.comfort.post_lockup_accel_p2p_m_s2, Bound(0.15, c.p2p));
   if (c.grade == 0.0) {
     EXPECT_GT(f.comfort.peak_jerk_filtered_m_s3, Bound(PeakJerkTarget(c), c.peak_jerk));
   }
   if (std::string(c.name) != "100_grade10_one") {
     EXPECT_GT(f.comfort.rms_jerk_filtered_m_s3, Bound(4.0, c.rms_jerk));
   }
+}
+
+// The post-lock-up torque hold is what meets the p2p target at part load: without it (hold
+// time 0) the engine torque falls with speed at constant pedal and the p2p is 0.25..0.75 m/s^2
+// on the 8 launches at 30 and 50 % pedal. (At 100 % pedal there is no hold: the comfort p2p is
+// 0.082..0.137 m/s^2 without it.)
+TEST(TorqueHold, WithoutItPartLoadFailsTheP2pBound) {
+  CalibrationBlock calibration = WithStrategy(Strategy::kComfort);
+  calibration.Set(Param::kComfortTorqueHoldTime_s, 0.0F);
+  int part_load = 0;
+  for (const Case& c : kCases) {
+    if (c.pedal > 0.75) continue;
+    ++part_load;
+    const LaunchFigures f =
+        MeasureLaunch(StandardLaunch(std::string("launch_") + c.name, calibration));
+    ASSERT_TRUE(f.comfort.post_lockup_accel_p2p_m_s2.has_value()) << c.name;
+    EXPECT_GT(*f.comfort.post_lockup_accel_p2p_m_s2, Bound(0.15, c.p2p)) << c.name;
+  }
+  EXPECT_EQ(part_load, 8);
 }
 
 std::string Name(const ::testing::TestParamInfo<Case>& info) {

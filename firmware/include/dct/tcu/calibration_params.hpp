@@ -139,4 +139,14 @@
     "slip-phase RMS tracking error (< 12 kPa, launch_table) and under a dead sensor's error]")     \
   X(kPressurePlausibleTime_s, "s", 0.001, 1, 0.05,                                                 \
     "comfort: persistence of the implausible error before the fallback [assumed, because "         \
-    "longer than the 40 ms pressure step the loop must make]")
+    "longer than the 40 ms pressure step the loop must make]")                                     \
+  X(kComfortTorqueHoldTime_s, "s", 0, 5, 2.5,                                                      \
+    "comfort: after lock-up the engine torque is held at its lock-up value by a 'set' request "    \
+    "for this long, so the wheel torque does not fall with the part-load torque curve as the "     \
+    "engine speeds up; 0 = off [tuned, launch_table]")                                             \
+  X(kComfortTorqueHoldPedalMax, "1", 0, 1, 0.9,                                                    \
+    "comfort: the torque hold only below this pedal [assumed, because at full pedal the driver "   \
+    "asks for all the engine gives and the wide-open-throttle torque does not fall]")              \
+  X(kComfortHandbackRate_per_s, "1/s", 0.05, 20, 0.3,                                              \
+    "comfort: throttle ramp from the hold's throttle to the pedal after the torque hold (slow: "   \
+    "the throttle gap is a wheel torque step) [tuned, launch_table]")

@@ -85,6 +85,9 @@ struct ControllerParams {
   typename PressurePi::Gains pressure_pi{};
   typename A::Pressure pressure_plausible_error{};
   std::uint32_t pressure_plausible_ticks = 0;
+  std::uint32_t torque_hold_runs = 0;  // 10 ms strategy runs of the post-lock-up torque hold
+  typename A::Ratio torque_hold_pedal_max{};
+  typename A::Ratio comfort_handback_step{};  // per 10 ms tick
 };
 
 namespace params_detail {
@@ -113,6 +116,11 @@ void DeriveComfortParams(const CalibrationBlock& c, ControllerParams<A>& r) {
   r.pressure_plausible_error =
       FromFloat<typename A::Pressure>(c.Get(Param::kPressurePlausibleError_Pa));
   r.pressure_plausible_ticks = params_detail::Ticks(c.Get(Param::kPressurePlausibleTime_s));
+  r.torque_hold_runs =
+      params_detail::Ticks(c.Get(Param::kComfortTorqueHoldTime_s) * (dt / kStrategyTaskPeriod_s));
+  r.torque_hold_pedal_max = FromFloat<typename A::Ratio>(c.Get(Param::kComfortTorqueHoldPedalMax));
+  r.comfort_handback_step = FromFloat<typename A::Ratio>(c.Get(Param::kComfortHandbackRate_per_s) *
+                                                         kStrategyTaskPeriod_s);
 }
 
 // Builds the parameters from a block that passed ValidateCalibration.

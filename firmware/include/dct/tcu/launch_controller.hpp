@@ -77,6 +77,11 @@ struct ControllerState {
   bool throttle_active = false;
   TorqueRequestType torque_request_type = TorqueRequestType::kNone;  // engine intervention
   Torque torque_request{};                                           // Nm, net engine torque
+  // comfort: engine torque held after lock-up ('set' request)
+  bool torque_hold = false;
+  bool handback_slow = false;             // the hold ended by time: hand back at the comfort rate
+  std::uint32_t torque_hold_runs = 0;     // 10 ms runs since lock-up
+  typename A::Ratio torque_hold_pedal{};  // pedal at lock-up: a change ends the hold
 };
 
 template <class A>

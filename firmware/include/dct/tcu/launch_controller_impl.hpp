@@ -63,6 +63,10 @@ inline constexpr double kPrefillTrimKi_per_s = 10.0;
 // far below the kiss point it ends (tuned on the bench's launches).
 inline constexpr double kStrokeBoost_Pa = 45.0e3;
 inline constexpr double kStrokeBoostUntil_Pa = 2.0e3;
+// Comfort torque hold after lock-up: a pedal move of more than 0.05 from its value at lock-up
+// ends the hold (the driver asks for something else). Assumed, because well above the pedal
+// signal's resolution and small against a deliberate pedal change.
+inline constexpr double kTorqueHoldPedalBand = 0.05;
 
 inline constexpr LaunchMode EffectiveMode(std::uint8_t request, LaunchMode calibration) {
   if (request == can::Raw(LaunchMode::kOneClutch)) return LaunchMode::kOneClutch;
@@ -152,6 +156,12 @@ void LaunchController<A>::StrategyStep(const SensorInputs<A>& in, const Controll
 template <class A>
 void LaunchController<A>::Throttle(const SensorInputs<A>& in, const ControllerParams<A>& p) {
   using Ratio = typename A::Ratio;
+  if (s_.phase != Phase::kLocked) {  // the torque hold is only ever a locked-phase request
+    s_.torque_hold = false;
+    s_.handback_slow = false;
+    s_.torque_request_type = TorqueRequestType::kNone;
+    s_.torque_request = Torque{};
+  }
   switch (s_.phase) {
     case Phase::kFill:
     case Phase::kSlip:
@@ -166,13 +176,33 @@ void LaunchController<A>::Throttle(const SensorInputs<A>& in, const ControllerPa
       s_.throttle_active = true;
       break;
     }
-    case Phase::kLocked:
+    case Phase::kLocked: {
+      if (s_.torque_hold) {
+        // Comfort torque hold after lock-up: the ECU holds the lock-up torque (set) while the
+        // engine speeds up; the throttle request follows the throttle, so the hand-back below
+        // starts where the hold left the throttle. A pedal change ends the hold at once.
+        // The hold's end by time hands back slowly (the throttle gap is a wheel torque step);
+        // a pedal move hands back at the baseline's rate (the driver asked for it).
+        constexpr Ratio kPedalBand = Lit<Ratio>(lc_detail::kTorqueHoldPedalBand);
+        ++s_.torque_hold_runs;
+        const bool pedal_moved = Abs(in.pedal - s_.torque_hold_pedal) > kPedalBand;
+        s_.torque_hold = s_.torque_hold_runs <= p.torque_hold_runs && !pedal_moved;
+        s_.handback_slow = !pedal_moved;
+        s_.throttle = in.throttle_position;
+        s_.throttle_active = true;
+        s_.torque_request_type =
+            s_.torque_hold ? TorqueRequestType::kSet : TorqueRequestType::kNone;
+        if (s_.torque_hold) break;
+        s_.torque_request = Torque{};
+      }
+      const Ratio step = s_.handback_slow ? p.comfort_handback_step : p.handback_step;
       if (s_.throttle_active) {  // hand back: ramp to the pedal, then release the request
-        s_.throttle += Clamp(in.pedal - s_.throttle, -p.handback_step, p.handback_step);
+        s_.throttle += Clamp(in.pedal - s_.throttle, -step, step);
         if (Abs(in.pedal - s_.throttle) <= p.handback_tolerance) s_.throttle_active = false;
       }
       if (!s_.throttle_active) s_.throttle = in.pedal;
       break;
+    }
     case Phase::kReady:
     case Phase::kAbort:
       s_.throttle = in.pedal;
@@ -516,6 +546,12 @@ void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerPa
   Enter(Phase::kLocked);
   s_.clutch_torque[1] = Torque{};
   s_.engaged[1] = false;
+  // Comfort: hold the engine torque at its lock-up value (the ECU's latest estimate), part
+  // load only (Throttle, locked).
+  s_.torque_hold = comfort(p) && p.torque_hold_runs > 0U && in.pedal < p.torque_hold_pedal_max;
+  s_.torque_hold_runs = 0;
+  s_.torque_hold_pedal = in.pedal;
+  s_.torque_request = s_.engine_torque;
 }
 
 // Locked: clutch 1 capacity ramps to margin * max(T_e, 0) + offset; clutch 2 open.

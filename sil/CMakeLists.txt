@@ -20,6 +20,7 @@ add_library(dct_sil_core STATIC
   core/src/tcu_runner.cpp
   core/src/progress.cpp
   core/src/observer.cpp
+  core/src/crash_safe_file.cpp
   core/src/launch_figures.cpp)
 target_include_directories(dct_sil_core PUBLIC core/include)
 target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host dct_plant_profile

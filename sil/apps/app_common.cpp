@@ -2,13 +2,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
+#include "dct/can/values.hpp"
 #include "dct/hal_host/address.hpp"
 #include "dct/hal_host/input_file.hpp"
+#include "dct/sil/crash_safe_file.hpp"
 #include "exit_codes.hpp"
 
 namespace dct::sil::app {
@@ -138,6 +141,26 @@ bool CheckOutputFile(const std::string& program, const char* option, const std::
   return false;
 }
 
+std::string DescribeSafeState(const nlohmann::json& state) {
+  if (!state.is_object()) return "nothing recorded";
+  const auto number = [&](const char* key) {
+    const auto it = state.find(key);
+    return it != state.end() && it->is_number() ? it->get<double>() : -1.0;
+  };
+  char text[160];
+  std::snprintf(text, sizeof text, "phase %.0f%s, %s, diagnostic 0x%02X", number("phase"),
+                number("phase") == static_cast<double>(can::LaunchPhase::kSafe) ? " (safe)" : "",
+                state.value("fault_latched", false) ? "fault latched" : "no fault latched",
+                static_cast<unsigned>(std::max(0.0, number("diagnostic"))));
+  std::string s = text;
+  if (number("solenoid1_current_A") >= 0.0 && number("solenoid2_current_A") >= 0.0) {
+    std::snprintf(text, sizeof text, ", solenoid currents %g / %g A", number("solenoid1_current_A"),
+                  number("solenoid2_current_A"));
+    s += text;
+  }
+  return s;
+}
+
 nlohmann::json ReadJsonFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) return nullptr;
@@ -152,10 +175,7 @@ bool MergeJsonFile(const std::string& path, const nlohmann::json& extra, std::st
     return false;
   }
   m.update(extra);
-  std::ofstream out(path);
-  out << m.dump(2) << '\n';
-  if (!out) error = path + ": write failed";
-  return static_cast<bool>(out);
+  return WriteFileAtomically(path, m.dump(2) + '\n', error);
 }
 
 }  // namespace dct::sil::app

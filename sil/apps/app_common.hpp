@@ -66,6 +66,10 @@ constexpr std::uintmax_t kMaxScenarioBytes = std::uintmax_t{1} << 20U;
 [[nodiscard]] bool CheckOutputFile(const std::string& program, const char* option,
                                    const std::string& path);
 
+// "phase 6 (safe), fault latched, diagnostic 0x11, solenoid currents 0 / 0 A" from a
+// metrics "peer_lost" or "tcu_last_state" object.
+[[nodiscard]] std::string DescribeSafeState(const nlohmann::json& state);
+
 // Reads a JSON file; null when it is missing or not JSON.
 [[nodiscard]] nlohmann::json ReadJsonFile(const std::string& path);
 

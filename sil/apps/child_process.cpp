@@ -4,6 +4,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstring>
 #include <thread>
 
@@ -48,18 +49,44 @@ int PollExit(pid_t pid) {
   return waitpid(pid, &status, WNOHANG) == pid ? StatusCode(status) : -1;
 }
 
-int Stop(pid_t pid, int signal, std::chrono::milliseconds grace) {
-  kill(pid, signal);
-  const auto deadline = std::chrono::steady_clock::now() + grace;
-  while (std::chrono::steady_clock::now() < deadline) {
+int WaitExit(pid_t pid, std::chrono::milliseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  for (;;) {
     const int code = PollExit(pid);
-    if (code >= 0) return code;
+    if (code >= 0 || std::chrono::steady_clock::now() >= deadline) return code;
     std::this_thread::sleep_for(kChildPoll);
   }
+}
+
+int Stop(pid_t pid, int signal, std::chrono::milliseconds grace) {
+  kill(pid, signal);
+  kill(pid, SIGCONT);  // a stopped child would never see the signal
+  const int code = WaitExit(pid, grace);
+  if (code >= 0) return code;
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
   return StatusCode(status);
+}
+
+std::string DescribeStatus(int status_code) {
+  if (status_code < 128) return "exit status " + std::to_string(status_code);
+  const int sig = status_code - 128;
+  const char* name = strsignal(sig);
+  return "killed by signal " + std::to_string(sig) +
+         (name != nullptr ? std::string(" (") + name + ")" : "");
+}
+
+bool IsStopped(pid_t pid) {
+  char buffer[512] = {};
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (f == nullptr) return false;
+  const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, f);
+  std::fclose(f);
+  const std::string stat(buffer, n);
+  const std::size_t close = stat.rfind(')');  // the name may hold spaces and parentheses
+  return close != std::string::npos && close + 2 < stat.size() &&
+         (stat[close + 2] == 'T' || stat[close + 2] == 't');
 }
 
 }  // namespace dct::sil::app

@@ -16,7 +16,17 @@ namespace dct::sil::app {
 // The child's status code if it has exited (its exit code, or 128 + signal); -1 if not yet.
 [[nodiscard]] int PollExit(pid_t pid);
 
-// Sends `signal`, waits up to `grace` for the child, then SIGKILLs it. Returns its status code.
+// Sends `signal` (and SIGCONT, so a stopped child gets it), waits up to `grace` for the
+// child, then SIGKILLs it. Returns its status code.
 int Stop(pid_t pid, int signal, std::chrono::milliseconds grace);
+
+// Waits up to `limit` for the child to exit by itself; its status code, or -1.
+[[nodiscard]] int WaitExit(pid_t pid, std::chrono::milliseconds limit);
+
+// "exit status 1" or "killed by signal 9 (Killed)".
+[[nodiscard]] std::string DescribeStatus(int status_code);
+
+// True when the process is stopped (SIGSTOP, SIGTSTP: state T in /proc/PID/stat).
+[[nodiscard]] bool IsStopped(pid_t pid);
 
 }  // namespace dct::sil::app

@@ -61,6 +61,10 @@ int Run(int argc, char** argv) {
                             &app::g_stop};
   app::InstallStopHandlers();
   const RunOutcome r = RunPlantProcess(config, *t.transport);
+  if (!r.notice.empty()) {
+    std::fprintf(stderr, "%s: %s (all in bus.log; counted in metrics.json run.lockstep)\n",
+                 kProgram, r.notice.c_str());
+  }
   if (r.code != app::kExitOk) {
     std::fprintf(stderr, "%s: %s\n", kProgram, r.message.c_str());
     return r.code;

@@ -7,6 +7,7 @@
 #include "app_common.hpp"
 #include "dct/calibration/image.hpp"
 #include "dct/hal_host/address.hpp"
+#include "dct/sil/crash_safe_file.hpp"
 #include "dct/sil/tcu/calibration_choice.hpp"
 #include "dct/sil/tcu/firmware_stepper.hpp"
 #include "dct/sil/tcu_runner.hpp"
@@ -73,16 +74,27 @@ int Run(int argc, char** argv) {
   const nlohmann::json m = TcuMetrics(r.metrics, t.transport->name(), fw.calibration_ok,
                                       StrategyName(*cal), r.ok, r.error);
   if (!o.metrics_path.empty()) {
-    std::ofstream out(o.metrics_path);
-    out << m.dump(2) << '\n';
-    if (!out) {
+    std::string write_error;
+    if (!WriteFileAtomically(o.metrics_path, m.dump(2) + '\n', write_error)) {
       std::fprintf(stderr, "%s: --metrics %s: cannot write\n", kProgram, o.metrics_path.c_str());
       return app::kExitWriteFailed;
     }
   }
+  if (const std::string notice = DescribeIntrusions(r.metrics, "the plant's"); !notice.empty()) {
+    std::fprintf(stderr,
+                 "%s: %s (dropped, never given to the firmware; counted in metrics.json "
+                 "tcu.lockstep)\n",
+                 kProgram, notice.c_str());
+  }
   if (!r.ok) {
     std::fprintf(stderr, "%s: %s\n", kProgram, r.error.c_str());
     return app::kExitRunFailed;
+  }
+  if (const auto lost = r.metrics.find("peer_lost"); lost != r.metrics.end()) {
+    std::fprintf(stderr,
+                 "%s: no plant traffic for %g s (--idle-exit): the plant is gone; the firmware "
+                 "then commanded: %s\n",
+                 kProgram, o.idle_exit_s, app::DescribeSafeState(*lost).c_str());
   }
   if (!recorded) {
     std::fprintf(stderr, "%s: --record-io: %s\n", kProgram, record_error.c_str());

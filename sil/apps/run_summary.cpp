@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "app_common.hpp"
 #include "exit_codes.hpp"
 
 namespace dct::sil::app {
@@ -119,6 +120,23 @@ std::string FormatSummary(const nlohmann::json& m, const std::string& out_dir, i
            Number(At(At(launch, "clutch2"), "friction_work_J"), "%.0f J"));
   Line(s, "faults", FaultLine(At(m, "faults")));
   Line(s, "TCU", TcuLine(At(m, "tcu")));
+  if (At(m, "outcome").is_string()) {
+    std::string ended = At(m, "outcome").get<std::string>();
+    const nlohmann::json& lost = At(m, "lost");
+    if (At(lost, "process").is_string() && At(lost, "status").is_string()) {
+      ended += ": " + At(lost, "process").get<std::string>() + " " +
+               At(lost, "status").get<std::string>();
+    }
+    Line(s, "ended", ended);
+    if (At(m, "tcu_last_state").is_object()) {
+      Line(s, "TCU last",
+           DescribeSafeState(At(m, "tcu_last_state")) + " (as " +
+               (At(At(m, "tcu_last_state"), "source") == "tcu"
+                    ? std::string("the TCU recorded it, alone")
+                    : std::string("the plant last applied it")) +
+               ")");
+    }
+  }
   Line(s, "outputs", out_dir + "/{trace.csv, bus.log, metrics.json}");
   return s;
 }

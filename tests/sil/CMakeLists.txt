@@ -53,6 +53,22 @@ if(TARGET dct-sil)
   set_tests_properties(sil_report_test PROPERTIES ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
 endif()
 
+# Outputs that stay whole when a run ends hard: kill -9 / SIGSTOP of either child, SIGINT /
+# SIGTERM of dct-sil, over UDP (private network namespace) and in-process (docs/sil.md,
+# "Outputs when a run ends early").
+if(TARGET dct-sil)
+  add_test(NAME sil_crash_outputs_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/crash_outputs_test.py -v)
+  set_tests_properties(sil_crash_outputs_test PROPERTIES LABELS sil TIMEOUT 300
+                       ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
+  # A python-can node sending frames of the plant's, the TCU's and an unknown id into a
+  # lockstep run: named on both sides, logged, and the trace unchanged (docs/sil.md).
+  add_test(NAME sil_bench_intrusion_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench_intrusion_test.py -v)
+  set_tests_properties(sil_bench_intrusion_test PROPERTIES LABELS sil TIMEOUT 300
+                       ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
+endif()
+
 # The diagnostics against python3-scapy's UDS / ISO-TP client on the UDP bus, during a
 # dct-sil run at real-time pace, in a private network namespace (docs/diagnostics.md).
 if(TARGET dct-sil)

@@ -206,5 +206,111 @@ TEST(Lockstep, NoTcuIsAClearTimeout) {
   EXPECT_NE(link.error().find("no answer from a TCU"), std::string::npos) << link.error();
 }
 
+// Frames no peer sent are named, not silently mixed in (docs/sil.md, "Frames that are not the
+// peer's"). On a medium without sender addresses (CAN, inproc) a frame of an id this side
+// sends itself is a second sender; a SIL_ACK of a tick not yet sent and an unknown id are
+// named too. The run still completes, every tick stepped once.
+TEST(Lockstep, FramesOfAnotherSenderAreCountedAndKeptForTheLog) {
+  Harness h;
+  auto intruder = h.bus->Connect("intruder");
+  EchoTcu tcu;
+  LockstepPlantLink link(*h.plant_end, {});
+  LockstepTcuLink tcu_link(*h.tcu_end);
+  const LockstepPlantLink::Pump pump = [&] { ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu)); };
+  std::vector<hal::CanFrame> answer;
+  std::size_t logged = 0;
+  for (std::uint64_t t = 0; t < 20; ++t) {
+    if (t == 5) {
+      hal::CanFrame forged = SensorFrames(t).front();  // PT_CLUTCH_FAST, the plant's id
+      ASSERT_EQ(intruder->Send(forged), hal_host::Status::kOk);
+      ASSERT_EQ(intruder->Send(MakeAck(t + 1000, 0)), hal_host::Status::kOk);
+      hal::CanFrame unknown;
+      unknown.id = 0x555;
+      unknown.dlc = 1;
+      ASSERT_EQ(intruder->Send(unknown), hal_host::Status::kOk);
+    }
+    ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk) << link.error();
+    logged += link.intrusions().TakeTickFrames().size();
+  }
+  EXPECT_EQ(link.counters().second_senders, 1U);
+  EXPECT_EQ(link.counters().out_of_sequence_acks, 1U);
+  EXPECT_EQ(link.counters().foreign_frames, 1U);
+  EXPECT_EQ(link.intrusions().total(), 3U);
+  EXPECT_EQ(logged, 3U);
+  ASSERT_FALSE(link.intrusions().first().empty());
+  EXPECT_NE(DescribeIntrusion(link.intrusions().first().front()).find("0x100 PT_CLUTCH_FAST"),
+            std::string::npos);
+  // The TCU: SIL_ACK is its own id (second sender); the forged sensor frame cannot be told
+  // from the plant's without sender addresses, so the tick's count did not match and the
+  // plant resent it.
+  EXPECT_EQ(tcu_link.counters().second_senders, 1U);
+  EXPECT_EQ(tcu_link.counters().foreign_frames, 1U);
+  EXPECT_EQ(tcu.stepped_us.size(), 20U);
+}
+
+// A TCU that stops answering is named as such, with the tick: the peer went silent.
+TEST(Lockstep, ASilentTcuIsNamed) {
+  Harness h;
+  EchoTcu tcu;
+  LockstepPlantLink link(*h.plant_end, {});
+  LockstepTcuLink tcu_link(*h.tcu_end);
+  bool alive = true;
+  const LockstepPlantLink::Pump pump = [&] {
+    if (alive) {
+      ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu));
+    }
+  };
+  std::vector<hal::CanFrame> answer;
+  for (std::uint64_t t = 0; t < 10; ++t) {
+    ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk);
+  }
+  alive = false;
+  EXPECT_EQ(link.ExchangeTick(10, SensorFrames(10), answer, pump), LinkResult::kTimeout);
+  EXPECT_NE(link.error().find("the TCU went silent at tick 10"), std::string::npos) << link.error();
+  EXPECT_EQ(link.error().find("still running"), std::string::npos) << link.error();
+}
+
+// Loses every frame of one id once `on` is set.
+class DropAll final : public hal_host::CanTransport {
+ public:
+  DropAll(hal_host::CanTransport& inner, std::uint32_t id) : inner_(inner), id_(id) {}
+  hal_host::Status Send(const hal::CanFrame& f) override {
+    return on && f.id == id_ ? hal_host::Status::kOk : inner_.Send(f);
+  }
+  bool on = false;
+  hal_host::Status Receive(hal::CanFrame& out, microseconds timeout) override {
+    return inner_.Receive(out, timeout);
+  }
+  hal_host::Status SetFilters(std::span<const hal_host::AcceptanceFilter> f) override {
+    return inner_.SetFilters(f);
+  }
+  const hal_host::TransportStats& stats() const override { return inner_.stats(); }
+  const std::string& last_error() const override { return inner_.last_error(); }
+  const std::string& name() const override { return inner_.name(); }
+
+ private:
+  hal_host::CanTransport& inner_;
+  std::uint32_t id_;
+};
+
+// A tick that never completes although the TCU answers (here: its frame never arrives, so
+// every SIL_ACK's count differs) is a stuck run, named with what went wrong, not a lost TCU.
+TEST(Lockstep, ATickThatCannotCompleteSaysWhy) {
+  Harness h;
+  EchoTcu tcu;
+  DropAll lossy_tcu(*h.tcu_end, can::kTcuStatus.id);
+  LockstepOptions opt;
+  opt.max_resends = 5;
+  LockstepPlantLink link(*h.plant_end, opt);
+  LockstepTcuLink tcu_link(lossy_tcu);
+  const LockstepPlantLink::Pump pump = [&] { ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu)); };
+  std::vector<hal::CanFrame> answer;
+  ASSERT_EQ(link.ExchangeTick(0, SensorFrames(0), answer, pump), LinkResult::kOk);
+  lossy_tcu.on = true;  // from tick 1 no answer matches, but the TCU's SIL_ACKs arrive
+  EXPECT_EQ(link.ExchangeTick(1, SensorFrames(1), answer, pump), LinkResult::kStuck);
+  EXPECT_NE(link.error().find("could not complete"), std::string::npos) << link.error();
+  EXPECT_NE(link.error().find("although the TCU answered"), std::string::npos) << link.error();
+}
+
 }  // namespace
 }  // namespace dct::sil

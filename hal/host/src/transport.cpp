@@ -66,4 +66,13 @@ Status TransportBase::FailErrno(Status status, const std::string& what, int err)
   return Fail(status, what + ": " + std::strerror(err));
 }
 
+std::string DescribeSource(std::uint64_t source) {
+  if (source == 0) return "unknown";
+  const auto address = static_cast<std::uint32_t>(source >> 16U);
+  const auto port = static_cast<unsigned>(source & 0xFFFFU);
+  return std::to_string((address >> 24U) & 0xFFU) + "." + std::to_string((address >> 16U) & 0xFFU) +
+         "." + std::to_string((address >> 8U) & 0xFFU) + "." + std::to_string(address & 0xFFU) +
+         ":" + std::to_string(port);
+}
+
 }  // namespace dct::hal_host

@@ -179,6 +179,7 @@ Status UdpTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
   skipped = false;
   out = d.frame;
   out.timestamp_us = detail::KernelTimestamp_us(msg);
+  last_source_ = (std::uint64_t{ntohl(from.sin_addr.s_addr)} << 16U) | ntohs(from.sin_port);
   return Status::kOk;
 }
 

@@ -84,7 +84,7 @@ Ran RunOverInprocBus(const Launch& launch, PlantCore& core, TcuStepper& tcu,
     }
   };
   ran.plant = RunPlantLockstep(core, *plant_end, launch.lockstep, pump, observers, launch.stop);
-  ran.tcu.metrics = LockstepTcuMetrics(tcu_link.counters(), tcu);
+  ran.tcu.metrics = LockstepTcuMetrics(tcu_link, tcu);
   return ran;
 }
 
@@ -133,6 +133,9 @@ LaunchResult RunLaunch(const Launch& launch, const Observers& observers) {
   result.metrics = RunMetricsJson(*core, result.rows, ran.plant.frames_logged, ran.plant.run);
   result.metrics["tcu"] = TcuMetrics(ran.tcu.metrics, ran.transport, fw.calibration_ok,
                                      StrategyName(launch.calibration), ran.tcu.ok, ran.tcu.error);
+  if (!ran.tcu.ok && result.metrics.value("outcome", "") == kOutcomeCompleted) {
+    result.metrics["outcome"] = kOutcomeFault;  // the TCU's link failed under a running plant
+  }
   if (launch.metrics_extra.is_object()) result.metrics.update(launch.metrics_extra);
   if (!tcu.Finish(result.record_error) && result.record_error.empty())
     result.record_error = "cannot write " + launch.record_path;

@@ -1,6 +1,7 @@
 #include "dct/sil/lockstep.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "dct/can/bench_messages.hpp"
 #include "dct/can/diagnostic_messages.hpp"
@@ -27,7 +28,43 @@ bool AckCarriesCount() {
   return can::bench::kSilAck.signal_count >= 2;
 }
 
+// A tick field `field` is ahead of `want` (mod 2^16, by less than half the range).
+bool IsAhead(std::uint16_t field, std::uint16_t want) {
+  const auto d = static_cast<std::uint16_t>(field - want);
+  return d != 0 && d < kTickModulo / 2;
+}
+
+const char* NameOf(std::uint32_t id) {
+  if (const can::MessageSpec* m = can::FindMessage(id)) return m->name;
+  if (const can::MessageSpec* m = can::bench::FindMessage(id)) return m->name;
+  if (const auto* m = can::diag::FindMessage(id)) return m->name;
+  return "unknown id";
+}
+
+// A frame from `source` is the peer's unless the peer's source is known and differs (the
+// medium must tell sources apart: udp does, CAN and inproc do not).
+bool FromPeer(std::uint64_t peer, std::uint64_t source) {
+  return peer == 0 || source == 0 || source == peer;
+}
+
 }  // namespace
+
+void IntrusionLog::Add(const Intrusion& i) {
+  ++total_;
+  if (first_.size() < kMaxKept) first_.push_back(i);
+  if (tick_frames_.size() < kMaxPerTick) tick_frames_.push_back(i.frame);
+}
+
+std::vector<hal::CanFrame> IntrusionLog::TakeTickFrames() {
+  std::vector<hal::CanFrame> frames;
+  frames.swap(tick_frames_);
+  return frames;
+}
+
+std::string DescribeIntrusion(const Intrusion& i) {
+  return "tick " + std::to_string(i.tick) + ": " + i.what + ", " + HexId(i.frame.id) + " " +
+         NameOf(i.frame.id) + " from " + hal_host::DescribeSource(i.source);
+}
 
 hal::CanFrame MakeSync(std::uint64_t tick, std::size_t frames_in_tick) {
   hal::CanFrame f;
@@ -131,9 +168,35 @@ LockstepPlantLink::Wait LockstepPlantLink::AwaitAck(std::uint64_t tick,
       return Wait::kError;
     }
     idle_pumps = 0;
+    const std::uint64_t source = bus_.last_source();
+    if (!FromPeer(peer_source_, source)) {
+      // Another node on the bus: a tester's traffic is expected, anything else is named.
+      if (can::diag::FindMessage(f.id) != nullptr) {
+        ++counters_.diagnostic_frames;
+      } else if (can::bench::IsSentBy(f.id, can::bench::Side::kTcu) ||
+                 can::bench::IsSentBy(f.id, can::bench::Side::kPlant)) {
+        ++counters_.second_senders;
+        Intrude(tick, "second sender (not the TCU's source)", f);
+      } else {
+        ++counters_.foreign_frames;
+        Intrude(tick, "unknown id from an unknown source", f);
+      }
+      continue;
+    }
+    if (can::bench::IsSentBy(f.id, can::bench::Side::kPlant)) {
+      ++counters_.second_senders;  // the plant is the only sender of these ids
+      Intrude(tick, "second sender of an id the plant sends", f);
+      continue;
+    }
     if (f.id == can::bench::kSilAck.id) {
+      heard_peer_ = true;
       if (FrameTick(f) != want) {
-        ++counters_.stale_acks;
+        if (IsAhead(FrameTick(f), want)) {
+          ++counters_.out_of_sequence_acks;  // a tick never sent: not from this protocol
+          Intrude(tick, "SIL_ACK of a tick not yet sent", f);
+        } else {
+          ++counters_.stale_acks;  // a late duplicate after a resend: the protocol's own
+        }
         tcu_frames.clear();
         continue;
       }
@@ -142,16 +205,23 @@ LockstepPlantLink::Wait LockstepPlantLink::AwaitAck(std::uint64_t tick,
         ++counters_.count_mismatches;
         return Wait::kResend;
       }
+      if (peer_source_ == 0) peer_source_ = source;
       return Wait::kAcked;
     }
     if (can::bench::IsSentBy(f.id, can::bench::Side::kTcu)) {
+      heard_peer_ = true;
       tcu_frames.push_back(f);
     } else if (can::diag::FindMessage(f.id) != nullptr) {
       ++counters_.diagnostic_frames;
     } else {
       ++counters_.foreign_frames;
+      Intrude(tick, "unknown id", f);
     }
   }
+}
+
+void LockstepPlantLink::Intrude(std::uint64_t tick, const char* what, const hal::CanFrame& f) {
+  intrusions_.Add({tick, what, f, bus_.last_source()});
 }
 
 LinkResult LockstepPlantLink::ExchangeTick(std::uint64_t tick,
@@ -159,6 +229,8 @@ LinkResult LockstepPlantLink::ExchangeTick(std::uint64_t tick,
                                            std::vector<hal::CanFrame>& tcu_frames,
                                            const Pump& pump) {
   Clock::time_point started{};  // read only once a resend is needed
+  heard_peer_ = false;
+  const LockstepCounters before = counters_;
   for (int attempt = 0;; ++attempt) {
     if (!SendTick(tick, frames, attempt == 0)) return LinkResult::kTransportError;
     const Wait w = AwaitAck(tick, tcu_frames, pump);
@@ -171,16 +243,40 @@ LinkResult LockstepPlantLink::ExchangeTick(std::uint64_t tick,
     ++counters_.ack_timeouts;
     if (attempt == 0) started = Clock::now();
     const bool starting = !peer_seen_ && Clock::now() - started < options_.startup_timeout;
-    if (!starting && (attempt >= options_.max_resends || !peer_seen_)) {
-      error_ = peer_seen_
-                   ? "lockstep: the TCU did not answer tick " + std::to_string(tick) + " after " +
-                         std::to_string(attempt) + " resends; is dct-tcu still running?"
-                   : "lockstep: no answer from a TCU on " + bus_.name() + " within " +
-                         std::to_string(options_.startup_timeout.count() / 1000) +
-                         " ms; is dct-tcu running on the same bus?";
+    if (starting || (peer_seen_ && attempt < options_.max_resends)) {
+      ++counters_.resends;
+      continue;
+    }
+    const double waited_s = std::chrono::duration<double>(Clock::now() - started).count() +
+                            std::chrono::duration<double>(options_.ack_timeout).count();
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.2f s", waited_s);
+    if (!peer_seen_) {
+      error_ = "lockstep: no answer from a TCU on " + bus_.name() + " within " +
+               std::to_string(options_.startup_timeout.count() / 1000) +
+               " ms; is dct-tcu running on the same bus?";
       return LinkResult::kTimeout;
     }
-    ++counters_.resends;
+    std::string traffic;
+    if (intrusions_.total() > 0) {
+      traffic = "; the bus carried " + std::to_string(intrusions_.total()) +
+                " frames that were not the TCU's (first: " +
+                DescribeIntrusion(intrusions_.first().front()) + ")";
+    }
+    if (!heard_peer_) {
+      error_ = "lockstep: the TCU went silent at tick " + std::to_string(tick) +
+               ": no frame from it in " + seconds + " (" + std::to_string(attempt) +
+               " resends of the tick); it exited, hung or was stopped" + traffic;
+      return LinkResult::kTimeout;
+    }
+    error_ = "lockstep: tick " + std::to_string(tick) + " could not complete in " + seconds + " (" +
+             std::to_string(attempt) + " resends) although the TCU answered: " +
+             std::to_string(counters_.count_mismatches - before.count_mismatches) +
+             " answers with another frame count than their SIL_ACK, " +
+             std::to_string(counters_.stale_acks - before.stale_acks) + " stale SIL_ACKs, " +
+             std::to_string(counters_.out_of_sequence_acks - before.out_of_sequence_acks) +
+             " SIL_ACKs of ticks not yet sent" + traffic;
+    return LinkResult::kStuck;
   }
 }
 
@@ -213,6 +309,7 @@ LockstepTcuLink::Sync LockstepTcuLink::OnSync(const hal::CanFrame& sync,
     return SendAnswer() ? Sync::kIgnored : Sync::kError;
   }
   ++counters_.out_of_sequence;
+  Intrude("SIL_SYNC out of sequence", sync);
   return Sync::kIgnored;
 }
 
@@ -231,23 +328,49 @@ LinkResult LockstepTcuLink::WaitTick(std::vector<hal::CanFrame>& frames,
       error_ = "lockstep: receive failed: " + bus_.last_error();
       return LinkResult::kTransportError;
     }
-    if (f.id == can::bench::kSilSync.id) {
-      const Sync s = OnSync(f, frames);
-      if (s == Sync::kDeliver) return LinkResult::kOk;
-      if (s == Sync::kError) return LinkResult::kTransportError;
-      continue;
-    }
-    if (can::diag::IsRequest(f.id)) {
+    const std::uint64_t source = bus_.last_source();
+    if (can::diag::IsRequest(f.id)) {  // a tester, from wherever it is
       ++counters_.diagnostic_frames;
       if (tester_.size() < kMaxTesterFrames) tester_.push_back(f);
       continue;
     }
+    if (!FromPeer(peer_source_, source)) {
+      if (can::bench::IsSentBy(f.id, can::bench::Side::kPlant) ||
+          can::bench::IsSentBy(f.id, can::bench::Side::kTcu)) {
+        ++counters_.second_senders;
+        Intrude("second sender (not the plant's source)", f);
+      } else {
+        ++counters_.foreign_frames;
+        Intrude("unknown id from an unknown source", f);
+      }
+      continue;
+    }
+    if (f.id == can::bench::kSilSync.id) {
+      const Sync s = OnSync(f, frames);
+      if (s == Sync::kDeliver) {
+        if (peer_source_ == 0) peer_source_ = source;
+        return LinkResult::kOk;
+      }
+      if (s == Sync::kError) return LinkResult::kTransportError;
+      continue;
+    }
+    if (can::bench::IsSentBy(f.id, can::bench::Side::kTcu)) {
+      ++counters_.second_senders;  // the TCU is the only sender of these ids
+      Intrude("second sender of an id the TCU sends", f);
+      continue;
+    }
     if (!can::bench::IsSentBy(f.id, can::bench::Side::kPlant)) {
       ++counters_.foreign_frames;
+      Intrude("unknown id", f);
       continue;
     }
     if (pending_.size() < kMaxPendingFrames) pending_.push_back(f);
   }
+}
+
+void LockstepTcuLink::Intrude(const char* what, const hal::CanFrame& f) {
+  intrusions_.Add({expected_, what, f, bus_.last_source()});
+  (void)intrusions_.TakeTickFrames();  // the TCU writes no bus.log
 }
 
 bool LockstepTcuLink::SendAnswer() {

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "dct/sil/crash_safe_file.hpp"
+
 namespace dct::sil {
 
 bool TraceFile::Open(const std::string& path, std::string& error) {
@@ -32,11 +34,7 @@ bool BusLogFile::OnFinish(const nlohmann::json& metrics, std::string& error) {
 }
 
 bool MetricsFile::OnFinish(const nlohmann::json& metrics, std::string& error) {
-  std::ofstream out(path_);
-  out << metrics.dump(2) << '\n';
-  if (out) return true;
-  error = path_ + ": write failed";
-  return false;
+  return WriteFileAtomically(path_, metrics.dump(2) + '\n', error);
 }
 
 bool ProgressBar::OnFinish(const nlohmann::json& metrics, std::string& error) {

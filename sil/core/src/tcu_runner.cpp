@@ -1,5 +1,8 @@
 #include "dct/sil/tcu_runner.hpp"
 
+#include "dct/can/messages.hpp"
+#include "dct/can/signal_physical.hpp"
+#include "dct/can/values.hpp"
 #include "dct/sil/pacer.hpp"
 #include "dct/sil/tick.hpp"
 
@@ -17,13 +20,87 @@ nlohmann::json CountersJson(const LockstepCounters& c) {
           {"duplicate_ticks", c.duplicate_ticks},
           {"out_of_sequence", c.out_of_sequence},
           {"foreign_frames", c.foreign_frames},
+          {"second_senders", c.second_senders},
           {"diagnostic_frames", c.diagnostic_frames}};
+}
+
+// The firmware's own timeouts declare a lost PT_CLUTCH_FAST within 10 ms; 100 ms is ample.
+constexpr std::uint64_t kSafeStateSteps_ms = 100;
+
+// The solenoid currents of a TCU_SOLENOID_CMD frame, if `f` is one.
+bool ReadCurrents(const hal::CanFrame& f, double (&currents_A)[2]) {
+  if (f.id != can::kTcuSolenoidCmd.id || f.dlc < can::kTcuSolenoidCmd.dlc) return false;
+  currents_A[0] = can::DecodePhysical<double>(f.data, can::tcu_solenoid_cmd::kSolenoid1Current);
+  currents_A[1] = can::DecodePhysical<double>(f.data, can::tcu_solenoid_cmd::kSolenoid2Current);
+  return true;
+}
+
+nlohmann::json SafeStateJson(const TcuProbe& p, const double (&currents_A)[2], bool commanded) {
+  return {{"phase", p.phase},
+          {"fault_latched", p.fault_latched},
+          {"diagnostic", p.diagnostic},
+          {"safe", p.fault_latched && p.phase == static_cast<int>(can::LaunchPhase::kSafe)},
+          {"solenoid1_current_A", commanded ? nlohmann::json(currents_A[0]) : nullptr},
+          {"solenoid2_current_A", commanded ? nlohmann::json(currents_A[1]) : nullptr}};
 }
 
 }  // namespace
 
-nlohmann::json LockstepTcuMetrics(const LockstepCounters& counters, const TcuStepper& tcu) {
-  return {{"mode", "lockstep"}, {"lockstep", CountersJson(counters)}, {"board", tcu.Stats()}};
+nlohmann::json CommandSafeStateAlone(hal_host::CanTransport& bus, TcuStepper& tcu,
+                                     std::uint64_t last_tick) {
+  std::vector<hal::CanFrame> tx;
+  double currents_A[2] = {0.0, 0.0};
+  bool commanded = false;
+  std::uint64_t steps = 0;
+  while (steps < kSafeStateSteps_ms) {
+    ++steps;
+    tx.clear();
+    tcu.Step((last_tick + steps) * kTickPeriod_us, {}, tx);
+    for (const hal::CanFrame& f : tx) {
+      (void)bus.Send(f);  // as the firmware would; nobody may be listening
+      commanded = ReadCurrents(f, currents_A) || commanded;
+    }
+    const TcuProbe p = tcu.Probe();
+    if (p.fault_latched && p.phase == static_cast<int>(can::LaunchPhase::kSafe) && commanded &&
+        currents_A[0] == 0.0 && currents_A[1] == 0.0) {
+      break;
+    }
+  }
+  nlohmann::json j = SafeStateJson(tcu.Probe(), currents_A, commanded);
+  j["last_tick"] = last_tick;
+  j["ran_on_ms"] = steps;
+  return j;
+}
+
+nlohmann::json IntrusionsJson(const IntrusionLog& log) {
+  nlohmann::json first = nlohmann::json::array();
+  for (const Intrusion& i : log.first()) first.push_back(DescribeIntrusion(i));
+  return {{"total", log.total()}, {"first", first}};
+}
+
+std::string DescribeIntrusions(const nlohmann::json& run, const char* peer) {
+  const auto lockstep = run.find("lockstep");
+  if (lockstep == run.end() || !lockstep->contains("intrusions")) return {};
+  const nlohmann::json& c = *lockstep;
+  const std::uint64_t total = c["intrusions"].value("total", std::uint64_t{0});
+  if (total == 0) return {};
+  std::string s = std::to_string(total) + " frames on the bus were not " + peer + " (" +
+                  std::to_string(c.value("second_senders", 0)) + " from a second sender, " +
+                  std::to_string(c.value("foreign_frames", 0)) + " of unknown ids";
+  if (c.contains("out_of_sequence_acks")) {
+    s += ", " + std::to_string(c.value("out_of_sequence_acks", 0)) + " SIL_ACKs of unsent ticks";
+  }
+  if (c.contains("out_of_sequence")) {
+    s += ", " + std::to_string(c.value("out_of_sequence", 0)) + " SIL_SYNCs out of sequence";
+  }
+  s += "); first: " + c["intrusions"]["first"].front().get<std::string>();
+  return s;
+}
+
+nlohmann::json LockstepTcuMetrics(const LockstepTcuLink& link, const TcuStepper& tcu) {
+  nlohmann::json lockstep = CountersJson(link.counters());
+  lockstep["intrusions"] = IntrusionsJson(link.intrusions());
+  return {{"mode", "lockstep"}, {"lockstep", lockstep}, {"board", tcu.Stats()}};
 }
 
 nlohmann::json TcuMetrics(nlohmann::json runner, const std::string& transport, bool calibration_ok,
@@ -56,11 +133,13 @@ TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
   std::vector<hal::CanFrame> rx;
   std::vector<hal::CanFrame> tx;
   auto last_tick = Clock::now();
+  nlohmann::json peer_lost;
   while (!stop.load()) {
     const LinkResult r = link.WaitTick(rx, kStopPoll);
     if (r == LinkResult::kTimeout) {
       if (idle_exit.count() > 0 && link.counters().ticks > 0 &&
           Clock::now() - last_tick > idle_exit) {
+        peer_lost = CommandSafeStateAlone(bus, tcu, link.tick());
         break;
       }
       continue;
@@ -79,7 +158,11 @@ TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
     }
     last_tick = Clock::now();
   }
-  result.metrics = LockstepTcuMetrics(link.counters(), tcu);
+  result.metrics = LockstepTcuMetrics(link, tcu);
+  if (!peer_lost.is_null()) {
+    peer_lost["silent_s"] = std::chrono::duration<double>(idle_exit).count();
+    result.metrics["peer_lost"] = peer_lost;
+  }
   return result;
 }
 
@@ -106,6 +189,9 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
   std::uint64_t frames_out = 0;
   std::uint64_t send_errors = 0;
   std::uint64_t last_frame_ns = 0;
+  double currents_A[2] = {0.0, 0.0};
+  bool commanded = false;
+  bool went_silent = false;
   while (!stop.load()) {
     for (std::size_t n = 0; n < kMaxFramesPerPeriod; ++n) {
       const hal_host::Status st = bus.TryReceive(f);
@@ -120,10 +206,12 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
     rx.clear();
     for (const hal::CanFrame& out : tx) {
       if (bus.Send(out) != hal_host::Status::kOk) ++send_errors;
+      commanded = ReadCurrents(out, currents_A) || commanded;
     }
     frames_out += tx.size();
     if (idle_exit.count() > 0 &&
         now_ns - last_frame_ns > static_cast<std::uint64_t>(idle_exit.count()) * kTickPeriod_ns) {
+      went_silent = true;  // the firmware ran on alone meanwhile, on its own timeouts
       break;
     }
     pacer.WaitNext();
@@ -131,6 +219,11 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
   result.metrics = {{"mode", "realtime"},           {"pacing", pacer.Report()},
                     {"frames_received", frames_in}, {"frames_sent", frames_out},
                     {"send_errors", send_errors},   {"board", tcu.Stats()}};
+  if (went_silent) {
+    nlohmann::json lost = SafeStateJson(tcu.Probe(), currents_A, commanded);
+    lost["silent_s"] = std::chrono::duration<double>(idle_exit).count();
+    result.metrics["peer_lost"] = lost;
+  }
   return result;
 }
 

@@ -114,34 +114,30 @@ void AppendTraceLine(const TraceRow& row, std::string& out) {
 }
 
 TraceWriter::~TraceWriter() {
-  if (file_ != nullptr) std::fclose(file_);
+  (void)file_.Close();
 }
 
 bool TraceWriter::Open(const std::string& path) {
-  path_ = path;
-  file_ = std::fopen(path.c_str(), "w");
-  if (file_ == nullptr) {
+  if (!file_.Open(path)) {
     error_ = path + ": cannot create trace file";
     return false;
   }
-  std::fputs(TraceHeader(), file_);
-  std::fputc('\n', file_);
+  line_ = TraceHeader();
+  line_ += '\n';
+  file_.Append(line_);
   return true;
 }
 
 void TraceWriter::Write(const TraceRow& row) {
-  if (file_ == nullptr) return;
+  if (!file_.is_open()) return;
   line_.clear();
   AppendTraceLine(row, line_);
-  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
-    error_ = path_ + ": write failed";
-  }
+  file_.Append(line_);
 }
 
 bool TraceWriter::Close() {
-  if (file_ == nullptr) return error_.empty();
-  if (std::fclose(file_) != 0) error_ = path_ + ": close failed";
-  file_ = nullptr;
+  if (file_.is_open() && !file_.Close()) error_ = file_.error();
+  if (error_.empty() && !file_.error().empty()) error_ = file_.error();
   return error_.empty();
 }
 

@@ -124,6 +124,18 @@ nlohmann::json PlantCore::Summary() const {
             {"energy_residual_J", e.Residual_J()}}}};
 }
 
+nlohmann::json TcuLastStateJson(const std::vector<TraceRow>& rows) {
+  if (rows.empty()) return nullptr;
+  const TraceRow& r = rows.back();
+  return {{"source", "plant"},  // what the plant last received from the TCU and applied
+          {"time_s", r.time_s},
+          {"phase", r.tcu_phase},
+          {"fault_latched", r.tcu_fault != 0},
+          {"diagnostic", r.tcu_diagnostic},
+          {"solenoid1_current_A", r.solenoid1_current_A},
+          {"solenoid2_current_A", r.solenoid2_current_A}};
+}
+
 nlohmann::json RunMetricsJson(const PlantCore& core, const std::vector<TraceRow>& rows,
                               std::uint64_t frames_logged, const nlohmann::json& run) {
   nlohmann::json m = core.Summary();
@@ -133,6 +145,11 @@ nlohmann::json RunMetricsJson(const PlantCore& core, const std::vector<TraceRow>
   m["bus_log_lines"] = frames_logged;
   m["trace_rows"] = rows.size();
   m["run"] = run;
+  if (run.is_object() && run.contains("outcome")) {
+    m["outcome"] = run["outcome"];
+    m["run"].erase("outcome");
+  }
+  m["tcu_last_state"] = TcuLastStateJson(rows);
   return m;
 }
 

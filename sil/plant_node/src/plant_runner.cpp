@@ -40,6 +40,8 @@ nlohmann::json CountersJson(const LockstepCounters& c) {
           {"count_mismatches", c.count_mismatches},
           {"stale_acks", c.stale_acks},
           {"foreign_frames", c.foreign_frames},
+          {"second_senders", c.second_senders},
+          {"out_of_sequence_acks", c.out_of_sequence_acks},
           {"diagnostic_frames", c.diagnostic_frames},
           {"injected_losses", c.injected_losses}};
 }
@@ -79,14 +81,19 @@ bool Stopped(const std::atomic<bool>* stop, std::uint64_t tick, PlantRunResult& 
 void Finalise(PlantRunResult& result) {
   if (!result.ok) result.run["error"] = result.error;
   if (result.stopped) result.run["stopped"] = true;
+  result.run["outcome"] = result.stopped     ? kOutcomeInterrupted
+                          : result.ok        ? kOutcomeCompleted
+                          : result.peer_lost ? kOutcomePeerLost
+                                             : kOutcomeFault;
 }
 
 // One loop for lockstep and direct: exchange(tick, out, in) moves the tick's frames to the
 // TCU and its answer back; the tick is logged as it goes over the bus (once, no resends):
 // plant frames, SIL_SYNC, TCU frames, SIL_ACK.
+// strays (lockstep over a bus): frames that were not the TCU's, logged after the tick's ACK.
 template <class Exchange>
 PlantRunResult RunTicks(PlantCore& core, double max_speed, const Observers& observers,
-                        const std::atomic<bool>* stop, Exchange&& exchange) {
+                        const std::atomic<bool>* stop, IntrusionLog* strays, Exchange&& exchange) {
   Fanout fan(observers);
   PlantRunResult result;
   std::vector<hal::CanFrame> out;
@@ -104,8 +111,13 @@ PlantRunResult RunTicks(PlantCore& core, double max_speed, const Observers& obse
     const std::uint64_t stamp_us = kLockstepLogEpoch_us + tick * kTickPeriod_us;  // bus.log
     core.BeginTick(tick, out, lose);
     in.clear();
-    if (!exchange(tick, out, lose, in, result.error)) {
+    const LinkResult link = exchange(tick, out, lose, in, result.error);
+    if (link != LinkResult::kOk) {
+      if (strays != nullptr) {
+        for (const hal::CanFrame& f : strays->TakeTickFrames()) fan.Frame(f, stamp_us);
+      }
       result.ok = false;
+      result.peer_lost = link == LinkResult::kTimeout;  // the TCU stopped answering
       break;
     }
     for (const hal::CanFrame& f : out) fan.Frame(f, stamp_us);
@@ -115,6 +127,9 @@ PlantRunResult RunTicks(PlantCore& core, double max_speed, const Observers& obse
       core.OnTcuFrame(f, tick);
     }
     fan.Frame(MakeAck(tick, in.size()), stamp_us);
+    if (strays != nullptr) {
+      for (const hal::CanFrame& f : strays->TakeTickFrames()) fan.Frame(f, stamp_us);
+    }
     fan.Row(core.EndTick(tick));
   }
   if (result.ok) fan.Progress(ticks, ticks);
@@ -136,18 +151,18 @@ PlantRunResult RunPlantLockstep(PlantCore& core, hal_host::CanTransport& bus,
                                 const Observers& observers, const std::atomic<bool>* stop) {
   LockstepPlantLink link(bus, options);
   const auto started = Clock::now();
-  PlantRunResult result = RunTicks(core, options.max_speed, observers, stop,
+  PlantRunResult result = RunTicks(core, options.max_speed, observers, stop, &link.intrusions(),
                                    [&](std::uint64_t tick, const std::vector<hal::CanFrame>& out,
                                        const std::vector<std::uint32_t>& lose,
                                        std::vector<hal::CanFrame>& in, std::string& error) {
                                      for (std::uint32_t id : lose) link.LoseOnce(id, tick);
-                                     if (link.ExchangeTick(tick, out, in, pump) == LinkResult::kOk)
-                                       return true;
-                                     error = link.error();
-                                     return false;
+                                     const LinkResult r = link.ExchangeTick(tick, out, in, pump);
+                                     if (r != LinkResult::kOk) error = link.error();
+                                     return r;
                                    });
   result.run = {
       {"mode", "lockstep"}, {"transport", bus.name()}, {"lockstep", CountersJson(link.counters())}};
+  result.run["lockstep"]["intrusions"] = IntrusionsJson(link.intrusions());
   AddTiming(result.run, Seconds(Clock::now() - started), link.counters().ticks);
   Finalise(result);
   return result;
@@ -157,7 +172,7 @@ PlantRunResult RunPlantDirect(PlantCore& core, TcuStepper& tcu, const Observers&
                               const std::atomic<bool>* stop) {
   std::uint64_t ticks = 0;
   const auto started = Clock::now();
-  PlantRunResult result = RunTicks(core, 0.0, observers, stop,
+  PlantRunResult result = RunTicks(core, 0.0, observers, stop, nullptr,
                                    [&](std::uint64_t tick, const std::vector<hal::CanFrame>& out,
                                        const std::vector<std::uint32_t>& lose,
                                        std::vector<hal::CanFrame>& in, std::string& error) {
@@ -165,7 +180,7 @@ PlantRunResult RunPlantDirect(PlantCore& core, TcuStepper& tcu, const Observers&
                                      (void)error;
                                      tcu.Step(tick * kTickPeriod_us, out, in);
                                      ++ticks;
-                                     return true;
+                                     return LinkResult::kOk;
                                    });
   result.run = {{"mode", "lockstep"}, {"transport", "direct"}, {"lockstep", {{"ticks", ticks}}}};
   AddTiming(result.run, Seconds(Clock::now() - started), ticks);
@@ -220,9 +235,9 @@ PlantRunResult RunPlantRealtime(PlantCore& core, hal_host::CanTransport& bus,
 RunOutcome RunPlantProcess(const PlantProcessConfig& config, hal_host::CanTransport& bus) {
   std::string error;
   auto core = PlantCore::Create(config.scenario, config.params, config.faults, error);
-  if (!core) return {3, error};
+  if (!core) return {3, error, ""};
   ResultFiles files;
-  if (!files.Open(config.out_dir, config.bus_log_channel, error)) return {3, error};
+  if (!files.Open(config.out_dir, config.bus_log_channel, error)) return {3, error, ""};
   RowCollector rows;
   ProgressBar bar(config.scenario.name, config.progress);
   Observers observers = files.observers();
@@ -232,9 +247,10 @@ RunOutcome RunPlantProcess(const PlantProcessConfig& config, hal_host::CanTransp
       config.realtime ? RunPlantRealtime(*core, bus, observers, config.stop)
                       : RunPlantLockstep(*core, bus, config.lockstep, {}, observers, config.stop);
   const nlohmann::json metrics = RunMetricsJson(*core, rows.rows(), r.frames_logged, r.run);
-  if (!FinishObservers(observers, metrics, error)) return {4, error};
-  if (!r.ok) return {r.stopped ? 5 : 1, r.error};
-  return {0, ""};
+  const std::string notice = DescribeIntrusions(r.run, "the TCU's");
+  if (!FinishObservers(observers, metrics, error)) return {4, error, notice};
+  if (!r.ok) return {r.stopped ? 5 : 1, r.error, notice};
+  return {0, "", notice};
 }
 
 }  // namespace dct::sil

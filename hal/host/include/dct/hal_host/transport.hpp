@@ -90,7 +90,15 @@ class CanTransport {
   [[nodiscard]] virtual const TransportStats& stats() const = 0;
   [[nodiscard]] virtual const std::string& last_error() const = 0;
   [[nodiscard]] virtual const std::string& name() const = 0;
+
+  // Who sent the frame Receive returned last, where the medium tells: udp the datagram's
+  // source (IPv4 address << 16 | port); 0 when it cannot (CAN has no sender field, inproc).
+  // Lets the lockstep bench tell a second sender of an id from its peer.
+  [[nodiscard]] virtual std::uint64_t last_source() const { return 0; }
 };
+
+// "127.0.0.1:40312" for a last_source() value; "unknown" for 0.
+[[nodiscard]] std::string DescribeSource(std::uint64_t source);
 
 // Shared state and helpers for the backends (stats, error text, user-space filters).
 class TransportBase : public CanTransport {

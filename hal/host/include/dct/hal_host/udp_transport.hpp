@@ -40,6 +40,7 @@ class UdpTransport final : public TransportBase {
   [[nodiscard]] std::uint16_t send_port() const { return send_port_; }
   // File descriptor to poll for readability (the receive socket), -1 when not open.
   [[nodiscard]] int receive_fd() const { return recv_fd_; }
+  [[nodiscard]] std::uint64_t last_source() const override { return last_source_; }
 
  private:
   Status Open();
@@ -52,6 +53,7 @@ class UdpTransport final : public TransportBase {
   int send_fd_ = -1;
   int recv_fd_ = -1;
   std::uint16_t send_port_ = 0;
+  std::uint64_t last_source_ = 0;
 };
 
 }  // namespace dct::hal_host

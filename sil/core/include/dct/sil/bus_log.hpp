@@ -1,15 +1,16 @@
 #pragma once
 // bus.log: every frame of the run, both directions, in candump -l format
 //   (SECONDS.MICROS) CHANNEL ID#DATA
-// (hal_host::CandumpWriter), which python-can's CanutilsLogReader, can-utils log2asc /
-// log2long and tshark read. Lockstep runs stamp kLockstepLogEpoch_us + simulated time
-// (deterministic); real-time runs stamp wall time (CLOCK_REALTIME).
+// (hal_host::FormatCandumpLine, in whole lines: LineFile), which python-can's CanutilsLogReader,
+// can-utils log2asc / log2long and tshark read. Lockstep runs stamp kLockstepLogEpoch_us +
+// simulated time (deterministic); real-time runs stamp wall time (CLOCK_REALTIME).
 
 #include <cstdint>
 #include <string>
 
 #include "dct/hal/can_frame.hpp"
 #include "dct/hal_host/candump_log.hpp"
+#include "dct/sil/crash_safe_file.hpp"
 
 namespace dct::sil {
 
@@ -27,11 +28,14 @@ class BusLog {
   void Write(const hal::CanFrame& frame, std::uint64_t time_us);
   [[nodiscard]] bool Close();
   [[nodiscard]] const std::string& error() const { return error_; }
-  [[nodiscard]] std::uint64_t lines() const { return writer_.lines_written(); }
+  [[nodiscard]] std::uint64_t lines() const { return lines_; }
 
  private:
-  hal_host::CandumpWriter writer_;
+  LineFile file_;  // whole lines only, whatever ends the process
+  std::string channel_;
+  std::string line_;
   std::string error_;
+  std::uint64_t lines_ = 0;
 };
 
 }  // namespace dct::sil

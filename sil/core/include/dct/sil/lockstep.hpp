@@ -43,19 +43,51 @@ struct LockstepOptions {
 };
 
 struct LockstepCounters {
-  std::uint64_t ticks = 0;              // ticks completed
-  std::uint64_t resends = 0;            // ticks sent again (plant side)
-  std::uint64_t ack_timeouts = 0;       // no matching ACK within ack_timeout
-  std::uint64_t count_mismatches = 0;   // frames received != FramesInTick
-  std::uint64_t stale_acks = 0;         // ACKs (and their frames) of an older tick, dropped
-  std::uint64_t duplicate_ticks = 0;    // TCU side: SYNC of a tick already stepped
-  std::uint64_t out_of_sequence = 0;    // TCU side: SYNC of an unexpected tick
-  std::uint64_t foreign_frames = 0;     // frames of neither side of the protocol
-  std::uint64_t diagnostic_frames = 0;  // UDS / ISO-TP frames seen (not part of any tick)
-  std::uint64_t injected_losses = 0;    // frames the fault injection kept off the wire
+  std::uint64_t ticks = 0;                 // ticks completed
+  std::uint64_t resends = 0;               // ticks sent again (plant side)
+  std::uint64_t ack_timeouts = 0;          // no matching ACK within ack_timeout
+  std::uint64_t count_mismatches = 0;      // frames received != FramesInTick
+  std::uint64_t stale_acks = 0;            // ACKs (and their frames) of an older tick, dropped
+  std::uint64_t duplicate_ticks = 0;       // TCU side: SYNC of a tick already stepped
+  std::uint64_t out_of_sequence = 0;       // TCU side: SYNC of an unexpected tick
+  std::uint64_t foreign_frames = 0;        // frames of an id no node sends (an unknown source)
+  std::uint64_t diagnostic_frames = 0;     // UDS / ISO-TP frames seen (not part of any tick)
+  std::uint64_t injected_losses = 0;       // frames the fault injection kept off the wire
+  std::uint64_t second_senders = 0;        // frames of an id this side sends, or of a peer's id
+                                           // from another source than the peer's (udp)
+  std::uint64_t out_of_sequence_acks = 0;  // plant side: SIL_ACK of a tick not yet sent
 };
 
-enum class LinkResult : std::uint8_t { kOk, kTimeout, kTransportError };
+// A frame the link did not take from its peer (docs/sil.md, "Frames that are not the
+// peer's"): counted, kept for bus.log (plant side), the first few described in metrics.json.
+struct Intrusion {
+  std::uint64_t tick = 0;  // the tick being exchanged when it arrived
+  const char* what = "";   // "second sender", "unknown id", "SIL_ACK out of sequence", ...
+  hal::CanFrame frame;
+  std::uint64_t source = 0;  // CanTransport::last_source() (0: the medium cannot tell)
+};
+
+// The intrusions a link saw: counts per kind are in LockstepCounters; the first kMaxKept in
+// full, and (plant side) the frames of the current tick for bus.log.
+class IntrusionLog {
+ public:
+  static constexpr std::size_t kMaxKept = 16;
+  static constexpr std::size_t kMaxPerTick = 64;
+  void Add(const Intrusion& i);
+  [[nodiscard]] const std::vector<Intrusion>& first() const { return first_; }
+  [[nodiscard]] std::uint64_t total() const { return total_; }
+  // The frames since the last call, in arrival order (at most kMaxPerTick).
+  [[nodiscard]] std::vector<hal::CanFrame> TakeTickFrames();
+
+ private:
+  std::vector<Intrusion> first_;
+  std::vector<hal::CanFrame> tick_frames_;
+  std::uint64_t total_ = 0;
+};
+
+// kTimeout: the peer went silent (no frame from it during the tick's resends) or never
+// answered; kStuck: it answered but the tick never completed (see error()).
+enum class LinkResult : std::uint8_t { kOk, kTimeout, kStuck, kTransportError };
 
 // Plant side: drives time.
 class LockstepPlantLink {
@@ -76,9 +108,12 @@ class LockstepPlantLink {
 
   [[nodiscard]] const LockstepCounters& counters() const { return counters_; }
   [[nodiscard]] const std::string& error() const { return error_; }
+  [[nodiscard]] IntrusionLog& intrusions() { return intrusions_; }
+  [[nodiscard]] const IntrusionLog& intrusions() const { return intrusions_; }
 
  private:
   enum class Wait : std::uint8_t { kAcked, kResend, kError };
+  void Intrude(std::uint64_t tick, const char* what, const hal::CanFrame& f);
   [[nodiscard]] bool SendTick(std::uint64_t tick, std::span<const hal::CanFrame> frames,
                               bool first_attempt);
   [[nodiscard]] Wait AwaitAck(std::uint64_t tick, std::vector<hal::CanFrame>& tcu_frames,
@@ -88,7 +123,10 @@ class LockstepPlantLink {
   LockstepOptions options_;
   LockstepCounters counters_;
   bool peer_seen_ = false;
+  std::uint64_t peer_source_ = 0;  // the TCU's source, from its first matching SIL_ACK
+  bool heard_peer_ = false;        // a frame from the TCU arrived during this tick's attempts
   std::vector<std::pair<std::uint32_t, std::uint64_t>> lose_once_;
+  IntrusionLog intrusions_;
   std::string error_;
 };
 
@@ -107,9 +145,11 @@ class LockstepTcuLink {
   [[nodiscard]] std::uint64_t tick() const { return current_; }
   [[nodiscard]] const LockstepCounters& counters() const { return counters_; }
   [[nodiscard]] const std::string& error() const { return error_; }
+  [[nodiscard]] const IntrusionLog& intrusions() const { return intrusions_; }
 
  private:
   enum class Sync : std::uint8_t { kDeliver, kIgnored, kError };
+  void Intrude(const char* what, const hal::CanFrame& f);
   [[nodiscard]] Sync OnSync(const hal::CanFrame& sync, std::vector<hal::CanFrame>& frames);
   [[nodiscard]] bool SendAnswer();
 
@@ -121,8 +161,13 @@ class LockstepTcuLink {
   std::vector<hal::CanFrame> pending_;  // plant frames since the last SYNC
   std::vector<hal::CanFrame> tester_;   // diagnostic requests for the next tick
   std::vector<hal::CanFrame> answer_;   // last tick's outputs + ACK
+  std::uint64_t peer_source_ = 0;       // the plant's source, from its first complete tick
+  IntrusionLog intrusions_;
   std::string error_;
 };
+
+// metrics.json "intrusions": the first few, described ("tick", "what", "id", "name", "source").
+[[nodiscard]] std::string DescribeIntrusion(const Intrusion& i);
 
 // Frame builders and readers for SIL_SYNC / SIL_ACK.
 [[nodiscard]] hal::CanFrame MakeSync(std::uint64_t tick, std::size_t frames_in_tick);

@@ -78,7 +78,7 @@ class BusLogFile final : public RunObserver {
   BusLog log_;
 };
 
-// metrics.json, written at the end.
+// metrics.json, written at the end, atomically (temp file + rename).
 class MetricsFile final : public RunObserver {
  public:
   explicit MetricsFile(std::string path) : path_(std::move(path)) {}

@@ -51,8 +51,14 @@ class TcuStepper {
 
 // The TCU's lockstep figures (mode, link counters, board counters): the same for a TCU
 // process and an in-process TCU.
-[[nodiscard]] nlohmann::json LockstepTcuMetrics(const LockstepCounters& counters,
-                                                const TcuStepper& tcu);
+[[nodiscard]] nlohmann::json LockstepTcuMetrics(const LockstepTcuLink& link, const TcuStepper& tcu);
+
+// metrics "lockstep.intrusions": {"total", "first": [DescribeIntrusion, ...]}.
+[[nodiscard]] nlohmann::json IntrusionsJson(const IntrusionLog& log);
+
+// One line for stderr from a metrics "run" or "tcu" block: how many frames were not `peer`
+// ("the TCU's"), by kind, and the first; empty when there were none.
+[[nodiscard]] std::string DescribeIntrusions(const nlohmann::json& run, const char* peer);
 
 // One in-process service round: steps a tick if a complete one has arrived (no waiting).
 // Returns false on a transport error (link.error() says why).
@@ -71,8 +77,15 @@ struct TcuRunResult {
   nlohmann::json metrics;  // lockstep counters or real-time pacing figures
 };
 
+// After the plant went silent in lockstep: the firmware runs on alone (no input, its clock
+// going on from last_tick) as a TCU whose bus went quiet, until it has latched its fault and
+// commands zero currents (at most 100 ms). Returns what it commanded (metrics "peer_lost").
+[[nodiscard]] nlohmann::json CommandSafeStateAlone(hal_host::CanTransport& bus, TcuStepper& tcu,
+                                                   std::uint64_t last_tick);
+
 // Lockstep: steps once per complete tick until `stop` is set (polled every 50 ms), or
-// until `idle_exit` passes without a tick after the first (0 = never).
+// until `idle_exit` passes without a tick after the first (0 = never): then the plant is
+// lost, and the safe state the firmware commands alone is recorded (metrics "peer_lost").
 TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
                             const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit);
 

@@ -2,12 +2,15 @@
 // One row of trace.csv per 1 ms tick, and the writer. Numbers are written with
 // std::to_chars (shortest text that reads back to the same double), so a lockstep run's
 // trace.csv is bit-identical whenever the computation is; nothing wall-clock is written.
+// The file ends on a whole line even when the process is killed (LineFile).
 // time_s is the exact decimal of the nearest microsecond (0.009, not 0.009000000000000001).
 
 #include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
+
+#include "dct/sil/crash_safe_file.hpp"
 
 namespace dct::sil {
 
@@ -62,8 +65,7 @@ class TraceWriter {
   [[nodiscard]] const std::string& error() const { return error_; }
 
  private:
-  std::FILE* file_ = nullptr;
-  std::string path_;
+  LineFile file_;  // whole lines only, whatever ends the process
   std::string line_;
   std::string error_;
 };

@@ -60,8 +60,14 @@ class PlantCore {
   plant::PlantInputs inputs_;
 };
 
+// metrics.json "tcu_last_state" from the plant's side: the TCU_STATUS phase, fault and
+// diagnostic and the solenoid currents of the last trace row (null without rows).
+[[nodiscard]] nlohmann::json TcuLastStateJson(const std::vector<TraceRow>& rows);
+
 // metrics.json of a run: the core's Summary(), the launch and comfort figures of its trace
-// rows, how many frames went to bus.log, and `run` (mode, link counters, timing).
+// rows, how many frames went to bus.log, `run` (mode, link counters, timing), its "outcome"
+// (from run["outcome"]) and "tcu_last_state".
+
 [[nodiscard]] nlohmann::json RunMetricsJson(const PlantCore& core,
                                             const std::vector<TraceRow>& rows,
                                             std::uint64_t frames_logged, const nlohmann::json& run);

@@ -18,9 +18,16 @@
 
 namespace dct::sil {
 
+// metrics.json "outcome": how the run ended (docs/sil.md, "Outputs when a run ends early").
+inline constexpr const char* kOutcomeCompleted = "completed";      // the scenario ran to its end
+inline constexpr const char* kOutcomePeerLost = "peer lost";       // the other side went silent
+inline constexpr const char* kOutcomeFault = "fault";              // the bench could not go on
+inline constexpr const char* kOutcomeInterrupted = "interrupted";  // SIGINT/SIGTERM, --timeout
+
 struct PlantRunResult {
   bool ok = true;
-  bool stopped = false;  // the stop flag ended the run early
+  bool stopped = false;    // the stop flag ended the run early
+  bool peer_lost = false;  // lockstep: the TCU stopped answering (after its resends)
   std::string error;
   nlohmann::json run;               // mode, link counters, wall time, real-time factor, pacing
   std::uint64_t frames_logged = 0;  // frames handed to the observers (bus.log lines)
@@ -63,6 +70,7 @@ struct PlantProcessConfig {
 struct RunOutcome {
   int code = 0;
   std::string message;
+  std::string notice;  // frames on the bus that were not the peer's (DescribeIntrusions)
 };
 
 [[nodiscard]] RunOutcome RunPlantProcess(const PlantProcessConfig& config,

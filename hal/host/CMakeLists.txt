@@ -44,5 +44,5 @@ target_compile_features(dct_dbc_writer PUBLIC cxx_std_20)
 dct_set_warnings(dct_dbc_writer)
 
 add_executable(dct-dbc tools/dbc/main.cpp)
-target_link_libraries(dct-dbc PRIVATE dct_dbc_writer CLI11::CLI11)
+target_link_libraries(dct-dbc PRIVATE dct_dbc_writer dct_hal_host CLI11::CLI11)
 dct_set_warnings(dct-dbc)

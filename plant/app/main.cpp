@@ -86,7 +86,9 @@ int PrintModes(const dct::plant::PlantParams& p) {
 int main(int argc, char** argv) {
   CLI::App app{
       "dct-plant-sim: the 13-body DCT plant driven by an open-loop launch profile.\n"
-      "Writes OUT/trace.csv (units in the column names). See docs/plant-model.md."};
+      "Writes OUT/trace.csv (units in the column names). See docs/plant-model.md.\n"
+      "Exit codes: 0 ok, 2 bad option or input file (nothing written), 3 cannot create "
+      "OUT/trace.csv, 4 writing it failed."};
   std::string scenario_path, out_dir, params_file;
   bool print_params = false, vfs_curve = false, modes = false;
   app.add_option("--scenario", scenario_path, "scenario TOML file")->check(CLI::ExistingFile);
@@ -101,7 +103,14 @@ int main(int argc, char** argv) {
                  " for a --scenario run (applied after the scenario's [plant] tables),"
                  " --vfs-curve and --modes")
       ->check(CLI::ExistingFile);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "dct-plant-sim: %s\nRun with --help for the options.\n", e.what());
+    return 2;
+  }
   for (const auto& [option, path] :
        {std::pair{"--scenario", scenario_path}, std::pair{"--params", params_file}}) {
     if (path.empty()) continue;
@@ -146,7 +155,7 @@ int main(int argc, char** argv) {
   std::FILE* f = std::fopen(trace_path.c_str(), "w");
   if (f == nullptr) {
     std::fprintf(stderr, "dct-plant-sim: cannot write %s\n", trace_path.c_str());
-    return 2;
+    return 3;
   }
   std::fputs(kHeader, f);
   dct::plant::Plant plant(s.params);
@@ -169,7 +178,7 @@ int main(int argc, char** argv) {
       e.clutch2_friction_J, e.Residual_J());
   if (!ok) {
     std::fprintf(stderr, "dct-plant-sim: error writing %s\n", trace_path.c_str());
-    return 2;
+    return 4;
   }
   return 0;
 }

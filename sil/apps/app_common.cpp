@@ -103,6 +103,19 @@ std::optional<std::string> ResolveBusOrReport(const std::string& program,
 
 std::optional<int> ParseCommandLine(CLI::App& cli, const std::string& program, int argc,
                                     char** argv) {
+  // "--out=" is an empty value, not a missing one: CLI11 would report "1 required ... missing".
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() > 3 && arg.rfind("--", 0) == 0 && arg.back() == '=' &&
+        arg.find('=') == arg.size() - 1 &&
+        cli.get_option_no_throw(arg.substr(0, arg.size() - 1)) != nullptr) {
+      std::fprintf(stderr,
+                   "%s: %s: must not be empty (got '%s')\nRun with --help for the options.\n",
+                   program.c_str(), arg.substr(0, arg.size() - 1).c_str(), arg.c_str());
+      return kExitUsage;
+    }
+  }
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

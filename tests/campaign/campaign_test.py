@@ -264,6 +264,17 @@ exec {BIN}/dct-sil "$@"
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "x4", "launches.jsonl")))
 
 
+    def test_numbers_must_be_finite_and_in_range(self):
+        out = os.path.join(self.tmp, "not_created")
+        for option, bad in (("--connect-timeout", "nan"), ("--connect-timeout", "inf"),
+                            ("--connect-timeout", "1e400"), ("--connect-timeout", "-1"),
+                            ("--connect-timeout", "x"), ("--workers", "0"),
+                            ("--workers", "nan"), ("--bogus", "1")):
+            proc = campaign(self.file, "--bin", BIN, "--out", out, option, bad, check=False)
+            self.assertEqual(proc.returncode, 2, f"{option} {bad}: {proc.stderr}")
+            self.assertIn(option, proc.stderr)
+        self.assertFalse(os.path.exists(out))
+
 if __name__ == "__main__":
     in_private_netns()
     unittest.main()

@@ -17,8 +17,10 @@ if(TARGET dct-sil)
     DCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
     DCT_SIL_BIN_DIR="${DCT_SIL_BIN_DIR}"
-    DCT_SIL_DIGEST_FILE="${CMAKE_CURRENT_SOURCE_DIR}/trace_digests.txt")
-  add_dependencies(sil_process_test dct-sil dct-plant dct-tcu)
+    DCT_SIL_DIGEST_FILE="${CMAKE_CURRENT_SOURCE_DIR}/trace_digests.txt"
+    DCT_DBC_BIN="$<TARGET_FILE:dct-dbc>"
+    DCT_PLANT_SIM_BIN="$<TARGET_FILE:dct-plant-sim>")
+  add_dependencies(sil_process_test dct-sil dct-plant dct-tcu dct-calibration dct-dbc dct-plant-sim)
 endif()
 
 # Benchmark (not a test): real-time factor of the standard launch, in-process and over UDP.

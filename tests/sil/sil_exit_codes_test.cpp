@@ -251,6 +251,67 @@ TEST(SilExitCodes, ARunThatStartsAndFailsIsOne) {
   ExpectCompleteRows(dir + "/trace.csv");
 }
 
+// "--out=" is an empty value, not a missing one: named as such before anything starts.
+TEST(SilExitCodes, AnEmptyValueAfterAnEqualsSignIsNamed) {
+  const std::string s = Scenario("launch_50_flat_one");
+  const std::string out = test::OutDir("empty_equals") + "/not_created";
+  ExpectCodes({
+      {{Bin("dct-sil"), "--scenario", s, "--out="}, kUsage, "--out: must not be empty"},
+      {{Bin("dct-sil"), "--scenario=", "--out", out}, kUsage, "--scenario: must not be empty"},
+      {{Bin("dct-plant"), "--scenario", s, "--out="}, kUsage, "--out: must not be empty"},
+      {{Bin("dct-tcu"), "--metrics="}, kUsage, "--metrics: must not be empty"},
+      {{Bin("dct-mcu-record"), "--scenario", s, "--out="}, kUsage, "--out: must not be empty"},
+      {{Bin("dct-sil"), "--bogus="}, kUsage, "--bogus"},
+  });
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// The other command-line tools use the same numbers for the same things (docs/sil.md, "Exit
+// codes"): each code each tool has, pinned. An output under a regular file cannot be created,
+// even by root.
+TEST(SilExitCodes, ToolsUseTheirDocumentedCodes) {
+  constexpr int kDiffers = 1;
+  constexpr int kWriteFailed = 4;
+  const std::string dir = test::OutDir("tool_codes");
+  const std::string file = dir + "/a_file";
+  std::ofstream(file) << "x\n";
+  const std::string s = Scenario("launch_50_flat_one");
+  const std::string cal = Bin("dct-calibration");
+  const std::string plant_sim = DCT_PLANT_SIM_BIN;
+  const std::string plant_scenario =
+      std::string(DCT_SOURCE_DIR) + "/plant/scenarios/open_loop_launch.toml";
+  ExpectCodes({
+      {{cal, "--bogus"}, kUsage, "--bogus"},
+      {{cal, "--check", "/dev/zero"}, kUsage, "not a regular file"},
+      {{cal, "--scenario", s}, kUsage, "--output FILE is required"},
+      {{cal, "--scenario", s, "--output", file + "/x.bin"}, kCannotOpen, "x.bin"},
+      {{cal, "--scenario", s, "--output", dir + "/c.bin"}, kOk, ""},
+      {{cal, "--check", dir + "/c.bin"}, kOk, "SpeedKp"},
+      {{cal, "--help"}, kOk, "Exit codes:"},
+      {{DCT_DBC_BIN, "--bogus"}, kUsage, "--bogus"},
+      {{DCT_DBC_BIN, "--check", "/dev/zero"}, kUsage, "not a regular file"},
+      {{DCT_DBC_BIN, "--check", file}, kDiffers, "differs from the catalogue"},
+      {{DCT_DBC_BIN, "--output", file + "/x.dbc"}, kCannotOpen, "cannot write"},
+      {{DCT_DBC_BIN, "--check", std::string(DCT_SOURCE_DIR) + "/docs/dct.dbc"}, kOk, ""},
+      {{DCT_DBC_BIN, "--help"}, kOk, "Exit codes:"},
+      {{plant_sim, "--bogus"}, kUsage, "--bogus"},
+      {{plant_sim, "--scenario", plant_scenario}, kUsage, "are required"},
+      {{plant_sim, "--scenario", "/dev/zero", "--out", dir + "/p"}, kUsage, "not a regular file"},
+      {{plant_sim, "--scenario", plant_scenario, "--out", file + "/p"},
+       kCannotOpen,
+       "cannot write"},
+      {{plant_sim, "--help"}, kOk, "Exit codes:"},
+  });
+  // 4: the trace did not fit (a 16 KiB tmpfs in a private mount namespace).
+  const std::string full = test::OutDir("tool_codes_full");
+  const test::Result r =
+      RunProgram({"/usr/bin/unshare", "-m", "/bin/sh", "-c",
+                  "mount -t tmpfs -o size=16k tmpfs '" + full + "' && exec '" + plant_sim +
+                      "' --scenario '" + plant_scenario + "' --out '" + full + "/p'"});
+  EXPECT_EQ(r.code, kWriteFailed) << r.output;
+  EXPECT_NE(r.output.find("error writing"), std::string::npos) << r.output;
+}
+
 TEST(SilExitCodes, HelpPrintsHelpAndDoesNothingElse) {
   const std::string cwd = test::OutDir("help_cwd");
   for (const char* program : {"dct-sil", "dct-plant", "dct-tcu"}) {

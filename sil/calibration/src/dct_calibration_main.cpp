@@ -1,6 +1,7 @@
 // dct-calibration: makes the TCU's calibration image (the NV block a target is flashed with,
 // read by dct-tcu --calibration) from a TOML calibration or a scenario's [tcu] table, and checks
 // images. Bad input: a message naming the file and the fault, exit status 2.
+// Exit codes: 0 ok, 2 bad option or input file (nothing written), 3 cannot write --output.
 //   dct-calibration --toml cal.toml --output cal.bin
 //   dct-calibration --scenario sil/scenarios/launch_50_flat_two.toml --output cal.bin
 //   dct-calibration --check cal.bin
@@ -15,10 +16,12 @@
 namespace {
 
 constexpr const char* kProgram = "dct-calibration";
+constexpr int kExitUsage = 2;
+constexpr int kExitCannotWrite = 3;
 
-int Fail(const std::string& error) {
+int Fail(const std::string& error, int code = kExitUsage) {
   std::fprintf(stderr, "%s: %s\n", kProgram, error.c_str());
-  return 2;
+  return code;
 }
 
 }  // namespace
@@ -26,7 +29,9 @@ int Fail(const std::string& error) {
 int main(int argc, char** argv) {
   CLI::App cli{
       "dct-calibration: the TCU calibration image (NV block, docs/sil.md) from a TOML "
-      "calibration or a scenario's [tcu] table; --check verifies an image."};
+      "calibration or a scenario's [tcu] table; --check verifies an image.\n"
+      "Exit codes: 0 ok, 2 bad option or input file (nothing written), 3 cannot write "
+      "--output."};
   std::string toml_path;
   std::string scenario_path;
   std::string check_path;
@@ -39,7 +44,13 @@ int main(int argc, char** argv) {
       ->excludes(toml_opt)
       ->excludes(scenario_opt);
   cli.add_option("-o,--output", output, "image file to write");
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return Fail(std::string(e.what()) + "\nRun with --help for the options.");
+  }
 
   dct::calibration::Loaded cal;
   if (!check_path.empty()) {
@@ -67,6 +78,6 @@ int main(int argc, char** argv) {
   }
   if (output.empty()) return Fail("--output FILE is required to write the image");
   const std::string error = dct::calibration::WriteImageFile(output, cal.block);
-  if (!error.empty()) return Fail(error);
+  if (!error.empty()) return Fail(error, kExitCannotWrite);
   return 0;
 }

@@ -6,6 +6,8 @@
 //   dct-dbc --check docs/dct.dbc exit 1 (and say so) when the file differs
 //   dct-dbc --markdown           the catalogue and bus-load tables of docs/can-bus.md
 //   dct-dbc --values-json        the value tables as JSON (docs/can-values.json)
+// Exit codes: 0 written / up to date, 1 --check: the file differs, 2 bad option or --check
+// file (not a regular file of at most 1 MiB), 3 cannot write --output or stdout.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -14,11 +16,18 @@
 #include <sstream>
 
 #include "dbc_writer.hpp"
+#include "dct/hal_host/input_file.hpp"
 #include "markdown_tables.hpp"
 #include "values_json.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Generate the DBC file of the DCT CAN message catalogue (hal/catalogue)."};
+  constexpr int kDiffers = 1;
+  constexpr int kUsage = 2;
+  constexpr int kCannotWrite = 3;
+  CLI::App app{
+      "Generate the DBC file of the DCT CAN message catalogue (hal/catalogue).\n"
+      "Exit codes: 0 written or up to date, 1 --check: the file differs, 2 bad option or "
+      "--check file, 3 cannot write the output."};
   std::string output;
   std::string check;
   app.add_option("-o,--output", output, "write the DBC to this file instead of stdout");
@@ -35,37 +44,51 @@ int main(int argc, char** argv) {
   app.add_flag("--values-json", values_json,
                "write the value tables as JSON (docs/can-values.json) instead of the DBC")
       ->excludes(app.get_option("--markdown"));
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "dct-dbc: " << e.what() << "\nRun with --help for the options.\n";
+    return kUsage;
+  }
 
   const std::string dbc = markdown      ? dct::dbc::GenerateMarkdownTables()
                           : values_json ? dct::dbc::GenerateValuesJson()
                           : bench       ? dct::dbc::GenerateBenchDbc()
                                         : dct::dbc::GenerateDbc();
   if (!check.empty()) {
+    // A device or FIFO would never end; a DBC is a few tens of KiB.
+    constexpr std::uintmax_t kMaxDbcBytes = std::uintmax_t{1} << 20U;
+    if (const std::string why = dct::hal_host::InputFileProblem(check, kMaxDbcBytes);
+        !why.empty()) {
+      std::cerr << "dct-dbc: --check " << check << ": " << why << "\n";
+      return kUsage;
+    }
     std::ifstream in(check, std::ios::binary);
     if (!in) {
       std::cerr << "dct-dbc: cannot read " << check << "\n";
-      return 2;
+      return kUsage;
     }
     std::stringstream have;
     have << in.rdbuf();
     if (have.str() != dbc) {
       std::cerr << "dct-dbc: " << check << " differs from the catalogue; regenerate with "
                 << "dct-dbc --output " << check << "\n";
-      return 1;
+      return kDiffers;
     }
     return 0;
   }
   if (output.empty()) {
     std::cout << dbc;
-    return std::cout ? 0 : 1;
+    return std::cout ? 0 : kCannotWrite;
   }
   std::ofstream out(output, std::ios::binary | std::ios::trunc);
   out << dbc;
   out.close();
   if (!out) {
     std::cerr << "dct-dbc: cannot write " << output << "\n";
-    return 1;
+    return kCannotWrite;
   }
   return 0;
 }

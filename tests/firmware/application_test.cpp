@@ -38,6 +38,15 @@ class ApplicationTest : public ::testing::Test {
     app.Poll();
   }
   void Deliver(const hal::CanFrame& f) { ASSERT_TRUE(hal::IsOk(board.can.Deliver(f))); }
+  // The driver asks for a launch for 100 ms: a latched TCU stays safe, both clutches open.
+  void ExpectSafeWhileTheDriverLaunches() {
+    v.brake = false;
+    v.pedal = 0.5;
+    for (std::uint64_t k = 0; k < 100; ++k) Tick(k);
+    EXPECT_EQ(app.phase(), Phase::kSafe);
+    EXPECT_EQ(board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
+    EXPECT_EQ(board.solenoids.current_uA(hal::SolenoidChannel::kClutch2), 0U);
+  }
   // Drains what the TCU sent; returns how many frames had `id`, keeps the last one.
   int Sent(std::uint32_t id, hal::CanFrame* last = nullptr) {
     int n = 0;
@@ -75,12 +84,7 @@ TYPED_TEST(ApplicationTest, CorruptCalibrationLatchesSafeStateWithoutCrashing) {
   EXPECT_TRUE(this->app.fault_latched());
   EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kCalibrationCrc));
   EXPECT_EQ(this->app.phase(), Phase::kSafe);
-  this->v.brake = false;
-  this->v.pedal = 0.5;
-  for (std::uint64_t k = 0; k < 100; ++k) this->Tick(k);
-  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
-  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch2), 0U);
-  EXPECT_EQ(this->app.phase(), Phase::kSafe);
+  this->ExpectSafeWhileTheDriverLaunches();
 }
 
 // A block that selects a strategy this firmware does not have: Init names it (0x08) and the
@@ -91,12 +95,7 @@ TYPED_TEST(ApplicationTest, UnknownStrategyIsRejectedAtInitAndStaysSafe) {
   StoreCalibration(this->board, block);
   EXPECT_EQ(this->app.Init(), hal::Status::kDataLoss);
   EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kCalibrationStrategy));
-  this->v.brake = false;
-  this->v.pedal = 0.5;
-  for (std::uint64_t k = 0; k < 100; ++k) this->Tick(k);
-  EXPECT_EQ(this->app.phase(), Phase::kSafe);
-  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
-  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch2), 0U);
+  this->ExpectSafeWhileTheDriverLaunches();
 }
 
 TYPED_TEST(ApplicationTest, PollBeforeInitIsTheSafeState) {
@@ -176,12 +175,7 @@ TYPED_TEST(ApplicationTest, AStartAfterAWatchdogResetLatchesTheSafeState) {
   this->board.watchdog.set_reset_cause(hal::ResetCause::kWatchdog);
   EXPECT_EQ(this->app.Init(), hal::Status::kFailedPrecondition);
   EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kWatchdogReset));
-  this->v.brake = false;
-  this->v.pedal = 0.5;
-  for (std::uint64_t k = 0; k < 100; ++k) this->Tick(k);
-  EXPECT_EQ(this->app.phase(), Phase::kSafe);
-  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
-  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch2), 0U);
+  this->ExpectSafeWhileTheDriverLaunches();
   const std::size_t dtc = uds::DtcIndexOf(static_cast<std::uint8_t>(Diagnostic::kWatchdogReset));
   ASSERT_NE(dtc, uds::kNoDtc);
   EXPECT_EQ(uds::kDtcTable[dtc].dtc, 0x060647U);

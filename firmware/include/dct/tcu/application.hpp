@@ -355,10 +355,7 @@ void Application<Board, Arith>::SuperviseAndKick() {
   }
   ++withheld_kicks_;
   if (!fault_latched_) Latch(static_cast<std::uint8_t>(Diagnostic::kTaskSupervision));
-  ctl_.EnterSafe();
-  current_uA_[0] = current_uA_[1] = 0;
-  hal::IgnoreError(board_.solenoids.SetCurrentCommand(hal::SolenoidChannel::kClutch1, 0));
-  hal::IgnoreError(board_.solenoids.SetCurrentCommand(hal::SolenoidChannel::kClutch2, 0));
+  WriteSolenoids();  // latched: 0 A on both clutches in this run
 }
 
 template <class Board, class Arith>

@@ -1,6 +1,7 @@
 // Every phase transition of the launch state machine, with synthetic inputs, both arithmetics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "dct/tcu/calibration.hpp"
@@ -51,6 +52,13 @@ class LaunchTest : public ::testing::Test {
   Phase phase() const { return ctl.state().phase; }
   double current(int k) const { return ToDouble(ctl.state().current[k]); }
   double torque(int k) const { return ToDouble(ctl.state().clutch_torque[k]); }
+  // Runs `runs` strategy periods (10 ms each); no engine torque request after any of them.
+  void ExpectNoTorqueRequest(int runs) {
+    for (int i = 0; i < runs; ++i) {
+      Run(10);
+      EXPECT_EQ(ctl.state().torque_request_type, TorqueRequestType::kNone) << "run " << i;
+    }
+  }
   void Launch() {  // pedal 50 %, brake released, into slip
     Set(84, 0, 84, 20, 0.5, false);
     RunUntil(Phase::kSlip, 200);
@@ -429,10 +437,7 @@ TYPED_TEST(LaunchTest, ComfortTorqueHoldEndsOnAPedalMoveAndNotAtFullPedal) {
   this->RunUntil(Phase::kSync, 200);
   this->RunUntil(Phase::kLocked, 500);
   ASSERT_EQ(this->phase(), Phase::kLocked);
-  for (int i = 0; i < 50; ++i) {
-    this->Run(10);
-    EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kNone);
-  }
+  this->ExpectNoTorqueRequest(50);
 }
 
 TYPED_TEST(LaunchTest, PaperBaselineNeverRequestsTorque) {
@@ -445,9 +450,39 @@ TYPED_TEST(LaunchTest, PaperBaselineNeverRequestsTorque) {
   this->RunUntil(Phase::kSync, 200);
   this->RunUntil(Phase::kLocked, 500);
   ASSERT_EQ(this->phase(), Phase::kLocked);
-  for (int i = 0; i < 300; ++i) {
-    this->Run(10);
-    EXPECT_EQ(this->ctl.state().torque_request_type, TorqueRequestType::kNone);
+  this->ExpectNoTorqueRequest(300);
+}
+
+// Comfort: once the 1 ms slip reads under 0.5 rad/s (the clutch has stuck), the sync torque
+// does not fall any further until the lock-up is confirmed; the baseline's falls on.
+TYPED_TEST(LaunchTest, ComfortSyncTorqueDoesNotFallOnceTheClutchSticks) {
+  for (const float strategy : {1.0F, 0.0F}) {
+    CalibrationBlock c = DefaultCalibration();
+    c.Set(Param::kLaunchStrategy, strategy);
+    this->p = DeriveParams<TypeParam>(c);
+    this->ctl.Reset(this->p);
+    this->tick_ = 0;
+    this->Set(84, 0, 84, 10, 0.5, true);
+    this->Run(200);
+    this->Launch();
+    this->Set(190, 170, 190, 150, 0.5, false);
+    this->RunUntil(Phase::kSync, 2000);
+    ASSERT_EQ(this->phase(), Phase::kSync);
+    this->Set(190, 189.7, 190, 150, 0.5, false);  // stuck: 0.3 rad/s
+    double fall = 0.0;
+    double last = ToDouble(this->ctl.state().total_torque);
+    while (this->phase() == Phase::kSync) {
+      this->Run(1);
+      const double now = ToDouble(this->ctl.state().total_torque);
+      fall = std::max(fall, last - now);
+      last = now;
+    }
+    EXPECT_EQ(this->phase(), Phase::kLocked);
+    if (strategy == 1.0F) {
+      EXPECT_EQ(fall, 0.0);
+    } else {
+      EXPECT_GT(fall, 0.01);
+    }
   }
 }
 

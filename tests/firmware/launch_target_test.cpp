@@ -82,6 +82,8 @@ TEST_P(LaunchTarget, ComfortStrategyMeetsItsBounds) {
   EXPECT_LE(*m.friction_work_per_kinetic_energy, Bound(1.3, c.work_per_ke));
   EXPECT_GE(f.min_engine_rad_s, kIdle_rad_s - 5.0);
   EXPECT_LE(f.pressure_rms_error_Pa, 15e3);
+  EXPECT_EQ(m.slip_to_lock_transitions[0], 1);  // exactly one lock-up, on clutch 1
+  EXPECT_EQ(m.slip_to_lock_transitions[1], 0);  // clutch 2 is released before it
 }
 
 // The paper's strategy fails the bounds: the response delay on every launch, the peak jerk on
@@ -129,6 +131,36 @@ std::string Name(const ::testing::TestParamInfo<Case>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Standard, LaunchTarget, ::testing::ValuesIn(kCases), Name);
+
+// Judder-prone friction (sil/scenarios/judder_50_flat_*.toml, mu falling with slip, static
+// above kinetic): at most 3 stick-slip transitions and peak jerk <= 30 m/s^3, and the
+// two-clutch launch no worse than the one-clutch one (peak and RMS jerk), issue 11. Comfort:
+// 1 transition on each; before the stuck-clutch torque hold in synchronisation 5 on one clutch;
+// the paper baseline 5 and 4.
+struct JudderFigures {
+  sil::ComfortMetrics one, two;
+};
+
+JudderFigures RunJudder(Strategy strategy) {
+  return {MeasureLaunch(StandardLaunch("judder_50_flat_one", WithStrategy(strategy))).comfort,
+          MeasureLaunch(StandardLaunch("judder_50_flat_two", WithStrategy(strategy))).comfort};
+}
+
+TEST(Judder, ComfortStrategyMeetsTheTargets) {
+  const JudderFigures j = RunJudder(Strategy::kComfort);
+  for (const sil::ComfortMetrics* m : {&j.one, &j.two}) {
+    EXPECT_LE(m->slip_to_lock_transitions[0] + m->slip_to_lock_transitions[1], 3);
+    EXPECT_LE(m->peak_jerk_filtered_m_s3, 30.0);
+  }
+  EXPECT_LE(j.two.peak_jerk_filtered_m_s3, j.one.peak_jerk_filtered_m_s3);
+  EXPECT_LE(j.two.rms_jerk_filtered_m_s3, j.one.rms_jerk_filtered_m_s3);
+}
+
+TEST(Judder, PaperBaselineFailsTheTransitionBound) {
+  const JudderFigures j = RunJudder(Strategy::kPaperBaseline);
+  EXPECT_GT(j.one.slip_to_lock_transitions[0], 3);
+  EXPECT_GT(j.two.slip_to_lock_transitions[0], 3);
+}
 
 // The 1 ms pressure loop tracks better than the open-loop chain on the same launch.
 TEST(PressureLoop, ClosedLoopTracksBetterThanOpenLoop) {

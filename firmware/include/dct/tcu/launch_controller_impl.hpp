@@ -67,6 +67,16 @@ inline constexpr double kStrokeBoostUntil_Pa = 2.0e3;
 // ends the hold (the driver asks for something else). Assumed, because well above the pedal
 // signal's resolution and small against a deliberate pedal change.
 inline constexpr double kTorqueHoldPedalBand = 0.05;
+// Comfort synchronisation: clutch 1 counts as stuck once its 1 ms slip (drum minus input
+// shaft 1, PT_CLUTCH_FAST) is under 0.5 rad/s, ten counts of the 0.05 rad/s speed resolution
+// and a quarter of the 2 rad/s lock band; from then on the torque does not fall until the
+// lock-up is confirmed. Before: a clutch with static above kinetic friction stuck early in
+// synchronisation and the falling sync torque broke it loose again (judder_50_flat_one: 5
+// slip-to-lock transitions). Assumed, because: far below the slip of a clutch crossing the
+// lock band (the 40 ms mean passes 2 rad/s while the 1 ms slip still reads several rad/s),
+// above the speed signals' quantisation. Tuned on launch_table: 1 rad/s also holds at a 1 ms
+// dip of a clutch still slipping (30_flat_one: RMS jerk 4.07 -> 4.09), 2 rad/s more so (4.16).
+inline constexpr double kStuckSlip_rad_s = 0.5;
 
 inline constexpr LaunchMode EffectiveMode(std::uint8_t request, LaunchMode calibration) {
   if (request == can::Raw(LaunchMode::kOneClutch)) return LaunchMode::kOneClutch;
@@ -538,7 +548,15 @@ void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerPa
   const Ratio denominator = kOne + Cast<Ratio>(HubTorqueFactor(p) * p.engine_over_vehicle_inertia);
   const Torque feedforward = Div<Torque>(
       s_.engine_torque - Cast<Torque>(p.engine_inertia * slip_target_rate), denominator);
+  const Torque previous = s_.total_torque;
   SpeedControl(in, p, slip - slip_target, feedforward);
+  // Comfort: a clutch whose 1 ms slip reads (nearly) zero has stuck; the torque does not fall
+  // any further until the lock-up is confirmed, or a falling capacity breaks it loose again.
+  constexpr Speed kStuck = Lit<Speed>(lc_detail::kStuckSlip_rad_s);
+  if (comfort(p) && Abs(in.drum_speed - in.shaft1_speed) < kStuck && s_.total_torque < previous) {
+    s_.total_torque = previous;
+    s_.clutch_torque[0] = previous - s_.clutch_torque[1];
+  }
   const bool clutch2_released = s_.share == Ratio{};
   if (clutch2_released) s_.engaged[1] = false;
   s_.lock_ticks = (clutch2_released && Abs(slip) < p.lock_slip) ? s_.lock_ticks + 1 : 0U;

@@ -2,6 +2,9 @@
 dct_add_gtest(firmware_application_test firmware
   SOURCES application_test.cpp diagnostic_port_test.cpp
   LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
+dct_add_gtest(firmware_plausibility_test firmware
+  SOURCES plausibility_test.cpp
+  LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
 dct_add_gtest(firmware_adaptation_test firmware
   SOURCES adaptation_test.cpp
   LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
@@ -58,6 +61,9 @@ if(_fw_bench)
     LIBS dct_firmware_launch_targets)
   dct_add_gtest(firmware_closed_loop_test firmware SOURCES closed_loop_test.cpp LIBS dct_sil_bench)
   target_compile_definitions(firmware_closed_loop_test PRIVATE ${_fw_scenarios})
+  # The graceful safe state: a fault during a launch opened along the ramp vs at once.
+  dct_add_gtest(firmware_safe_ramp_test firmware SOURCES safe_ramp_test.cpp LIBS dct_sil_bench)
+  target_compile_definitions(firmware_safe_ramp_test PRIVATE ${_fw_scenarios})
   dct_add_gtest(firmware_prefill_safety_test firmware
     SOURCES prefill_safety_test.cpp LIBS dct_sil_bench)
   target_compile_definitions(firmware_prefill_safety_test PRIVATE ${_fw_scenarios})

@@ -28,7 +28,10 @@ void StoreCalibration(MemoryBoard& board, const CalibrationBlock& block) {
 template <class A>
 class ApplicationTest : public ::testing::Test {
  protected:
-  void SetUp() override { StoreCalibration(board, DefaultCalibration()); }
+  void SetUp() override {
+    StoreCalibration(board, DefaultCalibration());
+    make.noise = true;
+  }
   // One lockstep tick at t = k ms: the plant's frames for the tick, then Poll.
   void Tick(std::uint64_t k, bool fast = true) {
     if (fast) Deliver(make.Fast(v));

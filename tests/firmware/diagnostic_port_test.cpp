@@ -94,9 +94,16 @@ class DiagnosticPortTest : public ::testing::Test {
 
   MemoryBoard board;
   Application<MemoryBoard, A> app{board};
-  test::FrameFactory make;
+  test::FrameFactory make = Noisy();
   test::SensorValues v;
   std::uint64_t k = 0;
+
+ private:
+  static test::FrameFactory Noisy() {
+    test::FrameFactory f;
+    f.noise = true;  // a launch: its signals move
+    return f;
+  }
 };
 using Arithmetics = ::testing::Types<FloatArith, FixedArith>;
 TYPED_TEST_SUITE(DiagnosticPortTest, Arithmetics);

@@ -80,6 +80,7 @@ void RunFirmware() {
   SerialiseCalibration(DefaultCalibration(), bytes);
   ASSERT_TRUE(hal::IsOk(g_board.nv.Write(0, bytes, kCalibrationBlockBytes)));
   test::FrameFactory make;
+  make.noise = true;  // a launch: its signals move
   test::SensorValues v;
   v.brake = false;
   v.pedal = 0.5;
@@ -91,6 +92,8 @@ void RunFirmware() {
     v.drum_rad_s = 190;
     v.shaft1_rad_s = static_cast<double>(k) * 0.07;  // slip closes: every phase runs
     v.shaft2_rad_s = v.shaft1_rad_s * 0.5767;
+    v.engine_rad_s = v.drum_rad_s;           // plausible: engine and drum joined,
+    v.output_rad_s = v.shaft1_rad_s / 3.78;  // the shafts geared to the output
     hal::IgnoreError(g_board.can.Deliver(make.Fast(v)));
     if (k % 10 == 0) hal::IgnoreError(g_board.can.Deliver(make.Engine(v)));
     if (k % 10 == 5) hal::IgnoreError(g_board.can.Deliver(make.Vehicle(v)));

@@ -18,6 +18,14 @@ struct SensorValues {
 
 class FrameFactory {
  public:
+  // Sensor noise of one LSB on the drum speed, the engine torque and the wheel speed, on every
+  // other frame: real sensors never send the same payload for long, and the firmware's
+  // frozen-signal check (frozen_signal.hpp) takes a payload that does not move in a launch for
+  // a stuck sender.
+  bool noise = false;
+  bool quiet_fast = false;    // ... but not on PT_CLUTCH_FAST
+  bool quiet_engine = false;  // ... nor on ENGINE_STATUS
+
   hal::CanFrame Fast(const SensorValues& v) {
     namespace m = can::pt_clutch_fast;
     hal::CanFrame f = Empty(can::kPtClutchFast);
@@ -25,6 +33,7 @@ class FrameFactory {
     can::EncodeInto(f.data, m::kClutch2Pressure, v.p2_Pa);
     can::EncodeInto(f.data, m::kDrumSpeed, v.drum_rad_s);
     can::EncodeInto(f.data, m::kInputShaft1Speed, v.shaft1_rad_s);
+    if (!quiet_fast) Noise(f, m::kDrumSpeed, fast_noise_);
     fast_.Protect(can::kPtClutchFast, f);
     return f;
   }
@@ -35,6 +44,7 @@ class FrameFactory {
     can::EncodeInto(f.data, m::kEngineTorque, v.engine_torque_Nm);
     can::EncodeInto(f.data, m::kThrottlePosition, v.throttle);
     can::InsertRaw(f.data, m::kIdleGovernorActive, v.idle ? 1U : 0U);
+    if (!quiet_engine) Noise(f, m::kEngineTorque, engine_noise_);
     engine_.Protect(can::kEngineStatus, f);
     return f;
   }
@@ -47,6 +57,7 @@ class FrameFactory {
     can::EncodeInto(f.data, m::kPedalPosition, v.pedal);
     can::InsertRaw(f.data, m::kBrakePressed, v.brake ? 1U : 0U);
     can::InsertRaw(f.data, m::kLaunchModeRequest, v.mode_request);
+    Noise(f, m::kWheelSpeed, vehicle_noise_);
     vehicle_.Protect(can::kVehicleStatus, f);
     return f;
   }
@@ -62,7 +73,13 @@ class FrameFactory {
     f.dlc = spec.dlc;
     return f;
   }
+  void Noise(hal::CanFrame& f, const can::SignalSpec& s, bool& odd) {
+    odd = !odd;
+    const std::uint32_t raw = can::ExtractRaw(f.data, s);
+    if (noise && odd) can::InsertRaw(f.data, s, raw > 0U ? raw - 1U : raw + 1U);
+  }
   can::E2eSender fast_, engine_, vehicle_;
+  bool fast_noise_ = false, engine_noise_ = false, vehicle_noise_ = false;
 };
 
 }  // namespace dct::tcu::test

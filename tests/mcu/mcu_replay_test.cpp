@@ -51,7 +51,7 @@ Stats StepStats(const std::vector<std::uint64_t>& windows) {
 }
 
 // A tester's UDS session in the middle of the launch (slip phase from about 0.45 s): the VIN
-// (segmented), the extended session, all 24 DTCs (99 bytes, 14 CFs), five live DIDs in one
+// (segmented), the extended session, all 35 DTCs (143 bytes, 20 CFs), five live DIDs in one
 // segmented request and a segmented answer, an ECUReset refused while launching, a seed.
 // Each flow control comes 2 ms after the TCU's first frame, as a fast tester's would.
 std::vector<sil::TesterFrame> DiagnosticSession() {
@@ -138,9 +138,9 @@ class McuReplay : public ::testing::Test {
           }
         }
       }
-      // VIN 3, session 1, DTCs 16 (26 DTCs: a 107-byte report), our FC + 33-byte answer 6,
+      // VIN 3, session 1, DTCs 22 (37 DTCs: a 151-byte report), our FC + 33-byte answer 6,
       // NRC 1, seed 1.
-      EXPECT_EQ(answers, 28U) << "the scripted session's frames are in the record";
+      EXPECT_EQ(answers, 34U) << "the scripted session's frames are in the record";
     }
     const std::string counts = Scratch(std::string("counts_") + label + ".txt");
     const CountedRun r = RunCounted({machine, elf, {path}, ""}, counts);

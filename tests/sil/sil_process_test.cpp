@@ -104,6 +104,11 @@ double FirstTime(const std::vector<TraceRow>& rows, double from_s, Pred pred) {
   return -1.0;
 }
 
+// The safe ramp (docs/controller.md, "Faults and reactions"): a frame fault holds the loaded
+// clutches at half torque for SafeRampTime_s (the calibration's 34 ms) before the currents go
+// to zero.
+constexpr double kSafeRamp_s = 0.034;
+
 void ExpectSafeStateAfter(const std::string& dir, double fault_s, double detect_budget_s,
                           int diagnostic) {
   const std::vector<TraceRow> rows = Trace(dir);
@@ -117,7 +122,7 @@ void ExpectSafeStateAfter(const std::string& dir, double fault_s, double detect_
     return r.solenoid1_current_A == 0.0 && r.solenoid2_current_A == 0.0;
   });
   ASSERT_GE(zero, 0.0) << "currents never went to zero";
-  EXPECT_LE(zero - fault_s, detect_budget_s + 2 * kTaskPeriod_s + 1e-9);
+  EXPECT_LE(zero - fault_s, detect_budget_s + kSafeRamp_s + 2 * kTaskPeriod_s + 1e-9);
   const double reported = FirstTime(rows, fault_s, [](const TraceRow& r) {
     return r.tcu_fault == 1 && r.tcu_phase == kPhaseSafe;
   });
@@ -259,7 +264,8 @@ TEST(SilProcess, BadArgumentsAndFilesAreRejected) {
       {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--out", "/proc/nope/out"},
        "cannot create output folder"},
       {{Bin("dct-tcu"), "--bus", "socketcan:nosuchcan0"}, "nosuchcan0"},
-      {{Bin("dct-tcu"), "--calibration", "racing.bin"}, "racing.bin: cannot read the calibration image"},
+      {{Bin("dct-tcu"), "--calibration", "racing.bin"},
+       "racing.bin: cannot read the calibration image"},
       {{Bin("dct-plant"), "--scenario", Scenario("launch_50_flat_one")}, "--out is required"},
       {{Bin("dct-plant"), "--scenario", bad_field, "--out", out}, "scenario.launch_mode"},
   };

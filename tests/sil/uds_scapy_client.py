@@ -237,7 +237,7 @@ def run(group, port):
             nonlocal phys
             phys = client.isotp(PHYSICAL)
             records = dtc_records(raw)
-            check(len(records) == 26, "26 supported DTCs, got %d" % len(records))
+            check(len(records) == 37, "37 supported DTCs, got %d" % len(records))
             check(all(s in (0x50, 0x10, 0x40, 0x00) for _, s in records),
                   "no DTC failed before the fault: %s" % raw.hex())
             time.sleep(0.2)

@@ -30,9 +30,11 @@
 // (dct/tcu/task_supervisor.hpp): that latches TASK_SUPERVISION, and on a target the watchdog
 // then resets the core; a start after a watchdog reset latches WATCHDOG_RESET (the safe state
 // for that operation cycle: a TCU that reset itself does not launch again until the next
-// power-on or ECUReset). A fault found in a run sets the safe state in that same run (currents
-// 0 at once). An accepted ECUReset restarts the application at the start of the run after its
-// response went out, as a power-on would (the fault memory is kept).
+// power-on or ECUReset). Plausibility (plausibility.hpp, frozen_signal.hpp) runs after the
+// clutch task. A fault found in a run sets the safe state in that same run: currents 0 at once,
+// or the safe ramp (safe_ramp.hpp) for the faults whose reaction is the ramp
+// (fault_reaction.hpp). An accepted ECUReset restarts the application at the start of the run after
+// its response went out, as a power-on would (the fault memory is kept).
 
 #include <cstddef>
 #include <cstdint>
@@ -50,8 +52,12 @@
 #include "dct/tcu/controller_params.hpp"
 #include "dct/tcu/diagnostic.hpp"
 #include "dct/tcu/diagnostic_port.hpp"
+#include "dct/tcu/fault_reaction.hpp"
+#include "dct/tcu/frozen_signal.hpp"
 #include "dct/tcu/launch_controller.hpp"
+#include "dct/tcu/plausibility.hpp"
 #include "dct/tcu/rx_monitor.hpp"
+#include "dct/tcu/safe_ramp.hpp"
 #include "dct/tcu/signal_scale.hpp"
 #include "dct/tcu/task_supervisor.hpp"
 #include "dct/tcu/tx_frames.hpp"
@@ -75,8 +81,9 @@ static_assert(can::kTcuSolenoidCmd.cycle_ms == can::kPtClutchFast.cycle_ms &&
                   can::kTcuEngineRequest.cycle_ms == can::kTcuStatus.cycle_ms &&
                   can::kTcuStatus.cycle_ms % can::kPtClutchFast.cycle_ms == 0,
               "the two tasks' periods come from these messages' cycles");
-inline constexpr std::size_t kMaxRxFramesPerRun = 16;  // bounded drain per 1 ms run
-inline constexpr std::uint32_t kDtcRecordPhase = 5;    // fault memory on the 6th, 16th ... run
+inline constexpr std::size_t kMaxRxFramesPerRun = 16;   // bounded drain per 1 ms run
+inline constexpr std::uint32_t kDtcRecordPhase = 5;     // fault memory on the 6th, 16th ... run
+inline constexpr std::uint32_t kPlausibilityPhase = 3;  // signal checks on the 4th, 14th ... run
 
 template <class Board, class Arith = BuildArith>
 class Application {
@@ -127,22 +134,36 @@ class Application {
   [[nodiscard]] AdaptationSource adaptation_source() const { return adapt_source_; }
   [[nodiscard]] const DiagnosticPort& diagnostics() const { return diag_; }
   [[nodiscard]] std::uint32_t launches() const { return launches_; }
+  [[nodiscard]] const Plausibility<A>& plausibility() const { return plaus_; }
+  [[nodiscard]] const FrozenSignals& frozen() const { return frozen_; }
+  [[nodiscard]] bool safe_ramping() const { return ramp_.ramping(); }
 
  private:
   void Latch(std::uint8_t code);
   void Restart();
   void FillLiveData(uds::LiveData& v) const;
   void DrainReceived(std::uint64_t now_us);
+  [[nodiscard]] std::uint32_t AcceptedFrames() const {
+    std::uint32_t n = 0;
+    for (std::uint8_t m = 0; m < kRxMessageCount; ++m) {
+      n += rx_.health(static_cast<RxMessage>(m)).accepted;
+    }
+    return n;
+  }
   void WriteSolenoids();
   void SendSlowFrames();
   void LoadAdaptation();
   void Adapt(const SensorInputs<A>& in, bool strategy_ran, std::uint32_t window_slot);
   void SuperviseAndKick();
+  void CheckPlausibility(const SensorInputs<A>& in, std::uint32_t window_slot);
 
   Board& board_;
   CalibrationBlock calibration_ = DefaultCalibration();
   ControllerParams<A> params_{};
   RxMonitor<A> rx_{};
+  Plausibility<A> plaus_{};
+  FrozenSignals frozen_{};
+  SafeRamp ramp_{};
   LaunchController<A> ctl_{};
   Adaptation<A> adapt_{};
   AdaptationSource adapt_source_ = AdaptationSource::kCalibration;
@@ -202,6 +223,9 @@ hal::Status Application<Board, Arith>::Init() {
       kRxMessageCount + 1, can::diag::kFunctionalRequest.id, hal::kCanStandardIdMax));
   diag_.RecordInit(static_cast<std::uint8_t>(d));
   params_ = DeriveParams<A>(calibration_);  // the defaults when the block was bad
+  plaus_.Reset(params_);
+  frozen_.Reset();
+  ramp_.Cut();
   adapt_.Reset(calibration_, params_);
   if (d == Diagnostic::kNone) LoadAdaptation();
   ctl_.Reset(params_);
@@ -275,8 +299,56 @@ void Application<Board, Arith>::Latch(std::uint8_t code) {
   if (!fault_latched_) {
     fault_latched_ = true;
     diagnostic_ = code;
+    if (ReactionOf(code) == FaultReaction::kSafeRamp) {
+      // Half the torque each clutch carries, through the actuation chain and the solenoid
+      // gain the pre-fill identified, never above the current last sent. Locked, the clutch
+      // carries not its hold capacity but what accelerates the car with the engine:
+      // T_c = T_e / (1 + J_e / J_v) (engine and car at one speed, road load left out).
+      const ControllerState<A>& s = ctl_.state();
+      const typename A::Torque zero{};
+      constexpr typename A::Ratio kHalf = Lit<typename A::Ratio>(0.5);
+      constexpr typename A::Ratio kOne = Lit<typename A::Ratio>(1.0);
+      std::uint32_t half_uA[2];
+      bool carrying[2];
+      for (int k = 0; k < 2; ++k) {
+        typename A::Torque carried = s.clutch_torque[k];
+        if (s.phase == Phase::kLocked) {
+          const typename A::Torque driving = Div<typename A::Torque>(
+              Max(s.engine_torque, zero), kOne + params_.engine_over_vehicle_inertia);
+          carried = Min(carried, driving);
+        }
+        carrying[k] = carried > zero;
+        const ClutchActuationParams<A>& a = params_.clutch[k];
+        const typename A::Current half = Cast<typename A::Current>(
+            s.vfs_inverse_gain[k] *
+            TorqueToCurrent<A>(Cast<typename A::Torque>(kHalf * carried), a));
+        const auto uA = static_cast<std::uint32_t>(ToScaled<MicroampScale>(half));
+        half_uA[k] = Min(uA, current_uA_[k]);
+      }
+      ramp_.Start(half_uA, carrying, params_.safe_ramp_ticks);
+    } else {
+      ramp_.Cut();
+    }
   }
   ctl_.EnterSafe();
+}
+
+// After the clutch task, once every receive message has been seen: the plausibility checks
+// (a safe-state failure latches, a degraded one takes that clutch's sensor out of the loop)
+// and the frozen-signal check (fed by DrainReceived).
+template <class Board, class Arith>
+void Application<Board, Arith>::CheckPlausibility(const SensorInputs<A>& in,
+                                                  std::uint32_t window_slot) {
+  for (std::uint8_t m = 0; m < kRxMessageCount; ++m) {
+    if (!rx_.health(static_cast<RxMessage>(m)).ever_good) return;
+  }
+  if (window_slot == kPlausibilityPhase) plaus_.StepSignals(in);
+  plaus_.StepPressure(in, ctl_.state());
+  for (int k = 0; k < 2; ++k) {
+    if (plaus_.pressure_low(k)) ctl_.DistrustPressureSensor(k);
+  }
+  const std::uint8_t code = plaus_.safe_code() != 0 ? plaus_.safe_code() : frozen_.code();
+  if (code != 0 && !fault_latched_) Latch(code);
 }
 
 template <class Board, class Arith>
@@ -326,6 +398,7 @@ void Application<Board, Arith>::Poll() {
     ++strategy_runs_;
   }
   ctl_.ClutchStep(in, params_);
+  if (!fault_latched_) CheckPlausibility(in, window_slot);
   WriteSolenoids();
   supervisor_.CheckIn(SupervisedTask::kClutch);
   if (strategy_due) {
@@ -335,7 +408,10 @@ void Application<Board, Arith>::Poll() {
   Adapt(in, strategy_due, window_slot);
   if (ctl_.state().phase == Phase::kFill && last_phase_ != Phase::kFill) ++launches_;
   last_phase_ = ctl_.state().phase;
-  if (window_slot == kDtcRecordPhase) diag_.RecordMonitors(rx_, diagnostic_);
+  if (window_slot == kDtcRecordPhase) {
+    diag_.RecordMonitors(rx_, diagnostic_);
+    diag_.RecordPlausibility(plaus_, frozen_.code());
+  }
   // A request is served on a run without the strategy task (at most 1 ms later), so its cost
   // never adds to the heaviest runs.
   diag_.Step(board_.can, diag_ms_, !strategy_due, [this](uds::LiveData& v) { FillLiveData(v); });
@@ -367,8 +443,18 @@ void Application<Board, Arith>::DrainReceived(std::uint64_t now_us) {
       diag_.OnFrame(frame, diag_ms_);
       continue;
     }
+    const std::uint32_t before = AcceptedFrames();
     const FrameFault f = rx_.Accept(frame, now_us);
     (void)f;  // kept in rx_ (first fault) and latched by Poll
+    if (AcceptedFrames() != before) {
+      // The signals must move: the clutch slips and the car rolls (output shaft over
+      // 2 rad/s, ~0.16 m/s in 1st: every speed signal changes by more than its LSB per frame).
+      constexpr typename A::Speed kRolling = Lit<typename A::Speed>(2.0);
+      const Phase phase = ctl_.state().phase;
+      const bool rolling = kRolling < Abs(rx_.inputs().output_speed);
+      frozen_.OnAccepted(frame, rolling && (phase == Phase::kSlip || phase == Phase::kSync),
+                         rolling && phase == Phase::kSync);
+    }
   }
 }
 
@@ -376,11 +462,11 @@ template <class Board, class Arith>
 void Application<Board, Arith>::WriteSolenoids() {
   constexpr hal::SolenoidChannel kChannels[2] = {hal::SolenoidChannel::kClutch1,
                                                  hal::SolenoidChannel::kClutch2};
+  if (fault_latched_) ramp_.Step(current_uA_);
   for (int k = 0; k < 2; ++k) {
-    current_uA_[k] =
-        fault_latched_
-            ? 0U
-            : static_cast<std::uint32_t>(ToScaled<MicroampScale>(ctl_.state().current[k]));
+    if (!fault_latched_) {
+      current_uA_[k] = static_cast<std::uint32_t>(ToScaled<MicroampScale>(ctl_.state().current[k]));
+    }
     if (!hal::IsOk(board_.solenoids.SetCurrentCommand(kChannels[k], current_uA_[k]))) {
       ++send_failures_;
     }

@@ -80,6 +80,10 @@
   X(kHandbackRate_per_s, "1/s", 0.05, 20, 1.5, "throttle ramp toward the pedal after lock-up")     \
   X(kHandbackTolerance, "1", 0.0005, 0.1, 0.004, "throttle-pedal gap that ends the hand-back")     \
   X(kAbortRampRate_Nm_s, "Nm/s", 10, 50000, 3000, "abort: clutch torque ramp to zero")             \
+  X(kSafeRampTime_s, "s", 0, 0.045, 0.034,                                                         \
+    "safe state: time the clutches hold half their torque before the exhaust, for faults whose "   \
+    "reaction is the ramp (0: all faults open at once); two half steps 34 ms apart leave ~58 % "   \
+    "of the driveline's 8.7 Hz ringing, torque gone within 50 ms [tuned, safe_ramp_test]")         \
   /* --- actuation: clutch geometry (torque -> pressure) ----------------------------------- */    \
   X(kClutch1Surfaces, "-", 1, 24, 8, "clutch 1 friction surfaces N_s [plant]")                     \
   X(kClutch1MeanRadius_m, "m", 0.03, 0.3, 0.090, "clutch 1 mean radius R_m [plant]")               \

@@ -72,8 +72,9 @@ struct ControllerParams {
   std::uint32_t lock_confirm_ticks = 0;
   typename A::Ratio hold_margin{};
   typename A::Torque hold_offset{};
-  typename A::Torque hold_step{};   // Nm per 1 ms tick
-  typename A::Torque abort_step{};  // Nm per 1 ms tick
+  typename A::Torque hold_step{};     // Nm per 1 ms tick
+  typename A::Torque abort_step{};    // Nm per 1 ms tick
+  std::uint32_t safe_ramp_ticks = 0;  // safe state: current ramp length (safe_ramp.hpp)
   ClutchActuationParams<A> clutch[2]{};
   // comfort strategy
   typename A::Torque comfort_rate_step{};        // Nm per tick, |dT/dt| limit
@@ -196,6 +197,7 @@ template <class A>
   r.hold_step = FromFloat<typename T::Torque>(get(Param::kHoldRampRate_Nm_s) * kClutchTaskPeriod_s);
   r.abort_step =
       FromFloat<typename T::Torque>(get(Param::kAbortRampRate_Nm_s) * kClutchTaskPeriod_s);
+  r.safe_ramp_ticks = Ticks(get(Param::kSafeRampTime_s));
 
   const Param geometry[2][5] = {
       {Param::kClutch1Surfaces, Param::kClutch1MeanRadius_m, Param::kClutch1Mu,

@@ -8,10 +8,11 @@
 //     request served on a run without the strategy task (its response written in place into
 //     the send buffer), S3, and at most one diagnostic frame sent (FC first), so a transfer
 //     adds at most 13.5 % to the 1 Mbit/s bus
-//   RecordMonitors (every 10 ms, on the run between two strategy runs): the receive monitors
-//     and the latched diagnostic into the fault memory
+//   RecordMonitors, RecordPlausibility (every 10 ms, on the run between two strategy runs):
+//     the receive monitors, the plausibility checks and the latched diagnostic into the fault
+//     memory
 // Nothing runs beyond a few comparisons while no tester talks, and no frame is sent.
-// Freestanding C++17, allocation-free: RAM is the 64-byte request and 128-byte response
+// Freestanding C++17, allocation-free: RAM is the 64-byte request and 160-byte response
 // buffers plus about 130 bytes of state.
 
 #include <cstddef>
@@ -31,7 +32,7 @@
 namespace dct::tcu {
 
 inline constexpr std::size_t kDiagRequestBytes = 64;    // largest request (ISO-TP FF_DL)
-inline constexpr std::size_t kDiagResponseBytes = 128;  // largest response
+inline constexpr std::size_t kDiagResponseBytes = 160;  // largest response (0x19 0A: 143)
 
 // The fault memory's layout for the receive monitors: index = first + 5 * message + fault - 1.
 inline constexpr std::size_t kFirstRxDtc = 8;
@@ -39,7 +40,18 @@ inline constexpr std::uint8_t kRxFaultKinds = 5;
 [[nodiscard]] constexpr std::size_t RxDtcIndex(std::uint8_t message, std::uint8_t fault) {
   return kFirstRxDtc + kRxFaultKinds * message + fault - 1U;
 }
+// ... and for the plausibility codes 0x51 .. 0x5B: index = first + code - 0x51.
+inline constexpr std::uint8_t kFirstPlausibilityCode = 0x51;
+inline constexpr std::uint8_t kPlausibilityCodes = 8;  // 0x51 .. 0x58; 0x59 .. 0x5B: frozen
+inline constexpr std::size_t kFirstPlausibilityDtc = uds::DtcIndexOf(kFirstPlausibilityCode);
 namespace diag_detail {
+constexpr bool PlausibilityTableMatches() {
+  for (std::uint8_t c = kFirstPlausibilityCode; c <= 0x5B; ++c) {
+    if (uds::DtcIndexOf(c) != kFirstPlausibilityDtc + (c - kFirstPlausibilityCode)) return false;
+  }
+  return true;
+}
+static_assert(PlausibilityTableMatches(), "the plausibility DTCs are one run in code order");
 constexpr bool RxTableMatches() {
   constexpr std::uint8_t kBases[kRxMessageCount] = {
       kDiagnosticPtClutchFastBase, kDiagnosticEngineStatusBase, kDiagnosticVehicleStatusBase};
@@ -133,6 +145,17 @@ class DiagnosticPort {
       dtcs_.Record(uds::DtcIndexOf(code), latched == code);
     }
     if (latched != 0 && (latched & 0xF0U) == 0) dtcs_.Record(uds::DtcIndexOf(latched), true);
+  }
+
+  // The plausibility checks (0x51 .. 0x58: passed once evaluated, failed once debounced) and
+  // the frozen-signal check (0x59 .. 0x5B: its failure only). P is Plausibility<A>.
+  template <class P>
+  void RecordPlausibility(const P& plausibility, std::uint8_t frozen) {
+    for (std::uint8_t i = 0; i < kPlausibilityCodes; ++i) {
+      const auto d = static_cast<Diagnostic>(kFirstPlausibilityCode + i);
+      if (plausibility.tested(d)) dtcs_.Record(kFirstPlausibilityDtc + i, plausibility.failed(d));
+    }
+    if (frozen != 0) dtcs_.Record(kFirstPlausibilityDtc + (frozen - kFirstPlausibilityCode), true);
   }
 
   // An accepted ECUReset whose response has gone out: the application resets now.

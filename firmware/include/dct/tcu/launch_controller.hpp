@@ -93,6 +93,10 @@ class LaunchController {
   void Reset(const ControllerParams<A>& p);
   // Latches the safe state: both currents 0, throttle request active at idle (0).
   void EnterSafe();
+  // Degraded (plausibility.hpp): clutch k's pressure sensor is not believed any more; that
+  // clutch runs on the VFS table (open loop) until the next Init, as the comfort loop's own
+  // fallback does.
+  void DistrustPressureSensor(int k) { s_.pressure_open_loop[k == 0 ? 0 : 1] = true; }
   void StrategyStep(const SensorInputs<A>& in, const ControllerParams<A>& p);
   void ClutchStep(const SensorInputs<A>& in, const ControllerParams<A>& p);
 

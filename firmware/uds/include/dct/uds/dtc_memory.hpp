@@ -5,7 +5,8 @@
 //
 // Test results come from the firmware's monitors (Record); an operation cycle starts at
 // power-on and at every ECUReset (StartOperationCycle). Confirmation threshold 1: every fault
-// the firmware detects latches its safe state, so the first failure confirms the DTC.
+// the firmware detects latches its safe state or a degraded mode (the pressure sensor reading
+// low), so the first failure confirms the DTC.
 // Held in RAM and kept across ECUReset (not across a power cycle: no NV copy yet), no aging:
 // a confirmed DTC stays until 0x14 clears it. Freestanding C++17, allocation-free.
 
@@ -61,6 +62,17 @@ inline constexpr DtcEntry kDtcTable[] = {
     {0x40, 0x060648},  // P0606-48 internal error (assert hook): supervision software failure
     {0x41, 0x060647},  // P0606-47 started after a watchdog reset: watchdog / safety uC failure
     {0x42, 0x060692},  // P0606-92 a task missed its check-in: performance / incorrect operation
+    {0x51, 0x229964},  // P2299-64 brake pedal / accelerator incompatible: plausibility failure
+    {0x52, 0x072664},  // P0726-64 engine speed input range/performance: plausibility failure
+    {0x53, 0x071664},  // P0716-64 input/turbine speed sensor A range/perf.: plausibility
+    {0x54, 0x276664},  // P2766-64 input/turbine speed sensor B range/perf.: plausibility
+    {0x55, 0x084122},  // P0841-22 pressure sensor A range/perf.: signal amplitude > maximum
+    {0x56, 0x084622},  // P0846-22 pressure sensor B range/perf.: signal amplitude > maximum
+    {0x57, 0x084121},  // P0841-21 pressure sensor A range/perf.: signal amplitude < minimum
+    {0x58, 0x084621},  // P0846-21 pressure sensor B range/perf.: signal amplitude < minimum
+    {0x59, 0xD5002A},  // U1500-2A PT_CLUTCH_FAST (DCT_IO) signal stuck in range (frozen)
+    {0x5A, 0xC4012A},  // U0401-2A invalid data from ECM: signal stuck in range (frozen)
+    {0x5B, 0xC4152A},  // U0415-2A invalid data from ABS/ESP: signal stuck in range (frozen)
 };
 inline constexpr std::size_t kDtcCount = sizeof(kDtcTable) / sizeof(kDtcTable[0]);
 inline constexpr std::size_t kNoDtc = kDtcCount;

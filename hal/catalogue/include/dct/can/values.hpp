@@ -75,7 +75,9 @@ inline constexpr std::uint8_t kDiagnosticVehicleStatusBase = 0x30;
 
 // TCU_STATUS.DiagnosticCode: latched by the safe state. 0x0_ calibration / start-up,
 // 0x1_ PT_CLUTCH_FAST, 0x2_ ENGINE_STATUS, 0x3_ VEHICLE_STATUS (low nibble = FrameFault),
-// 0x4_ internal.
+// 0x4_ internal, 0x5_ plausibility of the received signals against each other and against
+// the TCU's own commands (docs/controller.md, "Plausibility"; the firmware's
+// plausibility.hpp and frozen_signal.hpp).
 enum class Diagnostic : std::uint8_t {
   kNone = 0x00,
   kCalibrationReadFailed = 0x01,  // NV storage read error or too small
@@ -89,6 +91,17 @@ enum class Diagnostic : std::uint8_t {
   kInternal = 0x40,               // programmer error caught by the assert hook
   kWatchdogReset = 0x41,          // the start after a watchdog reset (hal/watchdog.hpp)
   kTaskSupervision = 0x42,        // a task missed its check-in: the watchdog kick is withheld
+  kBrakeAndPedal = 0x51,          // brake pressed with the pedal pressed, for too long
+  kEngineDrumSpeed = 0x52,        // engine speed and clutch drum speed disagree
+  kShaft1OutputSpeed = 0x53,      // input shaft 1 speed against output speed x 1st gear
+  kShaft2OutputSpeed = 0x54,      // input shaft 2 speed against output speed x 2nd gear
+  kClutch1PressureHigh = 0x55,    // clutch 1 pressure above what the VFS model gives
+  kClutch2PressureHigh = 0x56,    // clutch 2 pressure above what the VFS model gives
+  kClutch1PressureLow = 0x57,     // clutch 1 pressure below the model (degraded: open loop)
+  kClutch2PressureLow = 0x58,     // clutch 2 pressure below the model (degraded: open loop)
+  kPtClutchFastFrozen = 0x59,     // PT_CLUTCH_FAST's signals frozen while its counter runs
+  kEngineStatusFrozen = 0x5A,     // ENGINE_STATUS's signals frozen while its counter runs
+  kVehicleStatusFrozen = 0x5B,    // VEHICLE_STATUS's signals frozen while its counter runs
 };
 
 namespace values_detail {
@@ -139,7 +152,18 @@ inline constexpr ValueName kDiagnosticValues[] = {
                          "VEHICLE_STATUS_OUT_OF_RANGE"),
     {Raw(Diagnostic::kInternal), "INTERNAL"},
     {Raw(Diagnostic::kWatchdogReset), "WATCHDOG_RESET"},
-    {Raw(Diagnostic::kTaskSupervision), "TASK_SUPERVISION"}};
+    {Raw(Diagnostic::kTaskSupervision), "TASK_SUPERVISION"},
+    {Raw(Diagnostic::kBrakeAndPedal), "BRAKE_AND_PEDAL"},
+    {Raw(Diagnostic::kEngineDrumSpeed), "ENGINE_DRUM_SPEED"},
+    {Raw(Diagnostic::kShaft1OutputSpeed), "SHAFT1_OUTPUT_SPEED"},
+    {Raw(Diagnostic::kShaft2OutputSpeed), "SHAFT2_OUTPUT_SPEED"},
+    {Raw(Diagnostic::kClutch1PressureHigh), "CLUTCH1_PRESSURE_HIGH"},
+    {Raw(Diagnostic::kClutch2PressureHigh), "CLUTCH2_PRESSURE_HIGH"},
+    {Raw(Diagnostic::kClutch1PressureLow), "CLUTCH1_PRESSURE_LOW"},
+    {Raw(Diagnostic::kClutch2PressureLow), "CLUTCH2_PRESSURE_LOW"},
+    {Raw(Diagnostic::kPtClutchFastFrozen), "PT_CLUTCH_FAST_FROZEN"},
+    {Raw(Diagnostic::kEngineStatusFrozen), "ENGINE_STATUS_FROZEN"},
+    {Raw(Diagnostic::kVehicleStatusFrozen), "VEHICLE_STATUS_FROZEN"}};
 
 // Two-valued signals: what 0 and 1 mean.
 inline constexpr ValueName kBrakeValues[] = {{0, "RELEASED"}, {1, "PRESSED"}};

@@ -412,9 +412,12 @@ void Application<Board, Arith>::Poll() {
     diag_.RecordMonitors(rx_, diagnostic_);
     diag_.RecordPlausibility(plaus_, frozen_.code());
   }
-  // A request is served on a run without the strategy task (at most 1 ms later), so its cost
-  // never adds to the heaviest runs.
-  diag_.Step(board_.can, diag_ms_, !strategy_due, [this](uds::LiveData& v) { FillLiveData(v); });
+  // A request is served on a run without the strategy task, the signal plausibility checks or
+  // the fault-memory record (at most 2 ms later), so its cost never adds to the heavy runs.
+  const bool may_serve =
+      !strategy_due && window_slot != kPlausibilityPhase && window_slot != kDtcRecordPhase;
+  diag_.Step(board_.can, diag_ms_, may_serve, !strategy_due,
+             [this](uds::LiveData& v) { FillLiveData(v); });
   ++diag_ms_;
   SuperviseAndKick();
   ++runs_;

@@ -86,17 +86,19 @@ class DiagnosticPort {
     }
   }
 
-  // may_serve: this run may serve a request (the application keeps the strategy runs free).
-  // fill(uds::LiveData&) is called only when a request is served.
+  // may_serve: this run may serve a request; may_send: it may send a frame (the application
+  // keeps its heaviest runs free of both: a consecutive frame 1 ms later than STmin is still
+  // within ISO 15765-2, which bounds the gap from below). fill(uds::LiveData&) is called only
+  // when a request is served.
   template <class Can, class FillLive>
-  void Step(Can& can, std::uint32_t now_ms, bool may_serve, FillLive&& fill) {
+  void Step(Can& can, std::uint32_t now_ms, bool may_serve, bool may_send, FillLive&& fill) {
     link_.Poll(now_ms);
     if (may_serve && !link_.sending() && server_.pending_reset() == uds::ResetRequest::kNone) {
       Serve(now_ms, fill);
     }
     server_.Poll(now_ms, link_.receiving() || link_.sending());
     isotp::Frame f;
-    if (!link_.PendingFrame(now_ms, f)) return;
+    if (!may_send || !link_.PendingFrame(now_ms, f)) return;
     hal::CanFrame out;
     out.id = can::diag::kTcuResponse.id;
     out.dlc = f.length;

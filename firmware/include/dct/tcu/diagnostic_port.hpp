@@ -73,25 +73,34 @@ class DiagnosticPort {
 
   [[nodiscard]] static constexpr bool Handles(std::uint32_t id) { return can::diag::IsRequest(id); }
 
-  // A frame on 0x7E1 or 0x7DF (classic CAN only: an FD frame is ignored).
-  void OnFrame(const hal::CanFrame& frame, std::uint32_t now_ms) {
-    if (frame.fd) {
+  // A frame on 0x7E1 or 0x7DF (classic CAN only: an FD frame is ignored). Kept in a small inbox
+  // and handed to the transport by the next Step that may take frames in, so a frame that
+  // arrives on a heavy run costs a copy there (ISO-TP's timers are 1000 ms; 1 ms is nothing).
+  void OnFrame(const hal::CanFrame& frame, std::uint32_t /*now_ms*/) {
+    if (frame.fd || inbox_count_ == kInboxFrames) {
       ++ignored_frames_;
       return;
     }
-    if (frame.id == can::diag::kTcuRequest.id) {
-      link_.OnFrame(now_ms, frame.data, frame.dlc);
-    } else {
-      functional_.OnFrame(frame.data, frame.dlc);
-    }
+    inbox_[inbox_count_++] = frame;
   }
 
-  // may_serve: this run may serve a request; may_send: it may send a frame (the application
-  // keeps its heaviest runs free of both: a consecutive frame 1 ms later than STmin is still
-  // within ISO 15765-2, which bounds the gap from below). fill(uds::LiveData&) is called only
-  // when a request is served.
+  // may_serve: this run may serve a request; may_send: it may take in received frames and send
+  // one (the application keeps its heaviest runs free of all three: a consecutive frame 1 ms
+  // later than STmin is still within ISO 15765-2, which bounds the gap from below).
+  // fill(uds::LiveData&) is called only when a request is served.
   template <class Can, class FillLive>
   void Step(Can& can, std::uint32_t now_ms, bool may_serve, bool may_send, FillLive&& fill) {
+    if (may_send) {
+      for (std::size_t i = 0; i < inbox_count_; ++i) {
+        const hal::CanFrame& frame = inbox_[i];
+        if (frame.id == can::diag::kTcuRequest.id) {
+          link_.OnFrame(now_ms, frame.data, frame.dlc);
+        } else {
+          functional_.OnFrame(frame.data, frame.dlc);
+        }
+      }
+      inbox_count_ = 0;
+    }
     link_.Poll(now_ms);
     if (may_serve && !link_.sending() && server_.pending_reset() == uds::ResetRequest::kNone) {
       Serve(now_ms, fill);
@@ -167,6 +176,7 @@ class DiagnosticPort {
   // The reset: connection idle, default session, a new operation cycle (the fault memory is
   // kept, as retained RAM would keep it).
   void OnReset(std::uint32_t now_ms) {
+    inbox_count_ = 0;
     link_.Reset();
     functional_.Reset();
     server_.OnReset(now_ms);
@@ -199,6 +209,9 @@ class DiagnosticPort {
     if (n > 0) (void)link_.SendInPlace(n, now_ms);
   }
 
+  static constexpr std::size_t kInboxFrames = 4;  // a tester sends at most one frame a ms
+  hal::CanFrame inbox_[kInboxFrames] = {};
+  std::size_t inbox_count_ = 0;
   Link link_{};
   isotp::FunctionalReceiver functional_{};
   uds::Server server_{};

@@ -165,6 +165,7 @@ TYPED_TEST(DiagnosticPortTest, SegmentedRequestGetsOurFlowControl) {
 }
 
 TYPED_TEST(DiagnosticPortTest, LiveValuesComeFromTheFirmware) {
+  this->make.quiet_fast = true;  // no LSB of drum noise: the slip read back is exact
   this->v.p1_Pa = 512000;
   this->v.drum_rad_s = 100;
   this->v.shaft1_rad_s = 40;

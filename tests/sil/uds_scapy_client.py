@@ -22,7 +22,7 @@ from scapy.config import conf  # noqa: E402
 conf.contribs["CANSocket"] = {"use-python-can": True}
 from scapy.contrib.automotive.uds import (  # noqa: E402
     UDS, UDS_CDTCI, UDS_DSC, UDS_ER, UDS_RDBI, UDS_RDTCI, UDS_SA, UDS_TP)
-from scapy.contrib.cansocket_python_can import PythonCANSocket  # noqa: E402
+from scapy.contrib.cansocket_python_can import PythonCANSocket, SocketsPool  # noqa: E402
 from scapy.contrib.isotp import ISOTPSoftSocket  # noqa: E402
 import can  # noqa: E402
 import msgpack  # noqa: E402
@@ -105,7 +105,14 @@ class Client:
     flow controls and both queue every response)."""
 
     def __init__(self, group, port):
-        self.can = PythonCANSocket(interface="udp_multicast", channel=group, port=port)
+        # Only the TCU's responses are queued for scapy: unfiltered, its soft socket turns every
+        # one of the plant's 3000 frames/s into a packet, and on a loaded host its flow control
+        # comes seconds late (after the TCU's N_Bs). The filter stays off the python-can bus
+        # underneath: scapy drains that with recv(timeout=0), which returns None at the first
+        # frame a filter drops, so the bus would back up.
+        self.can = PythonCANSocket(interface="udp_multicast", channel=group, port=port,
+                                   can_filters=[{"can_id": RESPONSE, "can_mask": 0x7FF}])
+        SocketsPool.pool[self.can.can_iface.name].bus.set_filters(None)
         self.socket = None
 
     def isotp(self, tx_id, bs=0, stmin=0):
@@ -244,9 +251,11 @@ def run(group, port):
             frames = [f for f in sniff.frames if f[0] >= t0]
             cfs = [sent for t, i, d, sent in frames if i == RESPONSE and d[0] >> 4 == 2]
             fcs = [d for t, i, d, _ in frames if i == PHYSICAL and d[0] >> 4 == 3]
-            check(len(cfs) == 15, "107 bytes: FF + 15 CFs, saw %d CFs" % len(cfs))
-            check(len(fcs) == 8 and all(d[1] == 2 and d[2] == 5 for d in fcs),
-                  "one FC(BS 2, STmin 5) after the FF and after every 2nd CF: %s" % fcs)
+            want_cfs = (len(raw) - 6 + 6) // 7  # the FF carries 6 bytes, a CF 7
+            check(len(cfs) == want_cfs,
+                  "%d bytes: FF + %d CFs, saw %d CFs" % (len(raw), want_cfs, len(cfs)))
+            check(len(fcs) == 1 + (want_cfs - 1) // 2 and all(d[1] == 2 and d[2] == 5 for d in fcs),
+                  "one FC(BS 2, STmin 5) after the FF and after every 2nd CF but the last: %s" % fcs)
             gaps = [b - a for a, b in zip(cfs, cfs[1:])]
             inside = [g for k, g in enumerate(gaps) if k % 2 == 0]  # CF pairs within a block
             # In the TCU's time (its 1 ms ticks): STmin 5 ms asked, so 5 ms or more.

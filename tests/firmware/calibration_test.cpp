@@ -95,6 +95,22 @@ TEST(Calibration, ValuesOutsideTheirRangeOrNanAreRejectedEvenWithAGoodCrc) {
   }
 }
 
+// The comfort slip torque cap (docs/controller.md, strategy item 6): 0.8 .. 2 x the ECU torque.
+TEST(Calibration, SlipTorqueCapOutsideItsRangeIsRejected) {
+  for (const float v : {0.8F, 1.0F, 2.0F}) {
+    CalibrationBlock block = DefaultCalibration();
+    block.Set(Param::kComfortSlipTorqueCap, v);
+    EXPECT_EQ(ValidateCalibration(block), Diagnostic::kNone) << v;
+  }
+  for (const float v : {0.79F, 0.0F, -1.0F, 2.01F, std::numeric_limits<float>::quiet_NaN()}) {
+    CalibrationBlock block = DefaultCalibration();
+    block.Set(Param::kComfortSlipTorqueCap, v);
+    const Bytes b = Serialised(block);
+    CalibrationBlock out;
+    EXPECT_EQ(ParseCalibration(b.b, sizeof(b.b), out), Diagnostic::kCalibrationRange) << v;
+  }
+}
+
 TEST(Calibration, AStrategyTheFirmwareDoesNotKnowIsNamedAsSuch) {
   for (const float v : {0.0F, 1.0F}) {
     CalibrationBlock block = DefaultCalibration();

@@ -31,8 +31,8 @@ struct Case {
 constexpr LaunchMode kOne = LaunchMode::kOneClutch;
 constexpr LaunchMode kTwo = LaunchMode::kTwoClutch;
 const Case kCases[] = {
-    {"30_flat_one", 0.3, 0.0, kOne, 9.4, 4.03, 0.030, 0.072, 0.82, 1.595},
-    {"30_flat_two", 0.3, 0.0, kTwo, 8.0, 3.24, 0.024, 0.077, 1.07, 1.666},
+    {"30_flat_one", 0.3, 0.0, kOne, 9.4, 3.84, 0.020, 0.072, 0.80, 1.595},
+    {"30_flat_two", 0.3, 0.0, kTwo, 8.0, 2.98, 0.024, 0.077, 1.04, 1.666},
     {"30_grade10_one", 0.3, 0.1, kOne, 32.2, 6.42, 0.034, 0.129, 1.15, 2.040},
     {"30_grade10_two", 0.3, 0.1, kTwo, 32.2, 5.89, 0.031, 0.134, 1.72, 2.452},
     {"50_flat_one", 0.5, 0.0, kOne, 9.5, 4.50, 0.030, 0.069, 0.69, 1.615},

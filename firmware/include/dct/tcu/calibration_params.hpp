@@ -153,4 +153,8 @@
     "asks for all the engine gives and the wide-open-throttle torque does not fall]")              \
   X(kComfortHandbackRate_per_s, "1/s", 0.05, 20, 0.3,                                              \
     "comfort: throttle ramp from the hold's throttle to the pedal after the torque hold (slow: "   \
-    "the throttle gap is a wheel torque step) [tuned, launch_table]")
+    "the throttle gap is a wheel torque step) [tuned, launch_table]")                              \
+  X(kComfortSlipTorqueCap, "1", 0.8, 2, 1.0,                                                       \
+    "comfort: slip-phase clutch torque at most this times the ECU torque estimate (the "           \
+    "hill-hold floor excepted), so the clutch never pulls the engine down; 2 = no cap [tuned, "    \
+    "launch_table: 0.95 lengthened 30_flat_two's lock-up to 1.81 s of 1.83 allowed]")

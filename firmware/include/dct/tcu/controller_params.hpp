@@ -89,6 +89,7 @@ struct ControllerParams {
   std::uint32_t torque_hold_runs = 0;  // 10 ms strategy runs of the post-lock-up torque hold
   typename A::Ratio torque_hold_pedal_max{};
   typename A::Ratio comfort_handback_step{};  // per 10 ms tick
+  typename A::Ratio slip_torque_cap{};        // times the ECU torque estimate
 };
 
 namespace params_detail {
@@ -122,6 +123,7 @@ void DeriveComfortParams(const CalibrationBlock& c, ControllerParams<A>& r) {
   r.torque_hold_pedal_max = FromFloat<typename A::Ratio>(c.Get(Param::kComfortTorqueHoldPedalMax));
   r.comfort_handback_step = FromFloat<typename A::Ratio>(c.Get(Param::kComfortHandbackRate_per_s) *
                                                          kStrategyTaskPeriod_s);
+  r.slip_torque_cap = FromFloat<typename A::Ratio>(c.Get(Param::kComfortSlipTorqueCap));
 }
 
 // Builds the parameters from a block that passed ValidateCalibration.

@@ -389,10 +389,15 @@ void LaunchController<A>::SpeedControl(const SensorInputs<A>& in, const Controll
   if (comfort(p) && s_.phase == Phase::kSlip) {
     // The PI (absolute clamps) gives the demand; a jerk-limited follower moves the torque
     // towards it without overshoot. A follower that lags in the direction the error pushes
-    // holds the integrator (anti-windup against the follower).
+    // holds the integrator (anti-windup against the follower and the cap). The demand is
+    // capped at slip_torque_cap x the engine's torque (the clutch does not pull the engine
+    // down: a drum over its target is the throttle's flare cut's), the hill-hold floor
+    // excepted.
     const Torque held = s_.speed_pi.integral();
-    const Torque demand = Max(s_.speed_pi.Step(error, feedforward, gains), HillHold(p));
-    s_.total_torque = FollowJerkLimited(demand, p);
+    const Torque hill = HillHold(p);
+    const Torque demand = Max(s_.speed_pi.Step(error, feedforward, gains), hill);
+    const Torque cap = Cast<Torque>(p.slip_torque_cap * Max(s_.engine_torque, Torque{}));
+    s_.total_torque = FollowJerkLimited(Max(Min(demand, cap), hill), p);
     const Torque lag = demand - s_.total_torque;
     const bool pushes_up = error > Speed{};
     if ((lag > Torque{} && pushes_up) || (lag < Torque{} && !pushes_up)) s_.speed_pi.Reset(held);

@@ -11,6 +11,7 @@
 #include "dct/hal_host/inproc_bus.hpp"
 #include "dct/sil/lockstep.hpp"
 #include "dct/sil/tcu_runner.hpp"
+#include "forwarding_transport.hpp"
 
 namespace dct::sil {
 namespace {
@@ -37,26 +38,16 @@ class EchoTcu final : public TcuStepper {
 };
 
 // Drops the n-th frame with a given id that passes through Send (0-based), once.
-class LossyTransport final : public hal_host::CanTransport {
+class LossyTransport final : public test::ForwardingTransport {
  public:
   LossyTransport(hal_host::CanTransport& inner, std::uint32_t id, int nth)
-      : inner_(inner), id_(id), nth_(nth) {}
+      : ForwardingTransport(inner), id_(id), nth_(nth) {}
   hal_host::Status Send(const hal::CanFrame& f) override {
     if (f.id == id_ && seen_++ == nth_) return hal_host::Status::kOk;  // lost on the wire
     return inner_.Send(f);
   }
-  hal_host::Status Receive(hal::CanFrame& out, microseconds timeout) override {
-    return inner_.Receive(out, timeout);
-  }
-  hal_host::Status SetFilters(std::span<const hal_host::AcceptanceFilter> f) override {
-    return inner_.SetFilters(f);
-  }
-  const hal_host::TransportStats& stats() const override { return inner_.stats(); }
-  const std::string& last_error() const override { return inner_.last_error(); }
-  const std::string& name() const override { return inner_.name(); }
 
  private:
-  hal_host::CanTransport& inner_;
   std::uint32_t id_;
   int nth_;
   int seen_ = 0;
@@ -271,25 +262,15 @@ TEST(Lockstep, ASilentTcuIsNamed) {
 }
 
 // Loses every frame of one id once `on` is set.
-class DropAll final : public hal_host::CanTransport {
+class DropAll final : public test::ForwardingTransport {
  public:
-  DropAll(hal_host::CanTransport& inner, std::uint32_t id) : inner_(inner), id_(id) {}
+  DropAll(hal_host::CanTransport& inner, std::uint32_t id) : ForwardingTransport(inner), id_(id) {}
   hal_host::Status Send(const hal::CanFrame& f) override {
     return on && f.id == id_ ? hal_host::Status::kOk : inner_.Send(f);
   }
   bool on = false;
-  hal_host::Status Receive(hal::CanFrame& out, microseconds timeout) override {
-    return inner_.Receive(out, timeout);
-  }
-  hal_host::Status SetFilters(std::span<const hal_host::AcceptanceFilter> f) override {
-    return inner_.SetFilters(f);
-  }
-  const hal_host::TransportStats& stats() const override { return inner_.stats(); }
-  const std::string& last_error() const override { return inner_.last_error(); }
-  const std::string& name() const override { return inner_.name(); }
 
  private:
-  hal_host::CanTransport& inner_;
   std::uint32_t id_;
 };
 

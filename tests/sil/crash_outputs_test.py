@@ -11,6 +11,7 @@ last state, and dct-sil must exit with the documented code.
 Needs DCT_SIL_BIN_DIR (the folder of dct-sil, dct-plant, dct-tcu); runs as root or where
 `unshare -rn` works.
 """
+import collections
 import csv
 import json
 import os
@@ -30,6 +31,29 @@ EXIT_RUN_FAILED = 1
 EXIT_STOPPED = 5
 CANDUMP_LINE = re.compile(r"^\(\d{10}\.\d{6}\) \S+ [0-9A-F]{3}#([0-9A-F]{2})*$")
 SAFE_PHASE = 6
+
+# A child of a UDP run ended hard: the line dct-sil's output holds, what metrics.json's
+# lost.status says, and whether the TCU's metrics are there (a stopped child is sent SIGTERM
+# and SIGCONT and finishes its files; kill -9 leaves none).
+ChildEnd = collections.namedtuple("ChildEnd", "child signal output_says lost_status tcu_metrics")
+CHILD_ENDS = {
+    "kill_9_plant": ChildEnd("dct-plant", signal.SIGKILL, "dct-plant lost: killed by signal 9",
+                             "killed by signal 9", True),
+    "kill_9_tcu": ChildEnd("dct-tcu", signal.SIGKILL, "dct-tcu lost: killed by signal 9",
+                           "killed by signal 9", False),
+    "sigstop_plant": ChildEnd("dct-plant", signal.SIGSTOP, "dct-plant lost: silent for",
+                              "stopped", True),
+    "sigstop_tcu": ChildEnd("dct-tcu", signal.SIGSTOP, "the TCU went silent", "stopped", True),
+}
+
+# dct-sil itself interrupted, over the UDP bus (two processes) and in-process.
+SilStop = collections.namedtuple("SilStop", "signal bus")
+SIL_STOPS = {
+    "sigint_sil_udp": SilStop(signal.SIGINT, ("--bus", "udp")),
+    "sigterm_sil_udp": SilStop(signal.SIGTERM, ("--bus", "udp")),
+    "sigint_sil_inproc": SilStop(signal.SIGINT, ("--inproc",)),
+    "sigterm_sil_inproc": SilStop(signal.SIGTERM, ("--inproc",)),
+}
 
 
 def in_private_network():
@@ -141,84 +165,37 @@ class CrashOutputs(unittest.TestCase):
         self.assertEqual(state["solenoid2_current_A"], 0.0, state)
         self.assertTrue(metrics["tcu"]["peer_lost"]["safe"], metrics["tcu"])
 
-    # --- over the UDP bus, two processes ------------------------------------------------
-
-    def test_kill_9_plant(self):
+    def end_a_child(self, case):
+        """Kills or stops one child of a UDP run; the survivor and dct-sil record the loss."""
         run = Run(self, "--bus", "udp", "--speed", "2")
         run.wait_for_rows()
-        os.kill(run.child("dct-plant"), signal.SIGKILL)
+        os.kill(run.child(case.child), case.signal)
         code, output = run.finish()
         self.assertEqual(code, EXIT_RUN_FAILED, output)
-        self.assertIn("dct-plant lost: killed by signal 9", output)
+        self.assertIn(case.output_says, output)
         m = self.check_files(run, output)
         self.assertEqual(m["outcome"], "peer lost")
-        self.assertEqual(m["lost"]["process"], "dct-plant")
-        self.assert_safe_state_recorded(m, output)
+        self.assertEqual(m["lost"]["process"], case.child)
+        self.assertIn(case.lost_status, m["lost"]["status"])
+        self.assertEqual(m["tcu"] is not None, case.tcu_metrics, m["tcu"])
+        if case.child == "dct-plant":  # the TCU, alone, commanded and recorded the safe state
+            self.assert_safe_state_recorded(m, output)
+        else:  # the plant records the last commands it applied
+            self.assertEqual(m["tcu_last_state"]["source"], "plant")
 
-    def test_kill_9_tcu(self):
-        run = Run(self, "--bus", "udp", "--speed", "2")
+    def stop_sil(self, case):
+        """Interrupts dct-sil itself; the run stops cleanly with the documented code."""
+        run = Run(self, *case.bus, "--speed", "2")
         run.wait_for_rows()
-        os.kill(run.child("dct-tcu"), signal.SIGKILL)
-        code, output = run.finish()
-        self.assertEqual(code, EXIT_RUN_FAILED, output)
-        self.assertIn("dct-tcu lost: killed by signal 9", output)
-        m = self.check_files(run, output)
-        self.assertEqual(m["outcome"], "peer lost")
-        self.assertEqual(m["lost"]["process"], "dct-tcu")
-        self.assertEqual(m["tcu_last_state"]["source"], "plant")
-        self.assertIsNone(m["tcu"])  # it wrote nothing: killed
-
-    def test_sigstop_plant(self):
-        run = Run(self, "--bus", "udp", "--speed", "2")
-        run.wait_for_rows()
-        os.kill(run.child("dct-plant"), signal.SIGSTOP)
-        code, output = run.finish()
-        self.assertEqual(code, EXIT_RUN_FAILED, output)
-        m = self.check_files(run, output)
-        self.assertEqual(m["outcome"], "peer lost")
-        self.assertEqual(m["lost"]["process"], "dct-plant")
-        self.assertIn("stopped", m["lost"]["status"])
-        self.assert_safe_state_recorded(m, output)
-
-    def test_sigstop_tcu(self):
-        run = Run(self, "--bus", "udp", "--speed", "2")
-        run.wait_for_rows()
-        os.kill(run.child("dct-tcu"), signal.SIGSTOP)
-        code, output = run.finish()
-        self.assertEqual(code, EXIT_RUN_FAILED, output)
-        self.assertIn("the TCU went silent", output)
-        m = self.check_files(run, output)
-        self.assertEqual(m["outcome"], "peer lost")
-        self.assertEqual(m["lost"]["process"], "dct-tcu")
-        self.assertIn("stopped", m["lost"]["status"])
-        self.assertEqual(m["tcu_last_state"]["source"], "plant")
-
-    def stop_sil(self, sig, *bus):
-        run = Run(self, *bus, "--speed", "2")
-        run.wait_for_rows()
-        run.proc.send_signal(sig)
+        run.proc.send_signal(case.signal)
         code, output = run.finish()
         self.assertEqual(code, EXIT_STOPPED, output)
+        self.assertIn("dct-sil: interrupted after", output)
         m = self.check_files(run, output)
         self.assertEqual(m["outcome"], "interrupted")
         self.assertEqual(m["sil"]["stopped"], "interrupted")
         self.assertLess(m["trace_rows"], 5000)
-        return m
-
-    def test_sigint_sil_udp(self):
-        self.stop_sil(signal.SIGINT, "--bus", "udp")
-
-    def test_sigterm_sil_udp(self):
-        m = self.stop_sil(signal.SIGTERM, "--bus", "udp")
         self.assertEqual(m["tcu_last_state"]["source"], "plant")
-
-    # --- in-process ---------------------------------------------------------------------
-
-    def test_sigint_sil_inproc(self):
-        self.stop_sil(signal.SIGINT, "--inproc")
-
-    def test_sigterm_sil_inproc(self):
-        self.stop_sil(signal.SIGTERM, "--inproc")
 
     def test_completed_run(self):
         run = Run(self, "--bus", "udp")
@@ -229,6 +206,13 @@ class CrashOutputs(unittest.TestCase):
         self.assertEqual(m["trace_rows"], 5000)
         self.assertEqual(m["tcu_last_state"]["source"], "plant")
         self.assertNotIn("peer_lost", m["tcu"])
+
+
+# One test method a case, so that each is named in the output and has its own folder.
+for _name, _case in CHILD_ENDS.items():
+    setattr(CrashOutputs, "test_" + _name, lambda self, case=_case: self.end_a_child(case))
+for _name, _case in SIL_STOPS.items():
+    setattr(CrashOutputs, "test_" + _name, lambda self, case=_case: self.stop_sil(case))
 
 
 if __name__ == "__main__":

@@ -25,23 +25,43 @@ void Value(std::vector<std::string>& args, const char* name, const std::string& 
   args.push_back(v);
 }
 
+// "" when text is a finite number in [lo, hi] (or 0, when zero_allowed), else what is wrong
+// with it, naming what is allowed.
+std::string CheckNumber(const std::string& text, double lo, double hi, const std::string& allowed,
+                        bool zero_allowed) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  if (end == begin || *end != '\0') return "'" + text + "' is not a number";
+  const bool overflow = errno == ERANGE && std::fabs(v) > 1.0;  // 1e400; 1e-310 is a value
+  if (!std::isfinite(v) || overflow) {
+    return "'" + text + "' is not a finite number (allowed: " + allowed + ")";
+  }
+  if (errno == ERANGE && v == 0.0) {  // 1e-400: neither 0 nor a number a double can hold
+    return "'" + text + "' is too small to tell from 0 (allowed: " + allowed + ")";
+  }
+  if (zero_allowed && v == 0.0) return {};
+  if (v < lo || v > hi) return "'" + text + "' is outside " + allowed;
+  return {};
+}
+
+std::string Range(double lo, double hi) {
+  return "[" + Num(lo) + ", " + Num(hi) + "]";
+}
+
 }  // namespace
 
 CLI::Validator FiniteRange(double lo, double hi) {
-  const std::string range = "[" + Num(lo) + ", " + Num(hi) + "]";
-  return {[lo, hi, range](std::string& text) -> std::string {
-            const char* begin = text.c_str();
-            char* end = nullptr;
-            errno = 0;
-            const double v = std::strtod(begin, &end);
-            if (end == begin || *end != '\0') return "'" + text + "' is not a number";
-            if (!std::isfinite(v) || errno == ERANGE) {
-              return "'" + text + "' is not a finite number (allowed: " + range + ")";
-            }
-            if (v < lo || v > hi) return "'" + text + "' is outside " + range;
-            return {};
-          },
+  const std::string range = Range(lo, hi);
+  return {[lo, hi, range](std::string& text) { return CheckNumber(text, lo, hi, range, false); },
           "NUMBER in " + range};
+}
+
+CLI::Validator ZeroOrFiniteRange(double lo, double hi, const std::string& zero_means) {
+  const std::string allowed = Range(lo, hi) + " or 0 (" + zero_means + ")";
+  return {[lo, hi, allowed](std::string& text) { return CheckNumber(text, lo, hi, allowed, true); },
+          "0 or NUMBER in " + Range(lo, hi)};
 }
 
 CLI::Validator NonEmpty() {
@@ -80,9 +100,9 @@ void AddLockstepOptions(CLI::App& cli, LockstepSettings& s) {
       ->check(FiniteRange(0.01, 3600.0))
       ->capture_default_str();
   cli.add_option("--speed", s.speed,
-                 "lockstep: run no faster than this many times real time (0 = as fast as "
-                 "possible); results do not change")
-      ->check(FiniteRange(0.0, 1e6))
+                 "lockstep: run no faster than this many times real time, 0.001 (one tick a "
+                 "second) to 1e6; 0 = as fast as possible; results do not change")
+      ->check(ZeroOrFiniteRange(kMinSpeed, kMaxSpeed, "as fast as possible"))
       ->capture_default_str();
 }
 

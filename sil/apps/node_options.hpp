@@ -11,6 +11,11 @@
 
 namespace dct::sil::app {
 
+// --speed: slower than one 1 ms tick per wall second is a mistake, not a pace (1e-9 waits 11.6
+// days a tick, and a tick's wait ends before SIGINT/SIGTERM is looked at); 0 means unpaced.
+inline constexpr double kMinSpeed = 0.001;
+inline constexpr double kMaxSpeed = 1e6;
+
 // Lockstep link settings, the same in-process and over a bus.
 struct LockstepSettings {
   double ack_timeout_ms = 50.0;     // wall time before a tick is resent
@@ -46,6 +51,8 @@ struct TcuOptions {
 // infinities, trailing junk and values outside [lo, hi]; NonEmpty refuses "" (a path given
 // as an empty string would silently mean the default or the current folder).
 [[nodiscard]] CLI::Validator FiniteRange(double lo, double hi);
+// The same, but 0 is allowed too, meaning zero_means (e.g. "as fast as possible").
+[[nodiscard]] CLI::Validator ZeroOrFiniteRange(double lo, double hi, const std::string& zero_means);
 [[nodiscard]] CLI::Validator NonEmpty();
 
 // The options both dct-sil and the process share (same names, help and checks).

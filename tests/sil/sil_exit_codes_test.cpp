@@ -119,6 +119,34 @@ TEST(SilExitCodes, NumbersMustBeFiniteAndInRangeAndPathsNonEmpty) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --speed 0 runs unpaced; a speed above 0 but slower than one 1 ms tick per wall second is
+// refused before anything starts (1e-9 waited 11.6 days a tick and ignored SIGTERM), naming the
+// option, the value and what is allowed. The slowest allowed speed runs (stopped by --timeout).
+TEST(SilExitCodes, SpeedBetweenZeroAndOneTickASecondIsRefused) {
+  const std::string s = Scenario("launch_50_flat_one");
+  const std::string out = test::OutDir("slow_speed") + "/not_created";
+  std::vector<CodeCase> cases;
+  for (const char* program : {"dct-sil", "dct-plant"}) {
+    const auto speed = [&](const char* value) {
+      return std::vector<std::string>{Bin(program), "--scenario", s,    "--out",
+                                      out,          "--speed",    value};
+    };
+    cases.push_back({speed("1e-9"), kUsage,
+                     "--speed: '1e-9' is outside [0.001, 1e+06] or 0 (as fast as possible)"});
+    cases.push_back({speed("0.0009"), kUsage, "--speed: '0.0009' is outside [0.001, 1e+06]"});
+    cases.push_back({speed("1e-310"), kUsage, "--speed: '1e-310' is outside [0.001, 1e+06]"});
+    cases.push_back({speed("1e-400"), kUsage, "--speed: '1e-400' is too small to tell from 0"});
+    cases.push_back({speed("-0.5"), kUsage, "--speed: '-0.5' is outside [0.001, 1e+06]"});
+  }
+  ExpectCodes(cases);
+  EXPECT_FALSE(fs::exists(out));
+  const std::string dir = test::OutDir("slowest_speed");
+  const test::Result r = RunProgram({Bin("dct-sil"), "--scenario", s, "--inproc", "--speed",
+                                     "0.001", "--timeout", "1", "--quiet", "--out", dir});
+  EXPECT_EQ(r.code, kStopped) << r.output;
+  EXPECT_EQ(test::Metrics(dir)["sil"]["stopped"], "timeout");
+}
+
 // dct-mcu-record checks its options as the SIL programs do, with the same exit codes, before
 // it runs anything (a device as --scenario would hang the parser; NaN would run forever).
 TEST(SilExitCodes, McuRecordChecksItsOptionsFirst) {

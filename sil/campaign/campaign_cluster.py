@@ -4,6 +4,7 @@ whatever the number of workers, so the rows do not depend on how the work was sp
 """
 
 import logging
+import signal
 import sys
 import time
 import uuid
@@ -38,8 +39,15 @@ def connect(scheduler, workers, connect_timeout_s):
             reason = str(e).splitlines()[0] if str(e) else type(e).__name__
             raise ClusterError(f"cannot reach the Dask scheduler {scheduler} within "
                                f"{connect_timeout_s:g} s ({reason})") from None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           host="127.0.0.1", dashboard_address=None, silence_logs=logging.CRITICAL)
+    # Ctrl-C reaches the whole process group. The workers inherit SIGINT ignored (each would
+    # print a traceback); dct-campaign alone stops on it, closes them and says so in one line.
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None,
+                               silence_logs=logging.CRITICAL)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     return Client(cluster), cluster
 
 

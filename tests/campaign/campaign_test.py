@@ -3,7 +3,8 @@
 on a real `dask-scheduler` with two `dask-worker` processes gives byte-identical rows and
 summary; a crashed launch is a failed row and the campaign goes on; bad input (unknown
 parameter, value outside the range, missing binary, unreachable scheduler) is one line on
-stderr and a non-zero exit.
+stderr and a non-zero exit; an interrupted campaign (SIGINT, SIGTERM) is exit 5 and writes no
+results.
 
 Network: everything runs inside a private network namespace the test creates (unshare -n, or
 unshare -rn), on its loopback; where neither is permitted, on 127.0.0.1 of the host.
@@ -13,9 +14,11 @@ Needs DCT_SIL_BIN_DIR (the build's sil/ folder, set by ctest).
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -66,6 +69,24 @@ def campaign(*args, check=True):
     if check and proc.returncode != 0:
         raise AssertionError(f"dct-campaign {args} exit {proc.returncode}: {proc.stderr}")
     return proc
+
+
+def campaign_processes(session):
+    """The processes still running (zombies aside) in a session: dct-campaign's workers and
+    launches run in the session it was started in."""
+    left = []
+    for entry in os.listdir("/proc"):
+        try:
+            if not entry.isdigit() or os.getsid(int(entry)) != session:
+                continue
+            with open(f"/proc/{entry}/stat") as f:
+                stat = f.read()
+            if stat[stat.rindex(")") + 2] != "Z":
+                with open(f"/proc/{entry}/cmdline", "rb") as f:
+                    left.append(f.read().replace(b"\0", b" ").decode(errors="replace"))
+        except OSError:  # gone meanwhile
+            pass
+    return left
 
 
 def read(path):
@@ -274,6 +295,43 @@ exec {BIN}/dct-sil "$@"
             self.assertEqual(proc.returncode, 2, f"{option} {bad}: {proc.stderr}")
             self.assertIn(option, proc.stderr)
         self.assertFalse(os.path.exists(out))
+
+    def test_an_interrupted_campaign_is_five_and_writes_no_results(self):
+        """Ctrl-C (SIGINT to the whole process group, workers and launches included) and
+        SIGTERM (to dct-campaign alone) once launches have run: exit 5, one line on stderr,
+        no rows or summary in OUT, nothing left running."""
+        for sig, group in ((signal.SIGINT, True), (signal.SIGTERM, False)):
+            out = os.path.join(self.tmp, "interrupted_" + sig.name)
+            proc = subprocess.Popen([PY, CAMPAIGN, self.file, "--bin", BIN, "--out", out,
+                                     "--workers", "1", "--progress"], stdout=subprocess.PIPE,
+                                    stderr=subprocess.PIPE, text=True, start_new_session=True)
+            try:
+                progress = ""
+                while f"1/{LAUNCHES} launches" not in progress:  # readiness: one launch done
+                    c = proc.stderr.read(1)
+                    self.assertNotEqual(c, "", f"dct-campaign ended first: {progress}")
+                    progress += c
+                if group:
+                    os.killpg(proc.pid, sig)
+                else:
+                    os.kill(proc.pid, sig)
+                stdout, stderr = proc.communicate(timeout=120)
+            finally:
+                if proc.poll() is None:
+                    os.killpg(proc.pid, signal.SIGKILL)
+                    proc.wait()
+            self.assertEqual(proc.returncode, 5, f"{sig.name}: {stderr}")
+            self.assertEqual(stderr.strip().splitlines()[-1:], ["dct-campaign: interrupted"],
+                             stderr)
+            self.assertNotIn("Traceback", stderr)
+            self.assertNotIn("summary.md", stdout)
+            self.assertEqual(sorted(os.listdir(out)), ["scenarios"], sig.name)
+            # Helpers that end on their own once dct-campaign is gone (multiprocessing's
+            # resource tracker) may take a moment; a launch or worker left would stay.
+            deadline = time.monotonic() + 30
+            while campaign_processes(proc.pid) and time.monotonic() < deadline:
+                time.sleep(0.05)
+            self.assertEqual(campaign_processes(proc.pid), [], sig.name)
 
 if __name__ == "__main__":
     in_private_netns()

@@ -16,6 +16,7 @@ add_library(dct_sil_core STATIC
   core/src/lockstep.cpp
   core/src/faults.cpp
   core/src/pacer.cpp
+  core/src/realtime_scheduling.cpp
   core/src/bus_log.cpp
   core/src/tcu_runner.cpp
   core/src/progress.cpp
@@ -24,7 +25,7 @@ add_library(dct_sil_core STATIC
   core/src/launch_figures.cpp)
 target_include_directories(dct_sil_core PUBLIC core/include)
 target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host dct_plant_profile
-                      tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+                      tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(dct_sil_core PUBLIC cxx_std_20)
 dct_set_warnings(dct_sil_core)
 

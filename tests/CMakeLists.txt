@@ -31,7 +31,7 @@ endforeach()
 # figure is not checked (benchmarks measure; tests do not time), only that it runs and exits 0.
 # bench_can's ping-pong and bench_sil fix their own counts (min_time 2 s, 3 iterations).
 foreach(_bench IN ITEMS bench_can:unit bench_plant:plant firmware_benchmark:firmware
-                        bench_sil:sil bench_crypto:unit)
+                        bench_sil:sil bench_realtime:sil bench_crypto:unit)
   string(REPLACE ":" ";" _pair ${_bench})
   list(GET _pair 0 _target)
   list(GET _pair 1 _label)

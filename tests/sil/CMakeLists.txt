@@ -33,6 +33,15 @@ if(TARGET dct-sil)
     DCT_SIL_BIN_DIR="${DCT_SIL_BIN_DIR}")
   add_dependencies(bench_sil dct-sil dct-plant dct-tcu)
   dct_set_warnings(bench_sil)
+
+  # Benchmark: the real-time SIL's wake-up lateness against a bare 1 kHz loop, same seconds.
+  add_executable(bench_realtime realtime_pacing_benchmark.cpp)
+  target_link_libraries(bench_realtime PRIVATE dct_sil_bench benchmark::benchmark GTest::gtest
+                        nlohmann_json::nlohmann_json Threads::Threads)
+  target_compile_definitions(bench_realtime PRIVATE
+    DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
+    DCT_SIL_BIN_DIR="${DCT_SIL_BIN_DIR}")
+  dct_set_warnings(bench_realtime)
 endif()
 
 # The behaviour digest of every standard scenario in lockstep (trace_digest_test.cpp).
@@ -62,6 +71,12 @@ if(TARGET dct-sil)
   add_test(NAME sil_crash_outputs_test
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/crash_outputs_test.py -v)
   set_tests_properties(sil_crash_outputs_test PROPERTIES LABELS sil TIMEOUT 300
+                       ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
+  # Real time: a stall of either process (SIGSTOP for 20 ms) is the bench's, not a TCU fault;
+  # a plant stopped for 300 ms is still one (docs/sil.md, "Real-time mode").
+  add_test(NAME sil_realtime_stall_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/realtime_stall_test.py -v)
+  set_tests_properties(sil_realtime_stall_test PROPERTIES LABELS sil TIMEOUT 300
                        ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
   # A python-can node sending frames of the plant's, the TCU's and an unknown id into a
   # lockstep run: named on both sides, logged, and the trace unchanged (docs/sil.md).

@@ -10,6 +10,10 @@ namespace {
 constexpr std::uint64_t kNsPerS = 1'000'000'000;
 constexpr double kNsPerUs = 1000.0;
 constexpr std::size_t kReserveSamples = 1U << 16;
+constexpr std::size_t kKeptStalls = 64;  // metrics.json lists the first ones, counts them all
+// Upper bounds of the wake-up lateness bins, us: a bare 1 kHz loop on a quiet virtual machine
+// wakes late by median 40-90 us and p99 0.3-0.8 ms, with stalls of several ms.
+constexpr std::uint32_t kHistogramUpper_us[] = {50, 100, 200, 500, 1000, 2000, 5000, 10000};
 
 timespec ToTimespec(std::uint64_t ns) {
   timespec ts{};
@@ -63,6 +67,8 @@ void Pacer::Start() {
   periods_ = overruns_ = skipped_ = 0;
   late_ns_.clear();
   work_ns_.clear();
+  stalls_.clear();
+  stall_count_ = stall_total_ns_ = 0;
 }
 
 std::uint64_t Pacer::ElapsedNs() const {
@@ -84,7 +90,13 @@ void Pacer::WaitNext() {
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
   const std::uint64_t woke = MonotonicNs();
-  late_ns_.push_back(Clamp32(woke > deadline_ns_ ? woke - deadline_ns_ : 0));
+  const std::uint32_t late = Clamp32(woke > deadline_ns_ ? woke - deadline_ns_ : 0);
+  late_ns_.push_back(late);
+  if (late >= period_ns_) {
+    ++stall_count_;
+    stall_total_ns_ += late;
+    if (stalls_.size() < kKeptStalls) stalls_.push_back({deadline_ns_ - start_ns_, late});
+  }
   period_begin_ns_ = woke;
   deadline_ns_ += period_ns_;
 }
@@ -96,7 +108,23 @@ nlohmann::json Pacer::Report() const {
   j["overruns"] = overruns_;
   j["skipped_periods"] = skipped_;
   j["wakeup_late_us"] = Summary(late_ns_);
+  constexpr std::size_t kBins = sizeof(kHistogramUpper_us) / sizeof(kHistogramUpper_us[0]) + 1;
+  std::vector<std::uint64_t> count(kBins, 0);
+  for (const std::uint32_t late : late_ns_) {
+    std::size_t b = 0;
+    while (b + 1 < kBins && static_cast<double>(late) / kNsPerUs >= kHistogramUpper_us[b]) ++b;
+    ++count[b];
+  }
+  j["wakeup_late_histogram"] = {{"upper_us", kHistogramUpper_us}, {"count", count}};
   j["work_us"] = Summary(work_ns_);
+  nlohmann::json first = nlohmann::json::array();
+  for (const Stall& st : stalls_) {
+    first.push_back({{"at_s", static_cast<double>(st.at_ns) / static_cast<double>(kNsPerS)},
+                     {"late_ms", static_cast<double>(st.late_ns) / (kNsPerUs * kNsPerUs)}});
+  }
+  j["stalls"] = {{"count", stall_count_},
+                 {"total_ms", static_cast<double>(stall_total_ns_) / (kNsPerUs * kNsPerUs)},
+                 {"first", first}};
   return j;
 }
 

@@ -1,9 +1,13 @@
 #include "dct/sil/tcu_runner.hpp"
 
+#include <algorithm>
+
+#include "dct/can/bench_messages.hpp"
 #include "dct/can/messages.hpp"
 #include "dct/can/signal_physical.hpp"
 #include "dct/can/values.hpp"
 #include "dct/sil/pacer.hpp"
+#include "dct/sil/realtime_scheduling.hpp"
 #include "dct/sil/tick.hpp"
 
 namespace dct::sil {
@@ -22,6 +26,24 @@ nlohmann::json CountersJson(const LockstepCounters& c) {
           {"foreign_frames", c.foreign_frames},
           {"second_senders", c.second_senders},
           {"diagnostic_frames", c.diagnostic_frames}};
+}
+
+// Real time: the firmware's clock runs at most this many 1 ms ticks past the plant's last
+// SIL_SYNC (normally a sync arrives every tick), and waits for a late plant at most this long
+// (a stalled host; longer, the plant is lost, and the firmware's own timeouts take over).
+constexpr std::uint64_t kMaxTicksPastPlantSync = 3;
+constexpr std::uint64_t kMaxPlantHold_ns = 50'000'000;
+
+// Removes the plant's SIL_SYNC frames from a period's frames (bench frames are not the
+// firmware's) and returns how many there were.
+std::size_t TakeSyncs(std::vector<hal::CanFrame>& frames) {
+  std::size_t kept = 0;
+  for (const hal::CanFrame& f : frames) {
+    if (f.id != can::bench::kSilSync.id) frames[kept++] = f;
+  }
+  const std::size_t syncs = frames.size() - kept;
+  frames.resize(kept);
+  return syncs;
 }
 
 // The firmware's own timeouts declare a lost PT_CLUTCH_FAST within 10 ms; 100 ms is ample.
@@ -183,8 +205,28 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
       return {false, "realtime: receive failed: " + bus.last_error(), {}};
     }
   }
+  const nlohmann::json scheduling = EnterRealtimeScheduling("dct-tcu");
   Pacer pacer(kTickPeriod_ns);
   pacer.Start();
+  // The firmware's clock is the bench's period count, as a 1 ms timer interrupt would drive it
+  // on a target: 1 ms per Poll whenever the host runs the loop. A host that did not run this
+  // loop (late wake-ups, a stall of several ms) stops the firmware's clock as a debugger halts
+  // a core; a host that did not run the plant holds it when it is kMaxTicksPastPlantSync
+  // ticks past the plant's last SIL_SYNC, for at most kMaxPlantHold_ns (beyond, the plant is
+  // lost, not late, and the firmware's own timeouts take over). So the host's
+  // scheduling never becomes a receive timeout, a task overrun or a safe state of the
+  // firmware: it is the bench's (pacing stalls, firmware_clock holds). The frames still
+  // arrive as the plant sent them: which period sees which frame is real time's.
+  std::uint64_t firmware_ticks = 0;
+  std::uint64_t last_now_ns = 0;
+  std::uint64_t tcu_stalls = 0;
+  std::uint64_t longest_tcu_stall_ns = 0;
+  std::uint64_t plant_hold_ticks = 0;
+  std::uint64_t plant_holds = 0;
+  std::uint64_t ticks_since_sync = 0;
+  std::uint64_t last_sync_ns = 0;
+  bool plant_synced = TakeSyncs(rx) > 0;
+  bool holding = false;
   std::uint64_t frames_in = 0;
   std::uint64_t frames_out = 0;
   std::uint64_t send_errors = 0;
@@ -199,10 +241,31 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
       rx.push_back(f);
     }
     const std::uint64_t now_ns = pacer.ElapsedNs();
+    const std::uint64_t gap_ns = now_ns - last_now_ns;
+    last_now_ns = now_ns;
+    if (gap_ns >= 2 * kTickPeriod_ns) {  // the host did not run this loop for a whole period
+      longest_tcu_stall_ns = std::max(longest_tcu_stall_ns, gap_ns - kTickPeriod_ns);
+      ++tcu_stalls;
+    }
+    if (TakeSyncs(rx) > 0) {
+      plant_synced = true;
+      last_sync_ns = now_ns;
+      ticks_since_sync = 0;
+    }
+    const bool plant_late = plant_synced && ticks_since_sync >= kMaxTicksPastPlantSync &&
+                            now_ns - last_sync_ns < kMaxPlantHold_ns;
+    if (plant_late) {
+      plant_holds += holding ? 0 : 1;
+      ++plant_hold_ticks;
+    } else {
+      ++firmware_ticks;
+      ++ticks_since_sync;
+    }
+    holding = plant_late;
     if (!rx.empty()) last_frame_ns = now_ns;
     frames_in += rx.size();
     tx.clear();
-    tcu.Step(now_ns / kNsPerUs, rx, tx);
+    tcu.Step(firmware_ticks * kTickPeriod_us, rx, tx);
     rx.clear();
     for (const hal::CanFrame& out : tx) {
       if (bus.Send(out) != hal_host::Status::kOk) ++send_errors;
@@ -216,9 +279,23 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
     }
     pacer.WaitNext();
   }
-  result.metrics = {{"mode", "realtime"},           {"pacing", pacer.Report()},
-                    {"frames_received", frames_in}, {"frames_sent", frames_out},
-                    {"send_errors", send_errors},   {"board", tcu.Stats()}};
+  constexpr double kNsPerMs = 1e6;
+  result.metrics = {
+      {"mode", "realtime"},
+      {"scheduling", scheduling},
+      {"pacing", pacer.Report()},
+      {"firmware_clock",
+       {{"behind_wall_ms", static_cast<double>(last_now_ns) / kNsPerMs -
+                               static_cast<double>(firmware_ticks * kTickPeriod_us) / 1e3},
+        {"tcu_stalls", tcu_stalls},
+        {"longest_tcu_stall_ms", static_cast<double>(longest_tcu_stall_ns) / kNsPerMs},
+        {"plant_synced", plant_synced},
+        {"plant_holds", plant_holds},
+        {"plant_hold_ms", static_cast<double>(plant_hold_ticks)}}},
+      {"frames_received", frames_in},
+      {"frames_sent", frames_out},
+      {"send_errors", send_errors},
+      {"board", tcu.Stats()}};
   if (went_silent) {
     nlohmann::json lost = SafeStateJson(tcu.Probe(), currents_A, commanded);
     lost["silent_s"] = std::chrono::duration<double>(idle_exit).count();

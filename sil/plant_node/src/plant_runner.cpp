@@ -6,6 +6,7 @@
 
 #include "dct/sil/bus_log.hpp"
 #include "dct/sil/pacer.hpp"
+#include "dct/sil/realtime_scheduling.hpp"
 
 namespace dct::sil {
 namespace {
@@ -197,6 +198,7 @@ PlantRunResult RunPlantRealtime(PlantCore& core, hal_host::CanTransport& bus,
   std::uint64_t send_errors = 0;
   std::uint64_t received = 0;
   const std::uint64_t ticks = core.duration_ticks();
+  const nlohmann::json scheduling = EnterRealtimeScheduling("dct-plant");
   Pacer pacer(kTickPeriod_ns);
   pacer.Start();
   const auto started = Clock::now();
@@ -217,15 +219,19 @@ PlantRunResult RunPlantRealtime(PlantCore& core, hal_host::CanTransport& bus,
       if (bus.Send(frame) != hal_host::Status::kOk) ++send_errors;
       fan.Frame(frame, WallClockUs());
     }
+    // The plant's clock for the TCU's bench, which keeps the firmware's clock from running
+    // ahead of a plant the host did not run (docs/sil.md, real-time mode). Not a handshake:
+    // nothing waits for it.
+    const hal::CanFrame sync = MakeSync(tick, out.size());
+    if (bus.Send(sync) != hal_host::Status::kOk) ++send_errors;
+    fan.Frame(sync, WallClockUs());
     fan.Row(core.EndTick(tick));
     pacer.WaitNext();
   }
   if (result.ok) fan.Progress(ticks, ticks);
-  result.run = {{"mode", "realtime"},
-                {"transport", bus.name()},
-                {"pacing", pacer.Report()},
-                {"frames_received", received},
-                {"send_errors", send_errors}};
+  result.run = {{"mode", "realtime"},          {"transport", bus.name()},
+                {"scheduling", scheduling},    {"pacing", pacer.Report()},
+                {"frames_received", received}, {"send_errors", send_errors}};
   AddTiming(result.run, Seconds(Clock::now() - started), ticks);
   Finalise(result);
   result.frames_logged = fan.frames();

@@ -2,7 +2,9 @@
 // Real-time pacing: a fixed period on CLOCK_MONOTONIC with absolute sleeps
 // (clock_nanosleep(TIMER_ABSTIME)), so lateness in one period never accumulates into the
 // next. Measures how late each wake-up was (period jitter) and counts overruns: periods whose
-// work ended after the next deadline. Used only in --realtime runs, never in lockstep.
+// work ended after the next deadline. A wake-up a whole period late or more is a bench stall
+// (the host did not run the loop), kept with its time and length. Used only in --realtime
+// runs, never in lockstep.
 
 #include <cstdint>
 #include <ctime>
@@ -27,8 +29,14 @@ class Pacer {
   [[nodiscard]] std::uint64_t periods() const { return periods_; }
   [[nodiscard]] std::uint64_t overruns() const { return overruns_; }
   [[nodiscard]] std::uint64_t skipped_periods() const { return skipped_; }
+  // How late the last wake-up was (0 before the first).
+  [[nodiscard]] std::uint64_t last_late_ns() const {
+    return late_ns_.empty() ? 0 : late_ns_.back();
+  }
   // {"period_us", "periods", "overruns", "skipped_periods", "wakeup_late_us": {median, p99,
-  //  max}, "work_us": {median, p99, max}}
+  //  max}, "wakeup_late_histogram": {"upper_us": [...], "count": [...]} (the last bin has no
+  //  upper bound), "work_us": {median, p99, max}, "stalls": {"count", "total_ms", "first":
+  //  [{"at_s", "late_ms"}...]}}
   [[nodiscard]] nlohmann::json Report() const;
 
   [[nodiscard]] static std::uint64_t MonotonicNs();
@@ -43,6 +51,13 @@ class Pacer {
   std::uint64_t skipped_ = 0;
   std::vector<std::uint32_t> late_ns_;  // per wake-up
   std::vector<std::uint32_t> work_ns_;  // per period
+  struct Stall {
+    std::uint64_t at_ns;    // the deadline missed, since Start()
+    std::uint32_t late_ns;  // how late the wake-up came
+  };
+  std::vector<Stall> stalls_;  // the first kKeptStalls
+  std::uint64_t stall_count_ = 0;
+  std::uint64_t stall_total_ns_ = 0;
 };
 
 }  // namespace dct::sil

@@ -6,6 +6,7 @@
 // DCT_VM_CHECK_REUSE=1 skips the run and asserts on the files of the last one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include <string>
 
 #include "candump_log.hpp"
+#include "dct/can/bench_messages.hpp"
 #include "dct/can/spec.hpp"
 #include "lockstep_view.hpp"
 
@@ -250,8 +252,18 @@ TEST_F(VmCheck, RealCandumpAndBusLogAgreeOnTheRealtimeRun) {
             << wire_plant.size() << " plant, " << wire_tcu.size() << " TCU); bus.log holds "
             << logs.bus.frames.size() << " (" << log_plant.size() << " plant, " << log_tcu.size()
             << " TCU)" << std::endl;
-  EXPECT_EQ(wire_plant.size() + wire_tcu.size(), logs.candump.frames.size())
+  // In real time the plant's SIL_SYNC carries its clock (docs/sil.md); no SIL_ACK.
+  const auto syncs = [](const std::vector<LoggedFrame>& frames) {
+    return std::count_if(frames.begin(), frames.end(), [](const LoggedFrame& f) {
+      return !f.extended && !f.remote && f.id == can::bench::kSilSync.id;
+    });
+  };
+  const auto wire_syncs = static_cast<std::size_t>(syncs(logs.candump.frames));
+  EXPECT_EQ(wire_plant.size() + wire_tcu.size() + wire_syncs, logs.candump.frames.size())
       << "frames of neither side on vcan0";
+  EXPECT_GT(wire_syncs, 0U) << "the plant sent no SIL_SYNC in real time";
+  EXPECT_EQ(wire_syncs, static_cast<std::size_t>(syncs(logs.bus.frames)))
+      << "bus.log's SIL_SYNC frames are not what was on the wire";
   const std::size_t p = first_difference(wire_plant, log_plant);
   EXPECT_TRUE(p == wire_plant.size() && p == log_plant.size())
       << "plant frames differ at " << p << ": candump " << frame_at(wire_plant, p) << ", bus.log "

@@ -20,7 +20,8 @@
 namespace dct::can::bench {
 
 // 0x6F0 SIL_SYNC, 1 ms: closes a lockstep tick. Sent after that tick's sensor frames; carries
-// the tick number and how many frames the plant sent in the tick.
+// the tick number and how many frames the plant sent in the tick. In real time the plant sends
+// it too, as its clock for the TCU's bench (nothing waits for it; docs/sil.md).
 namespace sil_sync {
 inline constexpr SignalSpec kTick{"Tick", 0, 16, false, 1, 0, 0, 65535, ""};
 inline constexpr SignalSpec kFramesInTick{"FramesInTick", 16, 8, false, 1, 0, 0, 255, ""};

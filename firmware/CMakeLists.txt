@@ -7,7 +7,8 @@
 
 add_library(dct_firmware_headers INTERFACE)
 target_include_directories(dct_firmware_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dct_firmware_headers INTERFACE dct_hal dct_catalogue dct_isotp dct_uds)
+target_link_libraries(dct_firmware_headers INTERFACE dct_hal dct_catalogue dct_isotp dct_uds
+                                                     dct_secoc)
 target_compile_features(dct_firmware_headers INTERFACE cxx_std_17)
 # Bit-reproducible float: no fused multiply-add anywhere firmware code is compiled, including
 # the header glue compiled in users' translation units (the M4 would otherwise emit vfma).

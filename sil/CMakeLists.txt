@@ -22,9 +22,10 @@ add_library(dct_sil_core STATIC
   core/src/progress.cpp
   core/src/observer.cpp
   core/src/crash_safe_file.cpp
-  core/src/launch_figures.cpp)
+  core/src/launch_figures.cpp
+  core/src/keys.cpp)
 target_include_directories(dct_sil_core PUBLIC core/include)
-target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host dct_plant_profile
+target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host dct_plant_profile dct_secoc
                       tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(dct_sil_core PUBLIC cxx_std_20)
 dct_set_warnings(dct_sil_core)

@@ -6,6 +6,7 @@
 
 #include "app_common.hpp"
 #include "dct/hal_host/address.hpp"
+#include "dct/sil/keys.hpp"
 #include "dct/sil/plant_node/plant_runner.hpp"
 #include "exit_codes.hpp"
 #include "node_options.hpp"
@@ -43,6 +44,17 @@ int Run(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kProgram, error.c_str());
     return app::kExitUsage;
   }
+  if (!app::RequireOption(kProgram, "--key-file", o.key_file)) return app::kExitUsage;
+  const auto keys = ReadKeyFile(o.key_file, error);
+  if (!keys) {
+    std::fprintf(stderr, "%s: --key-file %s\n", kProgram, error.c_str());
+    return app::kExitUsage;
+  }
+  if (!HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp}, error)) {
+    std::fprintf(stderr, "%s: --key-file %s: no key for %s\n", kProgram, o.key_file.c_str(),
+                 error.c_str());
+    return app::kExitUsage;
+  }
   const auto address = app::ResolveBusOrReport(kProgram, o.bus);
   if (!address) return app::kExitUsage;
   hal_host::OpenedTransport t = hal_host::OpenTransport(*address, "plant");
@@ -50,14 +62,9 @@ int Run(int argc, char** argv) {
     std::fprintf(stderr, "%s: --bus %s: %s\n", kProgram, address->c_str(), t.error.c_str());
     return app::kExitCannotOpen;
   }
-  PlantProcessConfig config{*scenario,
-                            *params,
-                            *faults,
-                            o.out_dir,
-                            app::BusLogChannel(*address),
-                            o.realtime,
-                            o.progress,
-                            o.lockstep.ToLockstepOptions(),
+  PlantProcessConfig config{*scenario,   *params,    *faults,
+                            *keys,       o.out_dir,  app::BusLogChannel(*address),
+                            o.realtime,  o.progress, o.lockstep.ToLockstepOptions(),
                             &app::g_stop};
   app::InstallStopHandlers();
   const RunOutcome r = RunPlantProcess(config, *t.transport);

@@ -6,8 +6,10 @@
 
 #include "app_common.hpp"
 #include "dct/calibration/image.hpp"
+#include "dct/can/messages.hpp"
 #include "dct/hal_host/address.hpp"
 #include "dct/sil/crash_safe_file.hpp"
+#include "dct/sil/keys.hpp"
 #include "dct/sil/tcu/calibration_choice.hpp"
 #include "dct/sil/tcu/firmware_stepper.hpp"
 #include "dct/sil/tcu_runner.hpp"
@@ -46,6 +48,20 @@ int Run(int argc, char** argv) {
 
   const auto cal = LoadOrReport(o);
   if (!cal) return app::kExitUsage;
+  std::optional<secoc::KeyFile> keys;
+  if (!o.key_file.empty()) {
+    std::string error;
+    keys = ReadKeyFile(o.key_file, error);
+    if (!keys) {
+      std::fprintf(stderr, "%s: --key-file %s\n", kProgram, error.c_str());
+      return app::kExitUsage;
+    }
+    if (!HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp}, error)) {
+      std::fprintf(stderr, "%s: --key-file %s: no key for %s\n", kProgram, o.key_file.c_str(),
+                   error.c_str());
+      return app::kExitUsage;
+    }
+  }
   if ((!o.record_path.empty() && !app::CheckOutputFile(kProgram, "--record-io", o.record_path)) ||
       (!o.metrics_path.empty() && !app::CheckOutputFile(kProgram, "--metrics", o.metrics_path))) {
     return app::kExitCannotOpen;
@@ -58,12 +74,14 @@ int Run(int argc, char** argv) {
     return app::kExitCannotOpen;
   }
   FirmwareInit fw = MakeFirmware(replay::ArithmeticFromName(o.arithmetic), *cal,
-                                 o.corrupt_calibration, o.record_path);
+                                 keys ? &*keys : nullptr, o.corrupt_calibration, o.record_path);
   if (!fw.calibration_ok) {
+    const char* name = can::ValueNameOf(can::tcu_status::kDiagnosticCode, fw.diagnostic);
     std::fprintf(stderr,
-                 "%s: calibration block rejected by the firmware: running in its safe "
-                 "state (diagnostic latched)\n",
-                 kProgram);
+                 "%s: %s rejected by the firmware: running in its safe state (diagnostic "
+                 "0x%02X %s latched)\n",
+                 kProgram, keys ? "calibration block" : "no --key-file: the empty key store",
+                 fw.diagnostic, name != nullptr ? name : "?");
   }
   app::InstallStopHandlers();
   const auto idle = std::chrono::milliseconds(static_cast<long>(o.idle_exit_s * 1000.0));

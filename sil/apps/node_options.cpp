@@ -131,6 +131,10 @@ void AddFaultOption(CLI::App& cli, std::vector<std::string>& faults) {
       ->check(NonEmpty());
 }
 
+void AddKeyFileOption(CLI::App& cli, std::string& path, const std::string& help) {
+  cli.add_option("--key-file", path, help)->check(NonEmpty());
+}
+
 void AddPlantOptions(CLI::App& cli, PlantOptions& o) {
   AddBusOption(cli, o.bus);
   cli.add_option("--scenario", o.scenario_path, "scenario file (docs/sil.md); required")
@@ -141,6 +145,9 @@ void AddPlantOptions(CLI::App& cli, PlantOptions& o) {
   cli.add_flag("--realtime", o.realtime, "1 kHz real time instead of lockstep");
   cli.add_flag("--progress", o.progress, "show simulated time on stderr");
   AddLockstepOptions(cli, o.lockstep);
+  AddKeyFileOption(cli, o.key_file,
+                   "SecOC key file (docs/secoc.md): the ECM's and ESP's keys this node sends "
+                   "with, the TCU's it checks; required");
 }
 
 void AddTcuOptions(CLI::App& cli, TcuOptions& o) {
@@ -159,6 +166,10 @@ void AddTcuOptions(CLI::App& cli, TcuOptions& o) {
       ->check(NonEmpty());
   AddRecordIoOption(cli, o.record_path);
   AddCorruptCalibrationFlag(cli, o.corrupt_calibration);
+  AddKeyFileOption(cli, o.key_file,
+                   "SecOC key file (docs/secoc.md): the TCU's key and the ECM's and ESP's, "
+                   "written into the firmware's NV key store; without it the firmware stays "
+                   "in its safe state (KEY_STORE)");
 }
 
 std::vector<std::string> ToArgs(const PlantOptions& o) {
@@ -173,6 +184,7 @@ std::vector<std::string> ToArgs(const PlantOptions& o) {
   Value(a, "--max-resends", std::to_string(o.lockstep.max_resends));
   Value(a, "--startup-timeout", Num(o.lockstep.startup_timeout_s));
   Value(a, "--speed", Num(o.lockstep.speed));
+  Value(a, "--key-file", o.key_file);
   return a;
 }
 
@@ -186,6 +198,7 @@ std::vector<std::string> ToArgs(const TcuOptions& o) {
   Value(a, "--metrics", o.metrics_path);
   Value(a, "--record-io", o.record_path);
   Flag(a, "--corrupt-calibration", o.corrupt_calibration);
+  Value(a, "--key-file", o.key_file);
   return a;
 }
 

@@ -33,6 +33,7 @@ struct PlantOptions {
   std::vector<std::string> faults;
   bool realtime = false;
   bool progress = false;
+  std::string key_file;  // SecOC keys (required)
   LockstepSettings lockstep;
 };
 
@@ -45,6 +46,7 @@ struct TcuOptions {
   bool realtime = false;
   bool corrupt_calibration = false;
   double idle_exit_s = 0.0;
+  std::string key_file;  // SecOC keys; empty: none (the firmware latches KEY_STORE)
 };
 
 // Checks for option values, run on the text before it is converted. FiniteRange refuses NaN,
@@ -62,6 +64,7 @@ void AddArithmeticOption(CLI::App& cli, std::string& arithmetic);
 void AddRecordIoOption(CLI::App& cli, std::string& path);
 void AddCorruptCalibrationFlag(CLI::App& cli, bool& flag);
 void AddFaultOption(CLI::App& cli, std::vector<std::string>& faults);
+void AddKeyFileOption(CLI::App& cli, std::string& path, const std::string& help);
 
 void AddPlantOptions(CLI::App& cli, PlantOptions& o);
 void AddTcuOptions(CLI::App& cli, TcuOptions& o);

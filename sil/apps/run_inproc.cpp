@@ -61,6 +61,7 @@ int RunInProcess(const SilPlan& plan, const StopWatch& stop) {
   launch.corrupt_calibration = o.corrupt_calibration;
   launch.record_path = o.record_path;
   launch.adaptation = plan.adaptation;
+  launch.keys = plan.keys;
   launch.link = o.realtime ? Link::kInprocRealtime : Link::kInprocLockstep;
   launch.lockstep = o.lockstep.ToLockstepOptions();
   launch.metrics_extra = {{"sil", DescribeRun(plan)}};

@@ -7,6 +7,7 @@
 
 #include "app_common.hpp"
 #include "dct/hal_host/address.hpp"
+#include "dct/sil/keys.hpp"
 #include "dct/sil/plant_node/plant_core.hpp"
 #include "dct/sil/tcu/calibration_choice.hpp"
 #include "dct/tcu/adaptation_nv.hpp"
@@ -104,6 +105,10 @@ void AddSilOptions(CLI::App& cli, SilOptions& o) {
                  "(successive launches of one vehicle; --inproc only)");
   cli.add_option("--adaptation-out", o.adaptation_out,
                  "write the TCU's adaptation NV record at the end of the run (--inproc only)");
+  AddKeyFileOption(cli, o.key_file,
+                   "SecOC keys of TCU, ECM and ESP (docs/secoc.md); default: new random keys "
+                   "for this run, written to OUT/keys.txt (give that file to repeat the run "
+                   "bit for bit)");
 }
 
 namespace {
@@ -147,7 +152,18 @@ PlanOrExit MakePlan(SilOptions o, bool bus_given) {
     std::fprintf(stderr, "%s: %s: %s\n", kProgram, o.scenario_path.c_str(), cal.error.c_str());
     return Fail(kExitUsage);
   }
-  SilPlan plan{o, *scenario, *params, *faults, cal.block, "", false, {}};
+  SilPlan plan{o, *scenario, *params, *faults, cal.block, "", false, {}, {}, o.key_file};
+  if (!o.key_file.empty()) {
+    const auto keys = ReadKeyFile(o.key_file, error);
+    if (!keys || !HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp}, error)) {
+      std::fprintf(stderr, "%s: --key-file %s\n", kProgram,
+                   keys ? (o.key_file + ": no key for " + error).c_str() : error.c_str());
+      return Fail(kExitUsage);
+    }
+    plan.keys = *keys;
+  } else {
+    plan.keys = GenerateKeys();
+  }
   if ((!o.adaptation_in.empty() || !o.adaptation_out.empty()) && !o.inproc) {
     std::fprintf(stderr, "%s: --adaptation-in/--adaptation-out need --inproc\n", kProgram);
     return Fail(kExitUsage);
@@ -166,6 +182,13 @@ PlanOrExit MakePlan(SilOptions o, bool bus_given) {
   if (const int code = PrepareOutDir(plan.options, scenario->name); code != kExitOk) {
     return Fail(code);
   }
+  if (plan.key_file.empty()) {  // this run's keys, kept with its results
+    plan.key_file = plan.options.out_dir + "/keys.txt";
+    if (!WriteKeyFile(plan.key_file, plan.keys, error)) {
+      std::fprintf(stderr, "%s: %s\n", kProgram, error.c_str());
+      return Fail(kExitCannotOpen);
+    }
+  }
   plan.show_progress = !o.quiet && (o.progress || isatty(STDOUT_FILENO) == 1);
   return {std::move(plan), kExitOk};
 }
@@ -180,6 +203,7 @@ PlantOptions PlantOptionsFor(const SilPlan& plan) {
   p.realtime = o.realtime;
   p.progress = plan.show_progress;
   p.lockstep = o.lockstep;
+  p.key_file = plan.key_file;
   return p;
 }
 
@@ -194,6 +218,7 @@ TcuOptions TcuOptionsFor(const SilPlan& plan, const std::string& metrics_path,
   t.record_path = o.record_path;
   t.realtime = o.realtime;
   t.corrupt_calibration = o.corrupt_calibration;
+  t.key_file = plan.key_file;
   return t;
 }
 
@@ -215,7 +240,8 @@ nlohmann::json DescribeRun(const SilPlan& plan) {
           {"startup_timeout_s", o.lockstep.startup_timeout_s},
           {"speed", o.lockstep.speed},
           {"timeout_s", o.timeout_s},
-          {"record_io", o.record_path}};
+          {"record_io", o.record_path},
+          {"key_file", plan.key_file}};
 }
 
 }  // namespace dct::sil::app

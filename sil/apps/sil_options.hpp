@@ -12,6 +12,7 @@
 
 #include "cli11.hpp"
 #include "dct/plant/params.hpp"
+#include "dct/secoc/key_file.hpp"
 #include "dct/sil/faults.hpp"
 #include "dct/sil/scenario.hpp"
 #include "dct/tcu/calibration.hpp"
@@ -36,6 +37,7 @@ struct SilOptions {
   std::string record_path;
   std::string adaptation_in;   // the TCU's adaptation NV record to start from (--inproc)
   std::string adaptation_out;  // where to write it at the end of the run (--inproc)
+  std::string key_file;        // SecOC keys; empty: generated, written to OUT/keys.txt
 };
 
 void AddSilOptions(CLI::App& cli, SilOptions& o);
@@ -50,6 +52,8 @@ struct SilPlan {
   std::string address;  // the resolved bus address; "inproc" with --inproc
   bool show_progress = false;
   std::vector<std::uint8_t> adaptation;  // --adaptation-in's record (empty: blank NV)
+  secoc::KeyFile keys;                   // --key-file's keys, or this run's generated ones
+  std::string key_file;                  // the file holding them (passed to dct-plant/-tcu)
 };
 
 // Checks everything a run needs before anything starts, in this order: options and input

@@ -45,7 +45,7 @@ TEST(BusLoad, WorstCaseCanFdFrameLength) {
 }
 
 TEST(BusLoad, CatalogueStaysUnderHalfTheBus) {
-  std::printf("%-20s %5s %4s %9s %12s %8s\n", "message", "id", "dlc", "cycle ms", "worst bits",
+  std::printf("%-20s %5s %4s %9s %12s %8s\n", "message", "id", "dlc", "cycle ms", "worst us",
               "load %");
   double sum = 0.0;
   double vehicle = 0.0;
@@ -53,11 +53,21 @@ TEST(BusLoad, CatalogueStaysUnderHalfTheBus) {
   all.insert(all.end(), std::begin(bench::kAllMessages), std::end(bench::kAllMessages));
   for (const MessageSpec* m : all) {
     ASSERT_GT(m->cycle_ms, 0) << m->name;
-    const double share = WorstCaseBitsPerSecond(*m) / kNominalBitrate_bit_s;
+    // A classic frame's bits at the nominal rate; a secured one's 12-byte CAN FD frame with
+    // bit-rate switching (docs/secoc.md).
+    const double frame_s =
+        m->secured
+            ? WorstCaseFdFrameTime_s(kSecuredFrameBytes, kNominalBitrate_bit_s, kDataBitrate_bit_s)
+            : WorstCaseFrameBits(m->dlc) / static_cast<double>(kNominalBitrate_bit_s);
+    const double share = frame_s * 1000.0 / m->cycle_ms;
+    if (!m->secured) {
+      EXPECT_DOUBLE_EQ(share, WorstCaseBitsPerSecond(*m) / kNominalBitrate_bit_s);
+    }
+    EXPECT_DOUBLE_EQ(share, WorstCaseLoad(*m)) << m->name;
     sum += share;
     if (FindMessage(m->id) != nullptr) vehicle += share;
-    std::printf("%-20s 0x%03X %4u %9u %12u %8.2f\n", m->name, unsigned{m->id}, unsigned{m->dlc},
-                unsigned{m->cycle_ms}, WorstCaseFrameBits(m->dlc), 100.0 * share);
+    std::printf("%-20s 0x%03X %4u %9u %12.1f %8.2f\n", m->name, unsigned{m->id},
+                unsigned{FrameLength(*m)}, unsigned{m->cycle_ms}, frame_s * 1e6, 100.0 * share);
   }
   std::printf("%-20s %42.2f  (limit %.0f %% at %u bit/s)\n", "total", 100.0 * sum,
               100.0 * kMaxBusLoad, kNominalBitrate_bit_s);

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "dct/can/bench_messages.hpp"
 #include "dct/can/diagnostic_messages.hpp"
@@ -36,13 +38,13 @@ bool HaveCanmatrix(std::string& why) {
   return true;
 }
 
-// One line per frame "F id name dlc cycle" and per signal
+// One line per frame "F id name dlc cycle fd" and per signal
 // "S id name start length factor offset min max signed little unit".
 const char* kDumpScript = R"(
 import sys, canmatrix.formats
 db = canmatrix.formats.loadp_flat(sys.argv[1])
 for f in db.frames:
-    print("F", f.arbitration_id.id, f.name, f.size, f.cycle_time)
+    print("F", f.arbitration_id.id, f.name, f.size, f.cycle_time, int(f.is_fd))
     for s in f.signals:
         print("S", f.arbitration_id.id, s.name, s.get_startbit(bit_numbering=1, start_little=True),
               s.size, s.factor, s.offset, s.min, s.max, int(s.is_signed), int(s.is_little_endian),
@@ -51,9 +53,11 @@ for f in db.frames:
             print("V", f.arbitration_id.id, s.name, int(raw), name)
 )";
 
+// check_fd: the CAN FD flag of the secured messages survives (the DBC's VFrameFormat;
+// canmatrix's .sym writer does not write it, so a converted .sym reads every frame as classic).
 template <std::size_t N>
 void CheckDump(const std::string& dump, const std::string& source, bool has_cycle,
-               const MessageSpec* const (&messages)[N]) {
+               const MessageSpec* const (&messages)[N], bool check_fd = true) {
   std::map<std::string, std::string> lines;  // key "F id" / "S id name" -> rest
   std::istringstream in(dump);
   std::string line;
@@ -72,9 +76,13 @@ void CheckDump(const std::string& dump, const std::string& source, bool has_cycl
     std::string kind, fid, name;
     int size = 0;
     double cycle = 0;
-    f >> kind >> fid >> name >> size >> cycle;
+    int fd = -1;
+    f >> kind >> fid >> name >> size >> cycle >> fd;
     EXPECT_EQ(name, m->name) << source;
-    EXPECT_EQ(size, m->dlc) << source << " " << m->name;
+    EXPECT_EQ(size, can::FrameLength(*m)) << source << " " << m->name;
+    if (check_fd) {
+      EXPECT_EQ(fd, m->secured ? 1 : 0) << source << " " << m->name << ": CAN FD iff secured";
+    }
     if (has_cycle) {
       EXPECT_EQ(cycle, m->cycle_ms) << source << " " << m->name;
     }
@@ -98,10 +106,15 @@ void CheckDump(const std::string& dump, const std::string& source, bool has_cycl
       EXPECT_EQ(is_signed, s.is_signed ? 1 : 0) << where;
       EXPECT_EQ(little, 1) << where;
       EXPECT_EQ(unit, s.unit[0] == '\0' ? "-" : s.unit) << where;
-      std::string values;  // the catalogue's value table as " raw NAME" pairs, raw ascending
-      for (std::size_t v = 0; v < s.value_count; ++v) {
-        values.append(" ").append(std::to_string(s.values[v].raw)).append(" ");
-        values.append(s.values[v].name);
+      // The catalogue's value table as " raw NAME" pairs, raw ascending (as the dump sorts
+      // them; a table's order in the catalogue and the DBC carries no meaning).
+      std::vector<ValueName> sorted(s.values, s.values + s.value_count);
+      std::sort(sorted.begin(), sorted.end(),
+                [](const ValueName& a, const ValueName& b) { return a.raw < b.raw; });
+      std::string values;
+      for (const ValueName& v : sorted) {
+        values.append(" ").append(std::to_string(v.raw)).append(" ");
+        values.append(v.name);
       }
       EXPECT_EQ(lines["V " + id + " " + s.name], values) << where << " value table";
     }
@@ -151,7 +164,7 @@ TEST_F(Canmatrix, CanconvertToJsonAndSymSucceedsAndSymReadsBackTheSame) {
                              kToolTimeout),
             0)
       << dump;
-  CheckDump(dump, "dct.sym (converted)", true, kAllMessages);
+  CheckDump(dump, "dct.sym (converted)", true, kAllMessages, false);
   (void)system(("rm -rf '" + dir + "'").c_str());
 }
 

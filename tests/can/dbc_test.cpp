@@ -126,7 +126,7 @@ void ExpectLinesMatch(const std::string& dbc, const can::MessageSpec* const (&me
   for (const can::MessageSpec* m : messages) {
     const std::string sender = can::NodeName(m->sender);
     const std::string bo = "\nBO_ " + std::to_string(m->id) + " " + m->name + ": " +
-                           std::to_string(m->dlc) + " " + sender + "\n";
+                           std::to_string(can::FrameLength(*m)) + " " + sender + "\n";
     const std::size_t at = dbc.find(bo);
     ASSERT_NE(at, std::string::npos) << "no BO_ line for " << m->name;
     const std::size_t end = dbc.find("\n\n", at + 1);
@@ -161,6 +161,16 @@ void ExpectLinesMatch(const std::string& dbc, const can::MessageSpec* const (&me
       EXPECT_EQ(line.substr(q1 + 1, q2 - q1 - 1), s.unit) << s.name;
       EXPECT_EQ(line.substr(q2 + 2), can::NodeName(m->receiver)) << s.name;
       ++lines;
+    }
+    if (m->secured) {  // the SecOC authenticator's two signals follow the payload's
+      EXPECT_NE(block.find(" SG_ SecOC_Freshness : 64|8@1+ (1,0) [0|255] "), std::string::npos)
+          << block;
+      EXPECT_NE(block.find(" SG_ SecOC_Mac : 72|24@1+ (1,0) [0|16777215] "), std::string::npos)
+          << block;
+      EXPECT_NE(dbc.find("BA_ \"VFrameFormat\" BO_ " + std::to_string(m->id) + " 14;"),
+                std::string::npos)
+          << m->name << " is a CAN FD frame";
+      lines += 2;
     }
     EXPECT_EQ(block.empty()
                   ? 0U

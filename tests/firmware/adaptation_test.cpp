@@ -14,6 +14,7 @@
 #include "dct/tcu/application.hpp"
 #include "dct/tcu/calibration.hpp"
 #include "dct/tcu/controller_params.hpp"
+#include "test_frames.hpp"
 
 namespace dct::tcu {
 namespace {
@@ -130,6 +131,7 @@ void StoreCalibration(MemoryBoard& board) {
   std::uint8_t bytes[kCalibrationBlockBytes] = {};
   SerialiseCalibration(DefaultCalibration(), bytes);
   ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, sizeof bytes)));
+  ASSERT_TRUE(test::StoreKeys(board.nv));
 }
 
 void StoreRecord(MemoryBoard& board, std::int32_t kiss1_Pa, std::int32_t friction1_e4) {

@@ -23,6 +23,7 @@ void StoreCalibration(MemoryBoard& board, const CalibrationBlock& block) {
   std::uint8_t bytes[kCalibrationBlockBytes] = {};
   SerialiseCalibration(block, bytes);
   ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, kCalibrationBlockBytes)));
+  ASSERT_TRUE(test::StoreKeys(board.nv));
 }
 
 template <class A>
@@ -35,8 +36,8 @@ class ApplicationTest : public ::testing::Test {
   // One lockstep tick at t = k ms: the plant's frames for the tick, then Poll.
   void Tick(std::uint64_t k, bool fast = true) {
     if (fast) Deliver(make.Fast(v));
-    if (k % 10 == 0) Deliver(make.Engine(v));
-    if (k % 10 == 5) Deliver(make.Vehicle(v));
+    if (k % 10 == 8) Deliver(make.Engine(v));  // as the SIL's ECM: before the strategy run
+    if (k % 10 == 4) Deliver(make.Vehicle(v));
     board.tick.Set(k * 1000);
     app.Poll();
   }
@@ -65,7 +66,7 @@ class ApplicationTest : public ::testing::Test {
 
   MemoryBoard board;
   Application<MemoryBoard, A> app{board};
-  FrameFactory make;
+  FrameFactory make{test::Frames::kSecured};
   SensorValues v;
 };
 using Arithmetics = ::testing::Types<FloatArith, FixedArith>;
@@ -115,10 +116,13 @@ TYPED_TEST(ApplicationTest, OneClutchTaskPerMillisecondAndSlowFramesEveryTenth) 
     this->app.Poll();  // a second Poll in the same millisecond runs nothing
     hal::CanFrame f;
     while (hal::IsOk(this->board.can.TakeSent(f))) {
-      if (f.id == can::kTcuEngineRequest.id) ++requests;
+      if (f.id == can::kTcuEngineRequest.id) {
+        ++requests;
+        EXPECT_EQ(k % 10, 1U) << "TCU_ENGINE_REQUEST on the 2nd, 12th, ... run";
+      }
       if (f.id == can::kTcuStatus.id) {
         ++statuses;
-        EXPECT_EQ(k % 10, 0U) << "TCU_STATUS on the 1st, 11th, ... run";
+        EXPECT_EQ(k % 10, 2U) << "TCU_STATUS on the 3rd, 13th, ... run";
       }
     }
   }
@@ -143,8 +147,8 @@ TYPED_TEST(ApplicationTest, MissedPeriodsAreCountedAsOverrunsNotCaughtUp) {
 }
 
 // The 10 ms task follows tick time: a missed period moves it within its window, and the next
-// window starts on time (counting runs would send TCU_STATUS at 0, 11, 21, 31: 1 ms late for
-// ever after each overrun).
+// window starts on time. TCU_STATUS goes out SecOC-secured two runs after each strategy run
+// (counting runs would send it at 2, 13, 23, 33: 1 ms late for ever after each overrun).
 TYPED_TEST(ApplicationTest, StrategyCadenceFollowsTimeAfterAnOverrun) {
   ASSERT_EQ(this->app.Init(), hal::Status::kOk);
   std::vector<std::uint64_t> status_at;
@@ -153,7 +157,7 @@ TYPED_TEST(ApplicationTest, StrategyCadenceFollowsTimeAfterAnOverrun) {
     this->Tick(k);
     if (this->Sent(can::kTcuStatus.id) > 0) status_at.push_back(k);
   }
-  EXPECT_EQ(status_at, (std::vector<std::uint64_t>{0, 11, 20, 30}));
+  EXPECT_EQ(status_at, (std::vector<std::uint64_t>{2, 13, 22, 32}));
   EXPECT_EQ(this->app.overrun_count(), 1U);
   EXPECT_EQ(this->app.strategy_runs(), 4U);
   EXPECT_EQ(this->app.withheld_kicks(), 0U);
@@ -228,10 +232,20 @@ TEST(WindowedWatchdog, EarlyAndLateKicksBite) {
 TYPED_TEST(ApplicationTest, SentFramesCarryValidE2eAndTheStatus) {
   ASSERT_EQ(this->app.Init(), hal::Status::kOk);
   can::E2eReceiver status_rx, request_rx;
+  test::TcuFrameOpener ecu;
+  int opened = 0;
   for (std::uint64_t k = 0; k < 30; ++k) {
     this->Tick(k);
     hal::CanFrame f;
     while (hal::IsOk(this->board.can.TakeSent(f))) {
+      if (f.id == can::kTcuStatus.id || f.id == can::kTcuEngineRequest.id) {
+        EXPECT_TRUE(f.fd);
+        EXPECT_EQ(f.dlc, can::kSecuredFrameBytes);
+        const can::MessageSpec& spec =
+            f.id == can::kTcuStatus.id ? can::kTcuStatus : can::kTcuEngineRequest;
+        ASSERT_TRUE(ecu.Open(spec, f)) << "an authentic SecOC frame";
+        ++opened;
+      }
       if (f.id == can::kTcuStatus.id) {
         EXPECT_TRUE(can::E2eStatusIsUsable(status_rx.Check(can::kTcuStatus, f)));
         EXPECT_EQ(can::ExtractRaw(f.data, can::tcu_status::kPhase), can::Raw(Phase::kReady));
@@ -246,6 +260,7 @@ TYPED_TEST(ApplicationTest, SentFramesCarryValidE2eAndTheStatus) {
       }
     }
   }
+  EXPECT_EQ(opened, 6);
 }
 
 // Stated in docs/controller.md: a missing PT_CLUTCH_FAST reaches the safe state at the first
@@ -288,15 +303,111 @@ TYPED_TEST(ApplicationTest, CorruptFrameGivesSafeStateInTheSameTickAndStatusRepo
   EXPECT_EQ(this->app.diagnostic(),
             FrameDiagnostic(kDiagnosticPtClutchFastBase, FrameFault::kWrongCrc));
   hal::CanFrame status;
-  ASSERT_EQ(this->Sent(can::kTcuStatus.id, &status), 1);  // tick 20 is a 10 ms tick
+  this->Tick(21);
+  this->Tick(22);  // tick 20 is a 10 ms tick: its TCU_STATUS goes out two runs later
+  ASSERT_EQ(this->Sent(can::kTcuStatus.id, &status), 1);
+  test::TcuFrameOpener ecu;
+  ASSERT_TRUE(ecu.Open(can::kTcuStatus, status));  // a new receiver: every FV is fresh to it
   EXPECT_EQ(can::ExtractRaw(status.data, can::tcu_status::kPhase),
             static_cast<std::uint32_t>(Phase::kSafe));
   EXPECT_EQ(can::ExtractRaw(status.data, can::tcu_status::kFaultLatched), 1U);
   EXPECT_EQ(can::ExtractRaw(status.data, can::tcu_status::kDiagnosticCode),
             FrameDiagnostic(kDiagnosticPtClutchFastBase, FrameFault::kWrongCrc));
   // Latched: good frames afterwards change nothing.
-  for (std::uint64_t k = 21; k < 100; ++k) this->Tick(k);
+  for (std::uint64_t k = 23; k < 100; ++k) this->Tick(k);
   EXPECT_EQ(this->app.phase(), Phase::kSafe);
+}
+
+// SecOC (docs/secoc.md): the key store, the MAC before E2E, forgeries and replays.
+TYPED_TEST(ApplicationTest, WithoutAKeyStoreInitLatchesKeyStoreAndStaysSafe) {
+  std::uint8_t blank[secoc::kKeyStoreRecordBytes] = {};
+  ASSERT_TRUE(hal::IsOk(this->board.nv.Write(kKeyStoreNvOffset, blank, sizeof blank)));
+  EXPECT_EQ(this->app.Init(), hal::Status::kDataLoss);
+  EXPECT_FALSE(this->app.keys_ok());
+  EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kKeyStore));
+  this->v.brake = false;
+  this->v.pedal = 0.5;
+  for (std::uint64_t k = 0; k < 100; ++k) this->Tick(k);
+  EXPECT_EQ(this->app.phase(), Phase::kSafe);
+  EXPECT_EQ(this->board.solenoids.current_uA(hal::SolenoidChannel::kClutch1), 0U);
+  EXPECT_EQ(this->Sent(can::kTcuStatus.id), 0) << "nothing unauthenticated goes out";
+  // A key store with a flipped bit fails its CRC the same way.
+  Application<MemoryBoard, TypeParam> second(this->board);
+  ASSERT_TRUE(test::StoreKeys(this->board.nv));
+  this->board.nv.data()[kKeyStoreNvOffset + 20] ^= 0x01U;
+  EXPECT_EQ(second.Init(), hal::Status::kDataLoss);
+  EXPECT_EQ(second.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kKeyStore));
+}
+
+TYPED_TEST(ApplicationTest, ForgedVehicleStatusIsDroppedAndLatchesWrongMacAfterThree) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  for (std::uint64_t k = 0; k < 20; ++k) this->Tick(k);
+  // A forger's frame: its own valid E2E, pedal pressed, brake off, the MAC of another key;
+  // sent two runs after the genuine frame, so both are checked.
+  test::FrameFactory forger(test::Frames::kSecured, test::TestKeys(99));
+  SensorValues attack = this->v;
+  attack.brake = false;
+  attack.pedal = 1.0;
+  std::uint64_t k = 20;
+  for (int n = 1; n <= 3; ++n, k += 10) {
+    for (std::uint64_t j = k; j < k + 10; ++j) {
+      if (j % 10 == 7) this->Deliver(forger.Vehicle(attack));
+      this->Tick(j);
+    }
+    EXPECT_TRUE(this->app.inputs().brake_pressed) << "the forged frame was not used";
+    const SecOcRxCounts c = this->app.secoc_counts(SecuredRx::kVehicleStatus);
+    EXPECT_EQ(c.wrong_mac, static_cast<std::uint32_t>(n));
+    EXPECT_EQ(this->app.fault_latched(), n == 3) << n;
+  }
+  EXPECT_EQ(this->app.diagnostic(),
+            FrameDiagnostic(kDiagnosticVehicleStatusBase, FrameFault::kWrongMac));
+  EXPECT_GE(this->app.secoc_counts(SecuredRx::kVehicleStatus).accepted, 5U);
+}
+
+TYPED_TEST(ApplicationTest, ReplayedEngineStatusIsStaleAndNotUsed) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  this->v.engine_rad_s = 84;
+  for (std::uint64_t k = 0; k < 10; ++k) this->Tick(k);
+  // Tick 10 by hand, its genuine ENGINE_STATUS recorded by the attacker.
+  this->Deliver(this->make.Fast(this->v));
+  const hal::CanFrame recorded = this->make.Engine(this->v);
+  this->Deliver(recorded);
+  this->board.tick.Set(10 * 1000);
+  this->app.Poll();
+  this->v.engine_rad_s = 200;
+  for (std::uint64_t k = 11; k < 40; ++k) {
+    if (k % 10 == 3) this->Deliver(recorded);  // replayed into later ticks
+    this->Tick(k);
+  }
+  const SecOcRxCounts c = this->app.secoc_counts(SecuredRx::kEngineStatus);
+  EXPECT_EQ(c.stale, 3U) << "3 replays, none accepted";
+  EXPECT_EQ(c.accepted, 5U) << "ticks 8, 10 (checked in 11), 18, 28, 38";
+  EXPECT_EQ(c.wrong_mac, 0U);
+  EXPECT_FALSE(this->app.fault_latched()) << "a replay is dropped, not a fault";
+  EXPECT_NEAR(ToDouble(this->app.inputs().engine_speed), 200.0, 0.05);
+}
+
+TYPED_TEST(ApplicationTest, MacIsCheckedBeforeE2eAndAValidMacStillNeedsAValidCrc) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  for (std::uint64_t k = 0; k < 20; ++k) this->Tick(k);
+  // The sender's own E2E fault under a valid MAC: the E2E check finds it, in the same run.
+  test::FrameFactory sender(test::Frames::kClassic);
+  hal::CanFrame bad = this->make.Engine(this->v);
+  ASSERT_TRUE(bad.fd);
+  // Rebuild: classic frame, CRC broken, secured with the ECM's key at the next FV.
+  hal::CanFrame classic = sender.Engine(this->v);
+  classic.data[0] = static_cast<std::uint8_t>(~classic.data[0]);
+  crypto::Cmac ecm(*test::TestKeys().Find(can::Node::kEcm));
+  secoc::Transmitter tx(ecm, can::kEngineStatus.e2e_data_id,
+                        this->app.secoc_counts(SecuredRx::kEngineStatus).accepted + 1);
+  ASSERT_TRUE(hal::IsOk(secoc::SecureFrame(tx, can::kEngineStatus, classic)));
+  this->Tick(20);
+  this->Deliver(classic);
+  this->board.tick.Set(21 * 1000);  // not a strategy run: the MAC is checked in this one
+  this->app.Poll();
+  EXPECT_TRUE(this->app.fault_latched());
+  EXPECT_EQ(this->app.diagnostic(),
+            FrameDiagnostic(kDiagnosticEngineStatusBase, FrameFault::kWrongCrc));
 }
 
 TYPED_TEST(ApplicationTest, NvStorageTooSmallIsAReadFailure) {

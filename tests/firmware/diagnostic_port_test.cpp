@@ -28,15 +28,23 @@ class DiagnosticPortTest : public ::testing::Test {
     std::uint8_t bytes[kCalibrationBlockBytes] = {};
     SerialiseCalibration(DefaultCalibration(), bytes);
     ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, kCalibrationBlockBytes)));
+    ASSERT_TRUE(test::StoreKeys(board.nv));
     ASSERT_EQ(app.Init(), hal::Status::kOk);
+    make.noise = true;  // a launch: its signals move
+  }
+  // Ticks until the next run may serve a request: neither the strategy nor a SecOC MAC, the
+  // signal plausibility checks or the fault-memory record (phase 6 of the 10 ms cycle: strategy
+  // at 0, the secured frames' MACs at 1, 2, 4 and 8, plausibility at 3, fault memory at 5).
+  void ToRunWithoutMac() {
+    while (k % 10 != 6) Tick();
   }
   // One 1 ms tick with the plant's frames (unless `sensors` is false), then Poll; returns the
   // diagnostic frames the TCU sent in it.
   std::vector<Bytes> Tick(bool sensors = true) {
     if (sensors) {
       Deliver(make.Fast(v));
-      if (k % 10 == 0) Deliver(make.Engine(v));
-      if (k % 10 == 5) Deliver(make.Vehicle(v));
+      if (k % 10 == 8) Deliver(make.Engine(v));
+      if (k % 10 == 4) Deliver(make.Vehicle(v));
     }
     board.tick.Set(k * 1000);
     app.Poll();
@@ -94,16 +102,9 @@ class DiagnosticPortTest : public ::testing::Test {
 
   MemoryBoard board;
   Application<MemoryBoard, A> app{board};
-  test::FrameFactory make = Noisy();
+  test::FrameFactory make{test::Frames::kSecured};
   test::SensorValues v;
   std::uint64_t k = 0;
-
- private:
-  static test::FrameFactory Noisy() {
-    test::FrameFactory f;
-    f.noise = true;  // a launch: its signals move
-    return f;
-  }
 };
 using Arithmetics = ::testing::Types<FloatArith, FixedArith>;
 TYPED_TEST_SUITE(DiagnosticPortTest, Arithmetics);
@@ -114,7 +115,7 @@ TYPED_TEST(DiagnosticPortTest, NoTesterNoFrame) {
 }
 
 TYPED_TEST(DiagnosticPortTest, SingleFrameAnsweredInTheSameRun) {
-  this->Tick();
+  this->ToRunWithoutMac();
   this->Frame(can::diag::kTcuRequest.id, {0x02, 0x3E, 0x00});
   const auto frames = this->Tick();
   ASSERT_EQ(frames.size(), 1U);
@@ -125,19 +126,25 @@ TYPED_TEST(DiagnosticPortTest, StrategyRunsServeNoRequest) {
   while (this->k % 10 != 0) this->Tick();  // the next run is a strategy run
   this->Frame(can::diag::kTcuRequest.id, {0x02, 0x3E, 0x00});
   EXPECT_TRUE(this->Tick().empty()) << "strategy run: the request waits";
+  EXPECT_TRUE(this->Tick().empty()) << "TCU_ENGINE_REQUEST's MAC: the request waits";
+  EXPECT_TRUE(this->Tick().empty()) << "TCU_STATUS's MAC: the request waits";
+  EXPECT_TRUE(this->Tick().empty()) << "signal plausibility checks: the request waits";
+  EXPECT_TRUE(this->Tick().empty()) << "VEHICLE_STATUS's MAC: the request waits";
+  EXPECT_TRUE(this->Tick().empty()) << "fault-memory record: the request waits";
   const auto frames = this->Tick();
-  ASSERT_EQ(frames.size(), 1U) << "answered in the next run";
+  ASSERT_EQ(frames.size(), 1U) << "answered in the next run without any of these";
   EXPECT_EQ(frames[0][1], 0x7E);
 }
 
 TYPED_TEST(DiagnosticPortTest, SegmentedVinOneConsecutiveFramePerRun) {
-  this->Tick();
+  this->ToRunWithoutMac();
   this->Frame(can::diag::kTcuRequest.id, {0x03, 0x22, 0xF1, 0x90});
   auto frames = this->Tick();
   ASSERT_EQ(frames.size(), 1U);
   EXPECT_EQ(Bytes(frames[0].begin(), frames[0].begin() + 5), (Bytes{0x10, 20, 0x62, 0xF1, 0x90}));
   this->Frame(can::diag::kTcuRequest.id, {0x30, 0x00, 0x00});
   const auto cf1 = this->Tick();
+  EXPECT_TRUE(this->Tick().empty()) << "ENGINE_STATUS's MAC run sends no diagnostic frame";
   const auto cf2 = this->Tick();
   ASSERT_EQ(cf1.size(), 1U);
   ASSERT_EQ(cf2.size(), 1U);
@@ -151,7 +158,7 @@ TYPED_TEST(DiagnosticPortTest, SegmentedVinOneConsecutiveFramePerRun) {
 }
 
 TYPED_TEST(DiagnosticPortTest, SegmentedRequestGetsOurFlowControl) {
-  this->Tick();
+  while (this->k % 10 != 5) this->Tick();  // FF here, CF in 6: two runs without a MAC
   // 0x22 with four DIDs: 9 bytes, FF + CF.
   this->Frame(can::diag::kTcuRequest.id, {0x10, 0x09, 0x22, 0x01, 0x00, 0x01, 0x01, 0x01});
   const auto fc = this->Tick();
@@ -194,7 +201,7 @@ TYPED_TEST(DiagnosticPortTest, FaultMemoryFromTheReceiveMonitors) {
   // VEHICLE_STATUS stops: timeout after 50 ms, safe state, U0121-87.
   for (int t = 0; t < 80; ++t) {
     this->Deliver(this->make.Fast(this->v));
-    if (this->k % 10 == 0) this->Deliver(this->make.Engine(this->v));
+    if (this->k % 10 == 8) this->Deliver(this->make.Engine(this->v));
     this->Tick(false);
   }
   EXPECT_EQ(this->app.phase(), Phase::kSafe);

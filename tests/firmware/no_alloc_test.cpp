@@ -79,7 +79,8 @@ void RunFirmware() {
   std::uint8_t bytes[kCalibrationBlockBytes] = {};
   SerialiseCalibration(DefaultCalibration(), bytes);
   ASSERT_TRUE(hal::IsOk(g_board.nv.Write(0, bytes, kCalibrationBlockBytes)));
-  test::FrameFactory make;
+  ASSERT_TRUE(test::StoreKeys(g_board.nv));
+  test::FrameFactory make{test::Frames::kSecured};
   make.noise = true;  // a launch: its signals move
   test::SensorValues v;
   v.brake = false;
@@ -95,8 +96,8 @@ void RunFirmware() {
     v.engine_rad_s = v.drum_rad_s;           // plausible: engine and drum joined,
     v.output_rad_s = v.shaft1_rad_s / 3.78;  // the shafts geared to the output
     hal::IgnoreError(g_board.can.Deliver(make.Fast(v)));
-    if (k % 10 == 0) hal::IgnoreError(g_board.can.Deliver(make.Engine(v)));
-    if (k % 10 == 5) hal::IgnoreError(g_board.can.Deliver(make.Vehicle(v)));
+    if (k % 10 == 8) hal::IgnoreError(g_board.can.Deliver(make.Engine(v)));
+    if (k % 10 == 4) hal::IgnoreError(g_board.can.Deliver(make.Vehicle(v)));
     g_board.tick.Set(k * 1000);
     app.Poll();
     hal::CanFrame sent;

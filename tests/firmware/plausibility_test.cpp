@@ -25,6 +25,7 @@ class PlausibilityTest : public ::testing::Test {
     std::uint8_t bytes[kCalibrationBlockBytes] = {};
     SerialiseCalibration(block, bytes);
     ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, kCalibrationBlockBytes)));
+    ASSERT_TRUE(test::StoreKeys(board.nv));
     make.noise = true;
     ASSERT_EQ(app.Init(), hal::Status::kOk);
   }
@@ -32,8 +33,8 @@ class PlausibilityTest : public ::testing::Test {
   void Tick() {
     if (follow_model) v.p1_Pa = ToDouble(app.plausibility().model_pressure(0));
     Deliver(make.Fast(v));
-    if (k % 10 == 0) Deliver(make.Engine(v));
-    if (k % 10 == 5) Deliver(make.Vehicle(v));
+    if (k % 10 == 8) Deliver(make.Engine(v));  // as the SIL's ECM and ESP send them
+    if (k % 10 == 4) Deliver(make.Vehicle(v));
     board.tick.Set(k * 1000);
     app.Poll();
     hal::CanFrame sent;
@@ -84,7 +85,7 @@ class PlausibilityTest : public ::testing::Test {
 
   MemoryBoard board;
   Application<MemoryBoard, A> app{board};
-  test::FrameFactory make;
+  test::FrameFactory make{test::Frames::kSecured};
   test::SensorValues v;
   std::uint64_t k = 0;
   bool follow_model = false;
@@ -110,7 +111,7 @@ TYPED_TEST(PlausibilityTest, BrakeWithPedalLatchesAfter200msAndCutsAtOnce) {
   this->Ticks(100);  // braked at rest: the comfort pre-fill has the clutch near the kiss point
   ASSERT_GT(this->current(0), 0U);
   this->v.pedal = 0.5;
-  while (this->k % 10 != 5) this->Tick();  // the next VEHICLE_STATUS carries the pedal
+  while (this->k % 10 != 4) this->Tick();  // the next VEHICLE_STATUS carries the pedal
   const std::uint64_t first = this->k;
   EXPECT_EQ(this->UntilLatched(400), static_cast<std::int64_t>(this->Sample(first) + 190));
   EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kBrakeAndPedal));
@@ -162,7 +163,7 @@ TYPED_TEST(PlausibilityTest, Shaft2AgainstOutputSpeedLatchesAfter50ms) {
   this->v.shaft2_rad_s = 21.8;
   this->Ticks(100);
   this->v.shaft2_rad_s = 21.8 + 16.0;
-  while (this->k % 10 != 5) this->Tick();  // VEHICLE_STATUS carries shaft 2
+  while (this->k % 10 != 4) this->Tick();  // VEHICLE_STATUS carries shaft 2
   const std::uint64_t first = this->k;
   EXPECT_EQ(this->UntilLatched(200), static_cast<std::int64_t>(this->Sample(first) + 40));
   EXPECT_EQ(this->app.diagnostic(), static_cast<std::uint8_t>(Diagnostic::kShaft2OutputSpeed));
@@ -234,7 +235,7 @@ TYPED_TEST(PlausibilityTest, ConstantEngineFramesInSlipAreNotFrozen) {
 
 // The frozen check on its own: runs of identical signal bits with the counter running.
 TEST(FrozenSignals, EachMessageFailsAtItsLimitOnlyWhileItMustMove) {
-  test::FrameFactory make;
+  test::FrameFactory make;  // the classic frames, as the application hands them on
   test::SensorValues v;
   const int limits[3] = {50, 10, 20};
   for (int m = 0; m < 3; ++m) {

@@ -10,9 +10,12 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <random>
 
 #include "dct/can/e2e.hpp"
 #include "dct/can/messages.hpp"
+#include "dct/crypto/cmac.hpp"
+#include "dct/secoc/secured_frame.hpp"
 #include "dct/sil/bridge/plant_bridge.hpp"
 #include "dct/tcu/arithmetic.hpp"
 #include "dct/tcu/rx_monitor.hpp"
@@ -61,13 +64,27 @@ void CheckInputs(const dct::tcu::SensorInputs<FloatArith>& f,
   DCT_FUZZ_CHECK(f.throttle_position >= 0.0F && f.throttle_position <= 1.0F);
 }
 
+// The bridge's SecOC keys: from a fixed seed, so every run of an input is the same.
+dct::secoc::KeyFile FuzzKeys() {
+  std::mt19937 rng(13);
+  dct::secoc::KeyFile keys;
+  for (const dct::can::Node node :
+       {dct::can::Node::kTcu, dct::can::Node::kEcm, dct::can::Node::kEsp}) {
+    dct::secoc::NodeKey& k = keys.keys[keys.count++];
+    k.node = node;
+    for (std::uint8_t& b : k.key) b = static_cast<std::uint8_t>(rng() | 1U);
+  }
+  return keys;
+}
+
 constexpr std::uint8_t kFdLengths[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16};
 
 enum Flag : std::uint8_t {
-  kSealCounter = 1U << 0U,  // write the next E2E counter of the message
-  kSealCrc = 1U << 1U,      // write the correct E2E CRC
-  kFd = 1U << 2U,           // a CAN FD frame
-  kCatalogueDlc = 1U << 3U  // the catalogue's length instead of the record's
+  kSealCounter = 1U << 0U,   // write the next E2E counter of the message
+  kSealCrc = 1U << 1U,       // write the correct E2E CRC
+  kFd = 1U << 2U,            // a CAN FD frame
+  kCatalogueDlc = 1U << 3U,  // the catalogue's length instead of the record's
+  kSecure = 1U << 4U         // SecOC-secure a secured message's frame as its sender would
 };
 
 }  // namespace
@@ -76,8 +93,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   dct::fuzz::FuzzInput in(data, size);
   dct::tcu::RxMonitor<FloatArith> float_rx;
   dct::tcu::RxMonitor<FixedArith> fixed_rx;
-  dct::sil::PlantBridge bridge;
+  static const dct::secoc::KeyFile kKeys = FuzzKeys();
+  dct::sil::PlantBridge bridge(kKeys);
   dct::can::E2eSender senders[dct::can::kMessageCount];
+  static const dct::crypto::Cmac kTcuKey(*kKeys.Find(dct::can::Node::kTcu));
+  static const dct::crypto::Cmac kEcmKey(*kKeys.Find(dct::can::Node::kEcm));
+  static const dct::crypto::Cmac kEspKey(*kKeys.Find(dct::can::Node::kEsp));
+  dct::secoc::Transmitter authenticators[dct::can::kMessageCount] = {
+      {kTcuKey, 0},
+      {kEcmKey, dct::can::kEngineStatus.e2e_data_id},
+      {kEspKey, dct::can::kVehicleStatus.e2e_data_id},
+      {kTcuKey, 0},
+      {kTcuKey, dct::can::kTcuEngineRequest.e2e_data_id},
+      {kTcuKey, dct::can::kTcuStatus.e2e_data_id}};
+  static_assert(dct::can::kMessageCount == 6,
+                "one authenticator per message, in kAllMessages order");
   std::uint64_t now_us = 0;
   float_rx.Reset(now_us);
   fixed_rx.Reset(now_us);
@@ -103,6 +133,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     if (spec != nullptr && spec->has_e2e && (flags & kSealCrc) != 0) {
       frame.data[0] = dct::can::E2eCrc(frame.data, spec->dlc, spec->e2e_data_id);
+    }
+    if (spec != nullptr && spec->secured && (flags & kSecure) != 0) {
+      (void)dct::secoc::SecureFrame(authenticators[index], *spec, frame);  // refuses FD frames
     }
 
     const dct::tcu::FrameFault f = float_rx.Accept(frame, now_us);

@@ -51,7 +51,7 @@ Stats StepStats(const std::vector<std::uint64_t>& windows) {
 }
 
 // A tester's UDS session in the middle of the launch (slip phase from about 0.45 s): the VIN
-// (segmented), the extended session, all 35 DTCs (143 bytes, 20 CFs), five live DIDs in one
+// (segmented), the extended session, all 40 DTCs (163 bytes, 23 CFs), five live DIDs in one
 // segmented request and a segmented answer, an ECUReset refused while launching, a seed.
 // Each flow control comes 2 ms after the TCU's first frame, as a fast tester's would.
 std::vector<sil::TesterFrame> DiagnosticSession() {
@@ -61,17 +61,20 @@ std::vector<sil::TesterFrame> DiagnosticSession() {
     std::vector<std::uint8_t> bytes;
   };
   const std::vector<Scripted> script = {
-      {500, 0x7E1, {0x03, 0x22, 0xF1, 0x90}},  // served at 501 (500 is a strategy run)
-      {503, 0x7E1, {0x30, 0x00, 0x00}},
+      // Served in runs without the strategy, a SecOC MAC, the plausibility checks or the fault
+      // memory record, frames taken in and sent in runs without the strategy or a MAC
+      // (docs/diagnostics.md): a request at 500 (strategy) is answered at 506.
+      {500, 0x7E1, {0x03, 0x22, 0xF1, 0x90}},
+      {508, 0x7E1, {0x30, 0x00, 0x00}},
       {520, 0x7E1, {0x02, 0x10, 0x03}},
-      {531, 0x7E1, {0x02, 0x19, 0x0A}},
-      {533, 0x7E1, {0x30, 0x00, 0x00}},
-      {560, 0x7E1, {0x10, 0x0B, 0x22, 0x01, 0x00, 0x01, 0x01, 0x01}},
-      {561, 0x7E1, {0x21, 0x04, 0x01, 0x05, 0x01, 0x06}},
-      {564, 0x7E1, {0x30, 0x00, 0x00}},
-      {600, 0x7E1, {0x02, 0x11, 0x01}},
-      {615, 0x7DF, {0x02, 0x3E, 0x80}},
-      {621, 0x7E1, {0x02, 0x27, 0x01}},
+      {531, 0x7E1, {0x02, 0x19, 0x0A}},  // FF at 536, the 23 CFs until 585
+      {538, 0x7E1, {0x30, 0x00, 0x00}},
+      {590, 0x7E1, {0x10, 0x0B, 0x22, 0x01, 0x00, 0x01, 0x01, 0x01}},
+      {591, 0x7E1, {0x21, 0x04, 0x01, 0x05, 0x01, 0x06}},  // answered at 596
+      {598, 0x7E1, {0x30, 0x00, 0x00}},
+      {610, 0x7E1, {0x02, 0x11, 0x01}},
+      {620, 0x7DF, {0x02, 0x3E, 0x80}},
+      {631, 0x7E1, {0x02, 0x27, 0x01}},
   };
   std::vector<sil::TesterFrame> frames;
   for (const Scripted& s : script) {
@@ -138,9 +141,9 @@ class McuReplay : public ::testing::Test {
           }
         }
       }
-      // VIN 3, session 1, DTCs 22 (37 DTCs: a 151-byte report), our FC + 33-byte answer 6,
+      // VIN 3, session 1, DTCs 24 (40 DTCs: a 163-byte report), our FC + 33-byte answer 6,
       // NRC 1, seed 1.
-      EXPECT_EQ(answers, 34U) << "the scripted session's frames are in the record";
+      EXPECT_EQ(answers, 36U) << "the scripted session's frames are in the record";
     }
     const std::string counts = Scratch(std::string("counts_") + label + ".txt");
     const CountedRun r = RunCounted({machine, elf, {path}, ""}, counts);

@@ -84,6 +84,13 @@ if(TARGET dct-sil)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench_intrusion_test.py -v)
   set_tests_properties(sil_bench_intrusion_test PROPERTIES LABELS sil TIMEOUT 300
                        ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
+# SecOC against a python-can attacker (forged and replayed VEHICLE_STATUS) on the UDP bus of a
+# real-time run in a private network namespace, and the control run with the key
+# (docs/secoc.md, "The SIL attack test").
+  add_test(NAME sil_secoc_attack_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/secoc_attack_test.py)
+  set_tests_properties(sil_secoc_attack_test PROPERTIES LABELS sil TIMEOUT 300
+                       SKIP_RETURN_CODE 77 ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
 endif()
 
 # The diagnostics against python3-scapy's UDS / ISO-TP client on the UDP bus, during a

@@ -29,7 +29,8 @@ SCENARIO = os.path.join(HERE, "..", "..", "sil", "scenarios", "launch_50_flat_tw
 BIN = os.environ.get("DCT_SIL_BIN_DIR", "")
 EXIT_RUN_FAILED = 1
 EXIT_STOPPED = 5
-CANDUMP_LINE = re.compile(r"^\(\d{10}\.\d{6}\) \S+ [0-9A-F]{3}#([0-9A-F]{2})*$")
+# A classic frame ID#data, or a CAN FD frame ID##<flags nibble>data (the SecOC-secured ones).
+CANDUMP_LINE = re.compile(r"^\(\d{10}\.\d{6}\) \S+ [0-9A-F]{3}(#|##[0-9A-F])([0-9A-F]{2})*$")
 SAFE_PHASE = 6
 
 # A child of a UDP run ended hard: the line dct-sil's output holds, what metrics.json's

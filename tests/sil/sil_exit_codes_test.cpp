@@ -254,10 +254,11 @@ TEST(SilExitCodes, ARunThatStartsAndFailsIsOne) {
   constexpr int kRunFailed = 1;
   const std::string namespaces = "ip link set lo up && ip route add 224.0.0.0/4 dev lo && ";
   const std::string alone = test::OutDir("plant_alone");
-  const test::Result plant = RunProgram(
-      {"/usr/bin/unshare", "-n", "/bin/sh", "-c",
-       namespaces + "exec '" + Bin("dct-plant") + "' --scenario '" + test::ShortScenario() +
-           "' --bus udp --startup-timeout 0.3 --out '" + alone + "'"});
+  const test::Result plant =
+      RunProgram({"/usr/bin/unshare", "-n", "/bin/sh", "-c",
+                  namespaces + "exec '" + Bin("dct-plant") + "' --scenario '" +
+                      test::ShortScenario() + "' --bus udp --startup-timeout 0.3 --key-file '" +
+                      test::TestKeyFile() + "' --out '" + alone + "'"});
   EXPECT_EQ(plant.code, kRunFailed) << plant.output;
   EXPECT_NE(plant.output.find("no answer from a TCU"), std::string::npos) << plant.output;
 
@@ -372,7 +373,8 @@ TEST(SilExitCodes, BadBusOrRecordFileFailsBeforeAnythingIsCreated) {
        "--record-io /nonexistent/x.rec"},
       {{Bin("dct-tcu"), "--record-io", "/nonexistent/x.rec"}, kCannotOpen, "--record-io"},
       {{Bin("dct-tcu"), "--bus", "socketcan:nosuchcan0"}, kCannotOpen, "nosuchcan0"},
-      {{Bin("dct-plant"), "--scenario", s, "--bus", "socketcan:nosuchcan0", "--out", out},
+      {{Bin("dct-plant"), "--scenario", s, "--bus", "socketcan:nosuchcan0", "--out", out,
+        "--key-file", test::TestKeyFile()},
        kCannotOpen,
        "nosuchcan0"},
   });

@@ -55,12 +55,23 @@ TEST(SilProcess, LockstepRunsAreBitIdentical) {
                         "--out", a})
                 .code,
             0);
+  // The second run with the first run's keys (its keys.txt): the MACs on the bus are the same.
+  ASSERT_TRUE(std::filesystem::exists(a + "/keys.txt"));
   ASSERT_EQ(RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"), "--inproc",
-                        "--out", b})
+                        "--key-file", a + "/keys.txt", "--out", b})
                 .code,
             0);
   EXPECT_EQ(FileBytes(a + "/trace.csv"), FileBytes(b + "/trace.csv"));
   EXPECT_EQ(FileBytes(a + "/bus.log"), FileBytes(b + "/bus.log"));
+  EXPECT_FALSE(std::filesystem::exists(b + "/keys.txt")) << "given keys are not copied";
+  // Other keys: other MACs on the bus, the same behaviour.
+  const std::string c = test::OutDir("repeat_c");
+  ASSERT_EQ(RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_two"), "--inproc",
+                        "--out", c})
+                .code,
+            0);
+  EXPECT_EQ(FileBytes(a + "/trace.csv"), FileBytes(c + "/trace.csv"));
+  EXPECT_NE(FileBytes(a + "/bus.log"), FileBytes(c + "/bus.log"));
   EXPECT_EQ(Trace(a).size(), 5000U);
 }
 
@@ -78,7 +89,8 @@ TEST(SilProcess, InprocAndUdpGiveIdenticalTraces) {
               0);
     const test::Result r =
         RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--bus",
-                    "udp:239.74.163.2:43117", "--arithmetic", arithmetic, "--out", udp});
+                    "udp:239.74.163.2:43117", "--arithmetic", arithmetic, "--key-file",
+                    inproc + "/keys.txt", "--out", udp});
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_EQ(FileBytes(inproc + "/trace.csv"), FileBytes(udp + "/trace.csv")) << arithmetic;
     EXPECT_EQ(FileBytes(inproc + "/bus.log"), FileBytes(udp + "/bus.log")) << arithmetic;
@@ -158,12 +170,12 @@ TEST(SilProcess, CorruptedCrcPutsTheFirmwareInItsSafeState) {
   const std::string dir = test::OutDir("corrupt_engine");
   const test::Result r =
       RunProgram({Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--inproc",
-                  "--fault", "corrupt:ENGINE_STATUS@1.0", "--out", dir});
+                  "--fault", "corrupt:ENGINE_STATUS@0.998", "--out", dir});
   ASSERT_EQ(r.code, 0) << r.output;
-  // ENGINE_STATUS goes out at ticks divisible by 10: the corrupted one is at 1.000 s and is
-  // rejected in the same 1 ms run.
+  // ENGINE_STATUS goes out at ticks k with k % 10 == 8: the corrupted one is at 0.998 s and is
+  // rejected in the same 1 ms run (MAC valid, E2E CRC wrong).
   ExpectSafeStateAfter(
-      dir, 1.0, 0.0,
+      dir, 0.998, 0.0,
       can::FrameDiagnostic(can::kDiagnosticEngineStatusBase, can::FrameFault::kWrongCrc));
   EXPECT_EQ(Metrics(dir)["faults"]["corrupted_frames"], 1);
 }
@@ -289,9 +301,9 @@ TEST(SilProcess, EveryProgramHasHelp) {
 
 TEST(SilProcess, PlantWithoutTcuTimesOutClearly) {
   const std::string dir = test::OutDir("no_tcu");
-  const test::Result r =
-      RunProgram({Bin("dct-plant"), "--scenario", ShortScenario(), "--bus", "inproc:lonely",
-                  "--out", dir, "--startup-timeout", "0.2", "--ack-timeout-ms", "20"});
+  const test::Result r = RunProgram({Bin("dct-plant"), "--scenario", ShortScenario(), "--bus",
+                                     "inproc:lonely", "--out", dir, "--startup-timeout", "0.2",
+                                     "--ack-timeout-ms", "20", "--key-file", test::TestKeyFile()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("no answer from a TCU"), std::string::npos) << r.output;
 }

@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "dct/sil/keys.hpp"
+
 namespace dct::sil::test {
 
 inline std::string Bin(const std::string& program) {
@@ -42,6 +44,14 @@ inline std::string WriteScenario(const std::string& name, const std::string& tex
   const std::string path =
       OutDir("scenarios_" + name + "_" + std::to_string(getpid())) + "/" + name + ".toml";
   std::ofstream(path) << text;
+  return path;
+}
+
+// A SecOC key file of keys generated for this process (the SIL programs' --key-file).
+inline std::string TestKeyFile() {
+  const std::string path = OutDir("keys_" + std::to_string(getpid())) + "/keys.txt";
+  std::string error;
+  EXPECT_TRUE(WriteKeyFile(path, GenerateKeys(), error)) << error;
   return path;
 }
 

@@ -207,8 +207,12 @@ def run(group, port):
             check(read_did(phys, 0xF190) == VIN, "VIN")
             cfs = [sent for t, i, d, sent in sniff.frames
                    if t >= t0 and i == RESPONSE and d[0] >> 4 == 2]
-            check(len(cfs) == 2 and abs(cfs[1] - cfs[0] - 0.001) < 1e-6,
-                  "BS 0, STmin 0: the two CFs one 1 ms tick apart: %s" % cfs)
+            # The TCU sends a diagnostic frame only on a run without the strategy task or a
+            # SecOC MAC (docs/diagnostics.md): of every 10 ms the runs 3, 5, 6, 7 and 9 after
+            # the strategy run, so the next CF goes 1 ms later, or up to 4 ms across 0, 1, 2.
+            check(len(cfs) == 2 and any(abs(cfs[1] - cfs[0] - n * 0.001) < 1e-6
+                                        for n in (1, 2, 3, 4)),
+                  "BS 0, STmin 0: the two CFs in the next runs that may send: %s" % cfs)
             check(read_did(phys, 0xF187) == b"DCT-TCU-0001", "spare part number")
             check(read_did(phys, 0xF189) == b"0.1.0", "software version")
             check(read_did(phys, 0xF197) == b"DCT LAUNCH TCU", "system name")
@@ -244,7 +248,7 @@ def run(group, port):
             nonlocal phys
             phys = client.isotp(PHYSICAL)
             records = dtc_records(raw)
-            check(len(records) == 37, "37 supported DTCs, got %d" % len(records))
+            check(len(records) == 40, "40 supported DTCs, got %d" % len(records))
             check(all(s in (0x50, 0x10, 0x40, 0x00) for _, s in records),
                   "no DTC failed before the fault: %s" % raw.hex())
             time.sleep(0.2)

@@ -22,7 +22,7 @@ class UdsServer : public ::testing::Test {
  protected:
   Bytes Ask(std::initializer_list<std::uint8_t> req, bool functional = false) {
     const Bytes r(req);
-    std::uint8_t out[160];  // the TCU's send buffer (kDiagResponseBytes)
+    std::uint8_t out[kDtcReportBytes];  // the TCU's send buffer (kDiagResponseBytes)
     const std::size_t n =
         server.Handle(now, r.data(), r.size(), functional, live, dtcs, out, sizeof out);
     return Bytes(out, out + n);
@@ -181,7 +181,8 @@ TEST_F(UdsServer, ReadDataByIdentifierRefusals) {
   EXPECT_EQ(Ask({0x22, 0x12, 0x34}), Nrc(0x22, Nrc::kRequestOutOfRange));
   const Bytes some = Ask({0x22, 0x12, 0x34, 0x01, 0x07});  // the unknown one is left out
   EXPECT_EQ(some, (Bytes{0x62, 0x01, 0x07, 0, 0}));
-  // Nine VINs (1 + 9 x 19 bytes) do not fit the 160-byte response: responseTooLong.
+  // Nine VINs (1 + 9 x 19 = 172 bytes) do not fit the response (kDtcReportBytes, 163 with 40
+  // DTCs): responseTooLong.
   EXPECT_EQ(Ask({0x22, 0xF1, 0x90, 0xF1, 0x90, 0xF1, 0x90, 0xF1, 0x90, 0xF1, 0x90, 0xF1, 0x90, 0xF1,
                  0x90, 0xF1, 0x90, 0xF1, 0x90}),
             Nrc(0x22, Nrc::kResponseTooLong));

@@ -12,6 +12,7 @@ constexpr std::size_t kExtendedIdDigits = 8;  // 29-bit identifier
 constexpr std::uint32_t kMaxStandardId = 0x7FF;
 constexpr std::uint32_t kMaxExtendedId = 0x1FFFFFFF;
 constexpr std::size_t kMaxClassicPayloadBytes = 8;
+constexpr std::size_t kMaxFdPayloadBytes = 64;
 
 std::optional<std::uint32_t> hex_value(std::string_view digits) {
   if (digits.empty()) {
@@ -98,8 +99,17 @@ std::optional<LoggedFrame> parse_candump_line(std::string_view line) {
     out.remote = true;  // `ID#R` with an optional length digit
     return payload.size() <= 2 ? std::optional<LoggedFrame>(out) : std::nullopt;
   }
-  if (payload.size() % 2 != 0 || payload.size() / 2 > kMaxClassicPayloadBytes) {
-    return std::nullopt;  // also rejects CAN FD `##` lines
+  std::size_t max_bytes = kMaxClassicPayloadBytes;
+  if (!payload.empty() && payload.front() == '#') {  // CAN FD: `ID##<flags nibble><data>`
+    const auto flags = payload.size() >= 2 ? hex_value(payload.substr(1, 1)) : std::nullopt;
+    if (!flags) return std::nullopt;
+    out.fd = true;
+    out.fd_flags = static_cast<std::uint8_t>(*flags);
+    payload.remove_prefix(2);
+    max_bytes = kMaxFdPayloadBytes;
+  }
+  if (payload.size() % 2 != 0 || payload.size() / 2 > max_bytes) {
+    return std::nullopt;
   }
   for (std::size_t i = 0; i < payload.size(); i += 2) {
     const auto byte = hex_value(payload.substr(i, 2));

@@ -15,6 +15,8 @@ struct LoggedFrame {
   std::uint32_t id = 0;            // without flag bits
   bool extended = false;           // 29-bit identifier (8 hex digits in the log)
   bool remote = false;             // `ID#R`
+  bool fd = false;                 // CAN FD: `ID##<flags><data>`
+  std::uint8_t fd_flags = 0;       // the FD flags nibble (1 = bit-rate switch)
   std::vector<std::uint8_t> data;  // payload bytes
   std::string iface;
   std::string timestamp;  // as written, seconds with a fraction
@@ -22,7 +24,7 @@ struct LoggedFrame {
   // Same frame on the bus: identifier, kind and payload; interface and time do not count.
   [[nodiscard]] bool same_frame(const LoggedFrame& other) const {
     return id == other.id && extended == other.extended && remote == other.remote &&
-           data == other.data;
+           fd == other.fd && data == other.data;
   }
 };
 

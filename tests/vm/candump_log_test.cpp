@@ -40,12 +40,25 @@ TEST(CandumpLine, SameFrameIgnoresTimeAndInterface) {
   EXPECT_FALSE(a->same_frame(*c));
 }
 
-TEST(CandumpLine, RejectsWhatIsNotAClassicFrameLine) {
+TEST(CandumpLine, ReadsCanFdFrames) {
+  const auto f = parse_candump_line("(1.000000) vcan0 110##1000102030405060708AABBCC");
+  ASSERT_TRUE(f.has_value());
+  EXPECT_TRUE(f->fd);
+  EXPECT_EQ(f->fd_flags, 1);
+  EXPECT_EQ(f->id, 0x110U);
+  EXPECT_EQ(f->data.size(), 12U);
+  EXPECT_EQ(f->data.back(), 0xCC);
+  const auto classic = parse_candump_line("(1.000000) vcan0 110#000102030405060708");
+  EXPECT_FALSE(classic.has_value()) << "9 bytes is no classic frame";
+}
+
+TEST(CandumpLine, RejectsWhatIsNotAFrameLine) {
   for (const char* bad :
        {"", "garbage", "(1.0) vcan0", "1.000000 vcan0 123#00", "(1.000000) vcan0 123#0",
         "(1.000000) vcan0 800#00", "(1.000000) vcan0 12#00",
-        "(1.000000) vcan0 123#001122334455667788", "(1.000000) vcan0 123##100",
-        "(1.000000) vcan0 123#XY", "(1.000000) vcan0 123#00 R", "(1.000000)  vcan0 123#00"}) {
+        "(1.000000) vcan0 123#001122334455667788", "(1.000000) vcan0 123##X00",
+        "(1.000000) vcan0 123##1000", "(1.000000) vcan0 123#XY", "(1.000000) vcan0 123#00 R",
+        "(1.000000)  vcan0 123#00"}) {
     EXPECT_FALSE(parse_candump_line(bad).has_value()) << "accepted: '" << bad << "'";
   }
 }

@@ -12,7 +12,9 @@ if(TARGET ${_fw})
                   LIBS ${_fw} dct_replay
                   CI_DIRS ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/${_fw}.dir
                           ${CMAKE_BINARY_DIR}/firmware/isotp/CMakeFiles/dct_isotp.dir
-                          ${CMAKE_BINARY_DIR}/firmware/uds/CMakeFiles/dct_uds.dir)
+                          ${CMAKE_BINARY_DIR}/firmware/uds/CMakeFiles/dct_uds.dir
+                          ${CMAKE_BINARY_DIR}/firmware/secoc/CMakeFiles/dct_secoc.dir
+                          ${CMAKE_BINARY_DIR}/firmware/crypto/CMakeFiles/dct_crypto.dir)
   target_include_directories(dct-replay-${DCT_BOARD} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 else()
   message(STATUS "firmware/boards: ${_fw} not defined; dct-replay-${DCT_BOARD} not built")

@@ -88,6 +88,11 @@ Status SocketCanTransport::Open() {
     }
     return FailErrno(Status::kIoError, "bind to '" + interface_ + "'", bind_err);
   }
+  // CAN FD frames too (the secured vehicle frames, docs/secoc.md); the kernel then hands
+  // classic frames as CAN_MTU and FD frames as CANFD_MTU bytes.
+  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0) {
+    return FailErrno(Status::kUnsupported, "setsockopt(CAN_RAW_FD_FRAMES)", errno);
+  }
   return Status::kOk;
 }
 
@@ -98,24 +103,28 @@ Status SocketCanTransport::Send(const hal::CanFrame& frame) {
                                            std::to_string(frame.dlc) +
                                            " is not an 11-bit CAN frame");
   }
-  if (frame.fd) {  // CAN_RAW_FD_FRAMES is not switched on here (docs/can-bus.md)
-    return Fail(Status::kUnsupported,
-                "CAN FD frame id " + std::to_string(frame.id) +
-                    ": the socketcan transport "
-                    "carries classic frames only (use the udp or inproc transport for FD)");
-  }
-  can_frame f{};
+  // A classic frame is a can_frame (CAN_MTU), an FD frame a canfd_frame (CANFD_MTU) sent
+  // with bit-rate switching.
+  canfd_frame f{};
   f.can_id = frame.id;
   f.len = frame.dlc;
+  if (frame.fd) f.flags = CANFD_BRS;
   std::memcpy(f.data, frame.data, frame.dlc);
+  const std::size_t size = frame.fd ? CANFD_MTU : CAN_MTU;
   for (int attempt = 0; attempt <= kSendRetries; ++attempt) {
-    const ssize_t n = write(fd_, &f, sizeof f);
-    if (n == static_cast<ssize_t>(sizeof f)) {
+    const ssize_t n = write(fd_, &f, size);
+    if (n == static_cast<ssize_t>(size)) {
       ++stats_.sent;
       return Status::kOk;
     }
     if (n >= 0) return Fail(Status::kIoError, "short write to " + interface_);
     if (errno == EINTR) continue;
+    if (frame.fd && errno == EINVAL) {
+      return Fail(Status::kUnsupported,
+                  "CAN FD frame id " + std::to_string(frame.id) + ": '" + interface_ +
+                      "' takes classic frames only (its MTU is 16; for CAN FD: ip link set " +
+                      interface_ + " mtu 72)");
+    }
     if (errno != ENOBUFS && errno != EAGAIN) {
       return FailErrno(Status::kIoError, "write to " + interface_, errno);
     }
@@ -126,7 +135,7 @@ Status SocketCanTransport::Send(const hal::CanFrame& frame) {
 
 Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
   skipped = false;
-  can_frame f{};
+  canfd_frame f{};
   iovec iov{&f, sizeof f};
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval))];
   msghdr msg{};
@@ -140,9 +149,11 @@ Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
     return FailErrno(Status::kIoError, "recvmsg on " + interface_, errno);
   }
   skipped = true;
-  const bool classic = n == static_cast<ssize_t>(sizeof f) && (msg.msg_flags & MSG_TRUNC) == 0;
-  if (!classic || (f.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0 ||
-      f.len > hal::kCanMaxDlc) {
+  const bool classic = n == static_cast<ssize_t>(CAN_MTU);
+  const bool fd = n == static_cast<ssize_t>(CANFD_MTU);
+  if ((!classic && !fd) || (msg.msg_flags & MSG_TRUNC) != 0 ||
+      (f.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0 ||
+      (classic ? f.len > hal::kCanMaxDlc : !hal::IsCanFdLength(f.len))) {
     ++stats_.junk;
     return Status::kOk;
   }
@@ -154,6 +165,7 @@ Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
   out = hal::CanFrame{};
   out.id = f.can_id & CAN_SFF_MASK;
   out.dlc = f.len;
+  out.fd = fd;
   std::memcpy(out.data, f.data, f.len);
   out.timestamp_us = detail::KernelTimestamp_us(msg);
   return Status::kOk;

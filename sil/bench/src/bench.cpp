@@ -113,10 +113,11 @@ std::optional<Launch> LoadLaunch(const std::string& scenario_path, std::string& 
 
 LaunchResult RunLaunch(const Launch& launch, const Observers& observers) {
   LaunchResult result;
-  auto core = PlantCore::Create(launch.scenario, launch.params, launch.faults, result.error);
+  auto core =
+      PlantCore::Create(launch.scenario, launch.params, launch.faults, launch.keys, result.error);
   if (!core) return result;
-  FirmwareInit fw = MakeFirmware(launch.arithmetic, launch.calibration, launch.corrupt_calibration,
-                                 launch.record_path, launch.adaptation);
+  FirmwareInit fw = MakeFirmware(launch.arithmetic, launch.calibration, &launch.keys,
+                                 launch.corrupt_calibration, launch.record_path, launch.adaptation);
   result.calibration_ok = fw.calibration_ok;
   result.tcu.reserve(static_cast<std::size_t>(core->duration_ticks()));
   ProbedStepper tcu(*fw.stepper, result.tcu, launch.tester);

@@ -2,12 +2,17 @@
 
 #include "dct/can/signal_codec.hpp"
 #include "dct/can/signal_physical.hpp"
+#include "dct/secoc/secured_frame.hpp"
 
 namespace dct::sil {
 namespace {
 
-constexpr std::uint64_t kStatusTickPhase = 0;      // ENGINE_STATUS on ticks with tick % 10 == 0
-constexpr std::uint64_t kVehicleTickPhase = 5;     // VEHICLE_STATUS half a cycle later
+// ENGINE_STATUS on ticks with tick % 10 == 8 and VEHICLE_STATUS with tick % 10 == 4: the
+// firmware checks their MACs in runs of their own, never in its 10 ms strategy run (tick % 10
+// == 0), nor with its fault-memory record (5) or the 40 ms ring update (39 of 40); the strategy
+// uses ENGINE_STATUS 2 ms old (docs/secoc.md, "The firmware's receive and send path").
+constexpr std::uint64_t kStatusTickPhase = 8;
+constexpr std::uint64_t kVehicleTickPhase = 4;
 constexpr double kBrakePressedThreshold_Nm = 1.0;  // assumed: brake switch closes above 1 Nm
 
 hal::CanFrame EmptyFrame(const can::MessageSpec& spec, std::uint64_t time_us) {
@@ -33,6 +38,29 @@ bool TimedOut(std::uint64_t now_us, std::uint64_t last_us, const can::MessageSpe
 }
 
 }  // namespace
+
+PlantBridge::PlantBridge(const secoc::KeyFile& keys) {
+  // A missing key leaves the Cmac unset (all-zero round keys): no frame of that node verifies.
+  if (const crypto::Aes128Key* k = keys.Find(can::Node::kTcu)) tcu_key_.SetKey(*k);
+  if (const crypto::Aes128Key* k = keys.Find(can::Node::kEcm)) ecm_key_.SetKey(*k);
+  if (const crypto::Aes128Key* k = keys.Find(can::Node::kEsp)) esp_key_.SetKey(*k);
+}
+
+bool PlantBridge::HasKeys(const secoc::KeyFile& keys) {
+  return keys.Find(can::Node::kTcu) != nullptr && keys.Find(can::Node::kEcm) != nullptr &&
+         keys.Find(can::Node::kEsp) != nullptr;
+}
+
+bool PlantBridge::Secure(hal::CanFrame& frame) {
+  if (frame.id == can::kEngineStatus.id) {
+    if (!hal::IsOk(secoc::SecureFrame(engine_auth_, can::kEngineStatus, frame))) return false;
+    ++counters_.engine_status_sent;
+  } else if (frame.id == can::kVehicleStatus.id) {
+    if (!hal::IsOk(secoc::SecureFrame(vehicle_auth_, can::kVehicleStatus, frame))) return false;
+    ++counters_.vehicle_status_sent;
+  }
+  return true;
+}
 
 std::size_t PlantBridge::PackSensorFrames(std::uint64_t tick, const plant::PlantOutputs& out,
                                           const plant::PlantInputs& driver,
@@ -93,14 +121,44 @@ TcuFrameResult PlantBridge::Count(TcuFrameResult r) {
     case TcuFrameResult::kOutOfRange:
       ++counters_.out_of_range;
       break;
+    case TcuFrameResult::kNotAuthentic:
+      ++counters_.not_authentic;
+      break;
+    case TcuFrameResult::kReplayed:
+      ++counters_.replayed;
+      break;
   }
   return r;
 }
 
+namespace {
+// The SecOC check of a secured TCU frame; on success `frame` is the classic frame it carries.
+TcuFrameResult Authenticate(secoc::Receiver& rx, const can::MessageSpec& spec,
+                            hal::CanFrame& frame) {
+  switch (secoc::OpenFrame(rx, spec, frame)) {
+    case secoc::Verification::kOk:
+      return TcuFrameResult::kApplied;
+    case secoc::Verification::kStaleFreshness:
+      return TcuFrameResult::kReplayed;
+    case secoc::Verification::kWrongLength:
+    case secoc::Verification::kWrongMac:
+      break;
+  }
+  return TcuFrameResult::kNotAuthentic;
+}
+}  // namespace
+
 TcuFrameResult PlantBridge::ApplyTcuFrame(const hal::CanFrame& frame, std::uint64_t now_us) {
   if (frame.id == can::kTcuSolenoidCmd.id) return Count(ApplySolenoidCmd(frame, now_us));
-  if (frame.id == can::kTcuEngineRequest.id) return Count(ApplyEngineRequest(frame, now_us));
-  if (frame.id == can::kTcuStatus.id) return Count(ApplyStatus(frame));
+  hal::CanFrame opened = frame;
+  if (frame.id == can::kTcuEngineRequest.id) {
+    const TcuFrameResult a = Authenticate(request_auth_, can::kTcuEngineRequest, opened);
+    return Count(a == TcuFrameResult::kApplied ? ApplyEngineRequest(opened, now_us) : a);
+  }
+  if (frame.id == can::kTcuStatus.id) {
+    const TcuFrameResult a = Authenticate(status_auth_, can::kTcuStatus, opened);
+    return Count(a == TcuFrameResult::kApplied ? ApplyStatus(opened) : a);
+  }
   return Count(TcuFrameResult::kUnknownId);
 }
 

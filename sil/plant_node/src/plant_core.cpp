@@ -1,5 +1,8 @@
 #include "dct/sil/plant_node/plant_core.hpp"
 
+#include <algorithm>
+
+#include "dct/can/messages.hpp"
 #include "dct/sil/launch_metrics.hpp"
 
 namespace dct::sil {
@@ -14,6 +17,10 @@ nlohmann::json BridgeJson(const BridgeCounters& c) {
           {"wrong_length", c.wrong_length},
           {"e2e_rejected", c.e2e_rejected},
           {"out_of_range", c.out_of_range},
+          {"secoc_not_authentic", c.not_authentic},
+          {"secoc_replayed", c.replayed},
+          {"secoc_engine_status_sent", c.engine_status_sent},
+          {"secoc_vehicle_status_sent", c.vehicle_status_sent},
           {"solenoid_timeouts", c.solenoid_timeouts},
           {"engine_request_timeouts", c.engine_request_timeouts}};
 }
@@ -21,21 +28,27 @@ nlohmann::json BridgeJson(const BridgeCounters& c) {
 }  // namespace
 
 std::unique_ptr<PlantCore> PlantCore::Create(Scenario scenario, const plant::PlantParams& params,
-                                             std::vector<FaultSpec> faults, std::string& error) {
+                                             std::vector<FaultSpec> faults,
+                                             const secoc::KeyFile& keys, std::string& error) {
+  if (!PlantBridge::HasKeys(keys)) {
+    error = "the key file needs the keys of TCU, ECM and ESP";
+    return nullptr;
+  }
   auto plant = plant::Plant::Create(params);
   if (!plant.ok()) {
     error = "plant parameters: " + plant.error();
     return nullptr;
   }
-  return std::unique_ptr<PlantCore>(
-      new PlantCore(std::move(scenario), params, std::move(plant).value(), std::move(faults)));
+  return std::unique_ptr<PlantCore>(new PlantCore(
+      std::move(scenario), params, std::move(plant).value(), std::move(faults), keys));
 }
 
 PlantCore::PlantCore(Scenario scenario, const plant::PlantParams& params, plant::Plant plant,
-                     std::vector<FaultSpec> faults)
+                     std::vector<FaultSpec> faults, const secoc::KeyFile& keys)
     : scenario_(std::move(scenario)),
       vehicle_{params.vehicle.mass_kg, params.engine.idle_speed_rad_s},
       plant_(std::move(plant)),
+      bridge_(keys),
       faults_(std::move(faults)) {
   switches_.launch_mode_request = static_cast<std::uint8_t>(scenario_.launch_mode);
   inputs_.road_grade = scenario_.road_grade;
@@ -53,6 +66,17 @@ void PlantCore::BeginTick(std::uint64_t tick, std::vector<hal::CanFrame>& out,
   out.assign(frames, frames + n);
   for (hal::CanFrame& f : out) f.timestamp_us = tick * kTickPeriod_us;
   lose_once = faults_.Apply(tick, out);
+  for (hal::CanFrame& f : out) {
+    if (!bridge_.Secure(f)) ++unsendable_;
+  }
+  if (unsendable_ > 0) {  // a spent freshness counter: the frame cannot be sent
+    out.erase(std::remove_if(out.begin(), out.end(),
+                             [](const hal::CanFrame& f) {
+                               const can::MessageSpec* m = can::FindMessage(f.id);
+                               return m != nullptr && m->secured && !f.fd;
+                             }),
+              out.end());
+  }
 }
 
 void PlantCore::OnTcuFrame(const hal::CanFrame& frame, std::uint64_t tick) {

@@ -240,8 +240,8 @@ PlantRunResult RunPlantRealtime(PlantCore& core, hal_host::CanTransport& bus,
 
 RunOutcome RunPlantProcess(const PlantProcessConfig& config, hal_host::CanTransport& bus) {
   std::string error;
-  auto core = PlantCore::Create(config.scenario, config.params, config.faults, error);
-  if (!core) return {3, error, ""};
+  auto core = PlantCore::Create(config.scenario, config.params, config.faults, config.keys, error);
+  if (!core) return {2, error, ""};
   ResultFiles files;
   if (!files.Open(config.out_dir, config.bus_log_channel, error)) return {3, error, ""};
   RowCollector rows;

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "dct/replay_host/recorder.hpp"
 #include "dct/sil/board/sil_board.hpp"
@@ -25,16 +26,21 @@ class FirmwareStepper final : public TcuStepper {
  public:
   explicit FirmwareStepper(std::string record_path) : record_path_(std::move(record_path)) {}
 
-  bool Init(const tcu::CalibrationBlock& calibration, bool corrupt_nv,
+  bool Init(const tcu::CalibrationBlock& calibration, const secoc::KeyFile* keys, bool corrupt_nv,
             const std::vector<std::uint8_t>& adaptation) {
-    // The NV image: the calibration block at 0, the adaptation's record behind it.
-    std::uint8_t bytes[tcu::kAdaptationNvOffset + tcu::kAdaptationBlockBytes] = {};
+    // The NV image: the calibration block at 0, the adaptation's record behind it, the SecOC
+    // key store behind that (tcu/key_store_nv.hpp).
+    std::uint8_t bytes[tcu::kNvImageBytes] = {};
     std::uint8_t calibration_bytes[tcu::kCalibrationBlockBytes] = {};
     tcu::SerialiseCalibration(calibration, calibration_bytes);
     if (corrupt_nv) calibration_bytes[tcu::kCalibrationHeaderBytes] ^= 0x01U;
     std::memcpy(bytes, calibration_bytes, sizeof calibration_bytes);
     if (adaptation.size() == tcu::kAdaptationBlockBytes) {
       std::memcpy(bytes + tcu::kAdaptationNvOffset, adaptation.data(), adaptation.size());
+    }
+    std::uint8_t key_store[secoc::kKeyStoreRecordBytes] = {};
+    if (keys != nullptr && secoc::SerialiseKeyStore(*keys, key_store)) {
+      std::memcpy(bytes + tcu::kKeyStoreNvOffset, key_store, sizeof key_store);
     }
     hal::IgnoreError(board_.nv.Write(0, bytes, sizeof bytes));
     if constexpr (kRecord) {
@@ -47,6 +53,8 @@ class FirmwareStepper final : public TcuStepper {
     if constexpr (kRecord) rec_.EndStep();
     return ok;
   }
+
+  [[nodiscard]] std::uint8_t diagnostic() const { return app_.diagnostic(); }
 
   bool Finish(std::string& error) override {
     if constexpr (kRecord) {
@@ -108,7 +116,25 @@ class FirmwareStepper final : public TcuStepper {
             {"fault_latched", app_.fault_latched()},
             {"diagnostic_code", app_.diagnostic()},
             {"recorded_steps", kRecord ? rec_.step_count() : 0U},
+            {"secoc", SecOc()},
             {"adaptation", Adaptation()}};
+  }
+
+  // The SecOC checks of the secured frames the firmware received (docs/secoc.md).
+  [[nodiscard]] nlohmann::json SecOc() const {
+    nlohmann::json j = {{"keys_ok", app_.keys_ok()}};
+    const std::pair<const char*, tcu::SecuredRx> messages[] = {
+        {"ENGINE_STATUS", tcu::SecuredRx::kEngineStatus},
+        {"VEHICLE_STATUS", tcu::SecuredRx::kVehicleStatus}};
+    for (const auto& [name, m] : messages) {
+      const tcu::SecOcRxCounts c = app_.secoc_counts(m);
+      j[name] = {{"accepted", c.accepted},
+                 {"wrong_mac", c.wrong_mac},
+                 {"stale", c.stale},
+                 {"wrong_length", c.wrong_length},
+                 {"superseded", c.superseded}};
+    }
+    return j;
   }
 
   // What the adaptation holds at the end of the run, and its NV record as hex (the input of
@@ -152,28 +178,33 @@ class FirmwareStepper final : public TcuStepper {
 };
 
 template <class Arith, bool kRecord>
-FirmwareInit Make(const tcu::CalibrationBlock& calibration, bool corrupt_nv,
-                  const std::string& record_path, const std::vector<std::uint8_t>& adaptation) {
+FirmwareInit Make(const tcu::CalibrationBlock& calibration, const secoc::KeyFile* keys,
+                  bool corrupt_nv, const std::string& record_path,
+                  const std::vector<std::uint8_t>& adaptation) {
   auto stepper = std::make_unique<FirmwareStepper<Arith, kRecord>>(record_path);
-  const bool ok = stepper->Init(calibration, corrupt_nv, adaptation);
-  return {std::move(stepper), ok};
+  const bool ok = stepper->Init(calibration, keys, corrupt_nv, adaptation);
+  const std::uint8_t diagnostic = stepper->diagnostic();
+  return {std::move(stepper), ok, diagnostic};
 }
 
 template <class Arith>
-FirmwareInit MakeFor(const tcu::CalibrationBlock& calibration, bool corrupt_nv,
-                     const std::string& record_path, const std::vector<std::uint8_t>& adaptation) {
-  return record_path.empty() ? Make<Arith, false>(calibration, corrupt_nv, record_path, adaptation)
-                             : Make<Arith, true>(calibration, corrupt_nv, record_path, adaptation);
+FirmwareInit MakeFor(const tcu::CalibrationBlock& calibration, const secoc::KeyFile* keys,
+                     bool corrupt_nv, const std::string& record_path,
+                     const std::vector<std::uint8_t>& adaptation) {
+  return record_path.empty()
+             ? Make<Arith, false>(calibration, keys, corrupt_nv, record_path, adaptation)
+             : Make<Arith, true>(calibration, keys, corrupt_nv, record_path, adaptation);
 }
 
 }  // namespace
 
 FirmwareInit MakeFirmware(Arithmetic arithmetic, const tcu::CalibrationBlock& calibration,
-                          bool corrupt_nv, const std::string& record_path,
+                          const secoc::KeyFile* keys, bool corrupt_nv,
+                          const std::string& record_path,
                           const std::vector<std::uint8_t>& adaptation) {
   return arithmetic == Arithmetic::kFixed
-             ? MakeFor<tcu::FixedArith>(calibration, corrupt_nv, record_path, adaptation)
-             : MakeFor<tcu::FloatArith>(calibration, corrupt_nv, record_path, adaptation);
+             ? MakeFor<tcu::FixedArith>(calibration, keys, corrupt_nv, record_path, adaptation)
+             : MakeFor<tcu::FloatArith>(calibration, keys, corrupt_nv, record_path, adaptation);
 }
 
 }  // namespace dct::sil

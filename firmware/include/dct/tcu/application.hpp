@@ -23,8 +23,9 @@
 // clutch task, on the first run in each window (periods 0, 10, 20 ... when none is missed; a
 // missed period 10 moves it to period 11, never to period 20), so overruns do not stretch it.
 //
-// Order inside a 1 ms run: drain and check received frames -> timeouts -> (10 ms) strategy ->
-// clutch task -> solenoid currents -> (10 ms) TCU_ENGINE_REQUEST, TCU_STATUS -> diagnostics
+// Order inside a 1 ms run: drain received frames (the secured ones wait for their MAC check) ->
+// MAC checks (none in a strategy run) -> timeouts -> (10 ms) strategy -> clutch task -> solenoid
+// currents -> (1st / 2nd run after the strategy) TCU_ENGINE_REQUEST / TCU_STATUS -> diagnostics
 // (dct/tcu/diagnostic_port.hpp: UDS on 0x7E1 / 0x7E9 and 0x7DF, at most one frame a run) ->
 // task check-in -> watchdog kick. The kick is withheld when a task did not check in
 // (dct/tcu/task_supervisor.hpp): that latches TASK_SUPERVISION, and on a target the watchdog
@@ -34,7 +35,17 @@
 // clutch task. A fault found in a run sets the safe state in that same run: currents 0 at once,
 // or the safe ramp (safe_ramp.hpp) for the faults whose reaction is the ramp
 // (fault_reaction.hpp). An accepted ECUReset restarts the application at the start of the run after
-// its response went out, as a power-on would (the fault memory is kept).
+// its response went out, as a power-on would (the fault memory and the SecOC freshness are kept).
+//
+// SecOC (docs/secoc.md): ENGINE_STATUS and VEHICLE_STATUS arrive as 12-byte CAN FD frames with
+// a 24-bit CMAC; the MAC is checked before E2E, and a frame failing it is dropped and counted
+// (ENGINE_/VEHICLE_STATUS_WRONG_MAC latched after kMacStrikesToLatch). The keys come from the
+// NV key store (key_store_nv.hpp); without a valid one Init latches KEY_STORE. One MAC costs
+// about 900 instructions, so the strategy run computes none, no other run more than two, and a
+// diagnostic request is served only in a run without one: a received frame is checked in the
+// first run after it was drained that is not a strategy run (the SIL's ECM and ESP send them
+// 8 and 4 ms after it), and the two frames the strategy packs go out secured in the two runs
+// after it.
 
 #include <cstddef>
 #include <cstdint>
@@ -42,9 +53,13 @@
 
 #include "dct/bytes/little_endian.hpp"
 #include "dct/can/messages.hpp"
+#include "dct/crypto/cmac.hpp"
 #include "dct/hal/assert.hpp"
 #include "dct/hal/board.hpp"
 #include "dct/hal/status.hpp"
+#include "dct/secoc/key_store.hpp"
+#include "dct/secoc/secured_frame.hpp"
+#include "dct/secoc/secured_pdu.hpp"
 #include "dct/tcu/adaptation.hpp"
 #include "dct/tcu/adaptation_nv.hpp"
 #include "dct/tcu/arithmetic.hpp"
@@ -54,6 +69,7 @@
 #include "dct/tcu/diagnostic_port.hpp"
 #include "dct/tcu/fault_reaction.hpp"
 #include "dct/tcu/frozen_signal.hpp"
+#include "dct/tcu/key_store_nv.hpp"
 #include "dct/tcu/launch_controller.hpp"
 #include "dct/tcu/plausibility.hpp"
 #include "dct/tcu/rx_monitor.hpp"
@@ -84,6 +100,24 @@ static_assert(can::kTcuSolenoidCmd.cycle_ms == can::kPtClutchFast.cycle_ms &&
 inline constexpr std::size_t kMaxRxFramesPerRun = 16;   // bounded drain per 1 ms run
 inline constexpr std::uint32_t kDtcRecordPhase = 5;     // fault memory on the 6th, 16th ... run
 inline constexpr std::uint32_t kPlausibilityPhase = 3;  // signal checks on the 4th, 14th ... run
+// Frames without a valid MAC (or not even the secured frame's length) on one secured message
+// before its WRONG_MAC diagnostic is latched: a single corrupted frame is dropped and counted,
+// a forger's stream is a fault (assumed, docs/secoc.md: at 10 ms per genuine frame, 3 strikes
+// are a few frames of an attack, and one bit error on a CAN bus is already rare).
+inline constexpr std::uint32_t kMacStrikesToLatch = 3;
+// Accepted frames of that message that clear its strikes (1 s of genuine traffic).
+inline constexpr std::uint32_t kMacStrikeClearFrames = 100;
+
+// The secured messages the TCU receives (index into the SecOC state), and their counts.
+enum class SecuredRx : std::uint8_t { kEngineStatus = 0, kVehicleStatus = 1 };
+inline constexpr std::uint8_t kSecuredRxCount = 2;
+struct SecOcRxCounts {
+  std::uint32_t accepted = 0;
+  std::uint32_t wrong_mac = 0;     // forged, corrupted or out of synchronisation
+  std::uint32_t stale = 0;         // a genuine MAC for an old freshness value: a replay
+  std::uint32_t wrong_length = 0;  // not a 12-byte CAN FD frame
+  std::uint32_t superseded = 0;    // a newer frame arrived before this one was checked
+};
 
 template <class Board, class Arith = BuildArith>
 class Application {
@@ -137,6 +171,8 @@ class Application {
   [[nodiscard]] const Plausibility<A>& plausibility() const { return plaus_; }
   [[nodiscard]] const FrozenSignals& frozen() const { return frozen_; }
   [[nodiscard]] bool safe_ramping() const { return ramp_.ramping(); }
+  [[nodiscard]] bool keys_ok() const { return keys_ok_; }
+  [[nodiscard]] SecOcRxCounts secoc_counts(SecuredRx m) const;
 
  private:
   void Latch(std::uint8_t code);
@@ -150,6 +186,11 @@ class Application {
     }
     return n;
   }
+  // rx_.Accept, and the frozen-signal check fed with every frame it accepted.
+  void AcceptFrame(const hal::CanFrame& frame, std::uint64_t now_us);
+  [[nodiscard]] Diagnostic LoadKeys();
+  bool AuthenticateOne(std::uint64_t now_us);
+  void SendSecured(hal::CanFrame& frame, secoc::Transmitter& tx, const can::MessageSpec& spec);
   void WriteSolenoids();
   void SendSlowFrames();
   void LoadAdaptation();
@@ -171,6 +212,27 @@ class Application {
   bool adapt_write_pending_ = false;  // ... and write them to NV (on a run without frames)
   can::E2eSender engine_request_tx_{};
   can::E2eSender status_tx_{};
+  // SecOC: the keys (TCU's own to send, ECM's and ESP's to check), one receiver per secured
+  // message received and one transmitter per secured message sent. Their freshness values
+  // survive an ECUReset; a power-on starts them at 0 (docs/secoc.md, "Synchronisation").
+  bool keys_ok_ = false;
+  crypto::Cmac tcu_key_{};
+  crypto::Cmac ecm_key_{};
+  crypto::Cmac esp_key_{};
+  secoc::Receiver auth_rx_[kSecuredRxCount] = {
+      secoc::Receiver{ecm_key_, can::kEngineStatus.e2e_data_id},
+      secoc::Receiver{esp_key_, can::kVehicleStatus.e2e_data_id}};
+  secoc::Transmitter request_auth_{tcu_key_, can::kTcuEngineRequest.e2e_data_id};
+  secoc::Transmitter status_auth_{tcu_key_, can::kTcuStatus.e2e_data_id};
+  hal::CanFrame pending_rx_[kSecuredRxCount]{};  // drained, MAC not yet checked
+  bool pending_rx_valid_[kSecuredRxCount] = {false, false};
+  std::uint32_t superseded_[kSecuredRxCount] = {0, 0};
+  std::uint32_t mac_strikes_[kSecuredRxCount] = {0, 0};
+  std::uint32_t accepted_since_strike_[kSecuredRxCount] = {0, 0};
+  hal::CanFrame pending_request_{};  // packed by the strategy run, sent secured after it
+  hal::CanFrame pending_status_{};
+  bool request_due_ = false;
+  bool status_due_ = false;
   bool initialised_ = false;
   bool fault_latched_ = false;
   std::uint8_t diagnostic_ = static_cast<std::uint8_t>(Diagnostic::kNone);
@@ -212,6 +274,8 @@ hal::Status Application<Board, Arith>::Init() {
     d = ParseCalibration(bytes, kCalibrationBlockBytes, calibration_);
     calibration_crc_ = dct::bytes::GetU32(&bytes[kCalibrationBlockBytes - 4]);
   }
+  const Diagnostic key_diagnostic = LoadKeys();
+  if (d == Diagnostic::kNone) d = key_diagnostic;
   const std::uint16_t ids[kRxMessageCount] = {can::kPtClutchFast.id, can::kEngineStatus.id,
                                               can::kVehicleStatus.id};
   for (std::uint8_t i = 0; i < kRxMessageCount; ++i) {
@@ -245,6 +309,29 @@ hal::Status Application<Board, Arith>::Init() {
   }
   initialised_ = true;
   return hal::Status::kOk;
+}
+
+// The SecOC keys from the NV key store: the TCU's own and those of the ECM and ESP, or
+// KEY_STORE (no frame can then be sent or accepted: the safe state).
+template <class Board, class Arith>
+Diagnostic Application<Board, Arith>::LoadKeys() {
+  keys_ok_ = false;
+  std::uint8_t bytes[secoc::kKeyStoreRecordBytes] = {};
+  secoc::KeyFile keys;
+  if (board_.nv.size() < kKeyStoreNvOffset + secoc::kKeyStoreRecordBytes ||
+      !hal::IsOk(board_.nv.Read(kKeyStoreNvOffset, bytes, sizeof bytes)) ||
+      secoc::ParseKeyStore(bytes, keys) != secoc::KeyStoreResult::kOk) {
+    return Diagnostic::kKeyStore;
+  }
+  const crypto::Aes128Key* tcu = keys.Find(can::kTcuStatus.sender);
+  const crypto::Aes128Key* ecm = keys.Find(can::kEngineStatus.sender);
+  const crypto::Aes128Key* esp = keys.Find(can::kVehicleStatus.sender);
+  if (tcu == nullptr || ecm == nullptr || esp == nullptr) return Diagnostic::kKeyStore;
+  tcu_key_.SetKey(*tcu);
+  ecm_key_.SetKey(*ecm);
+  esp_key_.SetKey(*esp);
+  keys_ok_ = true;
+  return Diagnostic::kNone;
 }
 
 // The stored adaptation (adaptation_nv.hpp) if its block and every value pass their checks;
@@ -361,6 +448,11 @@ void Application<Board, Arith>::Restart() {
   current_uA_[0] = current_uA_[1] = 0;
   engine_request_tx_ = can::E2eSender{};
   status_tx_ = can::E2eSender{};
+  request_due_ = status_due_ = false;
+  for (std::uint8_t i = 0; i < kSecuredRxCount; ++i) {
+    pending_rx_valid_[i] = false;
+    mac_strikes_[i] = accepted_since_strike_[i] = 0;
+  }
   launches_ = 0;
   last_phase_ = Phase::kReady;
   diag_.OnReset(diag_ms_);   // a new operation cycle before Init records the calibration's tests
@@ -387,7 +479,17 @@ void Application<Board, Arith>::Poll() {
   const std::uint32_t window_slot = period % kStrategyDivider;
   const bool strategy_due = period >= next_strategy_period_;
   if (strategy_due) next_strategy_period_ = (period / kStrategyDivider + 1) * kStrategyDivider;
+  // The secured frames the last strategy run packed: TCU_ENGINE_REQUEST in the run after it,
+  // TCU_STATUS in the one after that (a strategy run in between packs newer ones).
+  const bool request_now = request_due_ && !strategy_due;
+  const bool status_now = status_due_ && !request_due_ && !strategy_due;
   DrainReceived(now);
+  // MAC checks never in the strategy run, at most two MACs in any other (docs/secoc.md).
+  std::uint32_t macs = 0;
+  if (!strategy_due) {
+    if (AuthenticateOne(now)) ++macs;
+    if (!request_now && !status_now && AuthenticateOne(now)) ++macs;
+  }
   rx_.CheckTimeouts(now);
   if (!initialised_ && !fault_latched_)
     Latch(static_cast<std::uint8_t>(Diagnostic::kNotInitialised));
@@ -405,6 +507,16 @@ void Application<Board, Arith>::Poll() {
     SendSlowFrames();
     supervisor_.CheckIn(SupervisedTask::kStrategy);
   }
+  if (request_now) {
+    SendSecured(pending_request_, request_auth_, can::kTcuEngineRequest);
+    request_due_ = false;
+    ++macs;
+  }
+  if (status_now) {
+    SendSecured(pending_status_, status_auth_, can::kTcuStatus);
+    status_due_ = false;
+    ++macs;
+  }
   Adapt(in, strategy_due, window_slot);
   if (ctl_.state().phase == Phase::kFill && last_phase_ != Phase::kFill) ++launches_;
   last_phase_ = ctl_.state().phase;
@@ -412,11 +524,14 @@ void Application<Board, Arith>::Poll() {
     diag_.RecordMonitors(rx_, diagnostic_);
     diag_.RecordPlausibility(plaus_, frozen_.code());
   }
-  // A request is served on a run without the strategy task, the signal plausibility checks or
-  // the fault-memory record (at most 2 ms later), so its cost never adds to the heavy runs.
+  // A request is served on a run without the strategy task, a MAC, the signal plausibility
+  // checks or the fault-memory record (a few ms later at most), so its cost never adds to the
+  // heavy runs; diagnostic frames are taken in and sent on runs without the strategy task or a
+  // MAC (a MAC run with a consecutive frame was the fixed-point image's worst step: 5316).
+  const bool may_send = !strategy_due && macs == 0;
   const bool may_serve =
-      !strategy_due && window_slot != kPlausibilityPhase && window_slot != kDtcRecordPhase;
-  diag_.Step(board_.can, diag_ms_, may_serve, !strategy_due,
+      may_send && window_slot != kPlausibilityPhase && window_slot != kDtcRecordPhase;
+  diag_.Step(board_.can, diag_ms_, may_serve, may_send,
              [this](uds::LiveData& v) { FillLiveData(v); });
   ++diag_ms_;
   SuperviseAndKick();
@@ -446,18 +561,85 @@ void Application<Board, Arith>::DrainReceived(std::uint64_t now_us) {
       diag_.OnFrame(frame, diag_ms_);
       continue;
     }
-    const std::uint32_t before = AcceptedFrames();
-    const FrameFault f = rx_.Accept(frame, now_us);
-    (void)f;  // kept in rx_ (first fault) and latched by Poll
-    if (AcceptedFrames() != before) {
-      // The signals must move: the clutch slips and the car rolls (output shaft over
-      // 2 rad/s, ~0.16 m/s in 1st: every speed signal changes by more than its LSB per frame).
-      constexpr typename A::Speed kRolling = Lit<typename A::Speed>(2.0);
-      const Phase phase = ctl_.state().phase;
-      const bool rolling = kRolling < Abs(rx_.inputs().output_speed);
-      frozen_.OnAccepted(frame, rolling && (phase == Phase::kSlip || phase == Phase::kSync),
-                         rolling && phase == Phase::kSync);
+    const std::uint8_t secured = frame.id == can::kEngineStatus.id    ? 0U
+                                 : frame.id == can::kVehicleStatus.id ? 1U
+                                                                      : kSecuredRxCount;
+    if (secured < kSecuredRxCount) {  // checked by AuthenticateOne, newest first
+      if (pending_rx_valid_[secured]) ++superseded_[secured];
+      pending_rx_[secured] = frame;
+      pending_rx_valid_[secured] = true;
+      continue;
     }
+    AcceptFrame(frame, now_us);
+  }
+}
+
+template <class Board, class Arith>
+void Application<Board, Arith>::AcceptFrame(const hal::CanFrame& frame, std::uint64_t now_us) {
+  const std::uint32_t before = AcceptedFrames();
+  const FrameFault f = rx_.Accept(frame, now_us);
+  (void)f;  // kept in rx_ (first fault) and latched by Poll
+  if (AcceptedFrames() != before) {
+    // The signals must move: the clutch slips and the car rolls (output shaft over
+    // 2 rad/s, ~0.16 m/s in 1st: every speed signal changes by more than its LSB per frame).
+    constexpr typename A::Speed kRolling = Lit<typename A::Speed>(2.0);
+    const Phase phase = ctl_.state().phase;
+    const bool rolling = kRolling < Abs(rx_.inputs().output_speed);
+    frozen_.OnAccepted(frame, rolling && (phase == Phase::kSlip || phase == Phase::kSync),
+                       rolling && phase == Phase::kSync);
+  }
+}
+
+// Checks the MAC of one waiting secured frame (ENGINE_STATUS first). An authentic frame goes
+// on to the E2E, range and age checks as the classic frame it carries; any other is dropped,
+// counted, and a strike against its message. True when a MAC was computed.
+template <class Board, class Arith>
+bool Application<Board, Arith>::AuthenticateOne(std::uint64_t now_us) {
+  std::uint8_t i = 0;
+  while (i < kSecuredRxCount && !pending_rx_valid_[i]) ++i;
+  if (i == kSecuredRxCount) return false;
+  pending_rx_valid_[i] = false;
+  if (!keys_ok_) return false;  // KEY_STORE is latched: nothing can be authentic
+  static constexpr const can::MessageSpec* kSpecs[kSecuredRxCount] = {&can::kEngineStatus,
+                                                                      &can::kVehicleStatus};
+  static constexpr std::uint8_t kBases[kSecuredRxCount] = {kDiagnosticEngineStatusBase,
+                                                           kDiagnosticVehicleStatusBase};
+  hal::CanFrame& frame = pending_rx_[i];
+  const secoc::Verification v = secoc::OpenFrame(auth_rx_[i], *kSpecs[i], frame);
+  if (v == secoc::Verification::kOk) {
+    if (mac_strikes_[i] > 0 && ++accepted_since_strike_[i] >= kMacStrikeClearFrames) {
+      mac_strikes_[i] = accepted_since_strike_[i] = 0;
+    }
+    AcceptFrame(frame, now_us);  // the classic frame it carried (OpenFrame)
+    return true;
+  }
+  if (v == secoc::Verification::kStaleFreshness) return true;  // a replay: dropped, counted
+  accepted_since_strike_[i] = 0;
+  if (++mac_strikes_[i] >= kMacStrikesToLatch && !fault_latched_) {
+    Latch(FrameDiagnostic(kBases[i], FrameFault::kWrongMac));
+  }
+  return v != secoc::Verification::kWrongLength;  // a wrong length costs no MAC
+}
+
+template <class Board, class Arith>
+SecOcRxCounts Application<Board, Arith>::secoc_counts(SecuredRx m) const {
+  const std::uint8_t i = static_cast<std::uint8_t>(m);
+  const secoc::ReceiverCounts& c = auth_rx_[i].counts();
+  SecOcRxCounts out;
+  out.accepted = c.accepted;
+  out.wrong_mac = c.wrong_mac;
+  out.stale = c.stale;
+  out.wrong_length = c.wrong_length;
+  out.superseded = superseded_[i];
+  return out;
+}
+
+template <class Board, class Arith>
+void Application<Board, Arith>::SendSecured(hal::CanFrame& frame, secoc::Transmitter& tx,
+                                            const can::MessageSpec& spec) {
+  if (!keys_ok_ || !hal::IsOk(secoc::SecureFrame(tx, spec, frame)) ||
+      !hal::IsOk(board_.can.Send(frame))) {
+    ++send_failures_;
   }
 }
 
@@ -489,9 +671,9 @@ void Application<Board, Arith>::SendSlowFrames() {
   status.overrun_count = overruns_;
   status.clutch1_torque_target = s.clutch_torque[0];
   status.clutch2_torque_target = s.clutch_torque[1];
-  const hal::CanFrame status_frame = PackStatus<A>(status, status_tx_);
-  if (!hal::IsOk(board_.can.Send(request))) ++send_failures_;
-  if (!hal::IsOk(board_.can.Send(status_frame))) ++send_failures_;
+  pending_status_ = PackStatus<A>(status, status_tx_);
+  pending_request_ = request;
+  request_due_ = status_due_ = true;  // secured and sent in the next two runs
 }
 
 // Integer views of the firmware's values for the DIDs (docs/diagnostics.md), only when a

@@ -12,8 +12,8 @@
 //     the receive monitors, the plausibility checks and the latched diagnostic into the fault
 //     memory
 // Nothing runs beyond a few comparisons while no tester talks, and no frame is sent.
-// Freestanding C++17, allocation-free: RAM is the 64-byte request and 160-byte response
-// buffers plus about 130 bytes of state.
+// Freestanding C++17, allocation-free: RAM is the 64-byte request buffer, the response buffer
+// (kDiagResponseBytes: the report of all DTCs, 163 bytes with 40) and about 130 bytes of state.
 
 #include <cstddef>
 #include <cstdint>
@@ -31,8 +31,11 @@
 
 namespace dct::tcu {
 
-inline constexpr std::size_t kDiagRequestBytes = 64;    // largest request (ISO-TP FF_DL)
-inline constexpr std::size_t kDiagResponseBytes = 160;  // largest response (0x19 0A: 143)
+inline constexpr std::size_t kDiagRequestBytes = 64;  // largest request (ISO-TP FF_DL)
+// The send buffer holds the largest response, the report of every DTC of the table (0x19 0x0A,
+// 3 + 4 per DTC): it grows with the table. Every other response is shorter or, for a 0x22 asking
+// more DIDs than fit, answered responseTooLong.
+inline constexpr std::size_t kDiagResponseBytes = uds::kDtcReportBytes;
 
 // The fault memory's layout for the receive monitors: index = first + 5 * message + fault - 1.
 inline constexpr std::size_t kFirstRxDtc = 8;
@@ -70,6 +73,8 @@ static_assert(diag_detail::RxTableMatches(),
 class DiagnosticPort {
  public:
   using Link = isotp::Link<kDiagRequestBytes, kDiagResponseBytes>;
+  static_assert(Link::kMaxSendBytes >= uds::kDtcReportBytes,
+                "the send buffer must hold the report of every DTC (0x19 0x0A)");
 
   [[nodiscard]] static constexpr bool Handles(std::uint32_t id) { return can::diag::IsRequest(id); }
 
@@ -156,6 +161,11 @@ class DiagnosticPort {
       dtcs_.Record(uds::DtcIndexOf(code), latched == code);
     }
     if (latched != 0 && (latched & 0xF0U) == 0) dtcs_.Record(uds::DtcIndexOf(latched), true);
+    // SecOC: not a receive monitor's fault (RxMonitor never sees the frames that fail it).
+    if (latched == FrameDiagnostic(kDiagnosticEngineStatusBase, FrameFault::kWrongMac) ||
+        latched == FrameDiagnostic(kDiagnosticVehicleStatusBase, FrameFault::kWrongMac)) {
+      dtcs_.Record(uds::DtcIndexOf(latched), true);
+    }
   }
 
   // The plausibility checks (0x51 .. 0x58: passed once evaluated, failed once debounced) and

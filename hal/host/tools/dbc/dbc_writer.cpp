@@ -96,6 +96,13 @@ void WriteHeader(std::ostringstream& out, const std::vector<Node>& nodes) {
   out << "\n\n\n";
 }
 
+// The SecOC authenticator of a secured message (docs/secoc.md): the 8 low bits of the
+// freshness value and the first 24 bits of the AES-128-CMAC, as they stand in the frame (the
+// MAC's bytes are big-endian, so the Intel raw value is them reversed: an opaque value).
+constexpr SignalSpec kSecOcFreshness{
+    "SecOC_Freshness", can::kSecuredFreshnessBit, 8, false, 1, 0, 0, 255, ""};
+constexpr SignalSpec kSecOcMac{"SecOC_Mac", can::kSecuredMacBit, 24, false, 1, 0, 0, 16777215, ""};
+
 void WriteSignal(std::ostringstream& out, const MessageSpec& m, const SignalSpec& s) {
   out << " SG_ " << s.name << " : " << int{s.start_bit} << "|" << int{s.length_bits} << "@1"
       << (s.is_signed ? "-" : "+") << " (" << Number(s.scale) << "," << Number(s.offset) << ") ["
@@ -113,13 +120,28 @@ std::string SignalComment(const MessageSpec& m, const SignalSpec& s) {
   if (m.has_e2e && std::string(s.name) == "Counter") {
     return "AUTOSAR E2E profile 01 alive counter, 0..14, +1 per transmission";
   }
+  if (&s == &kSecOcFreshness) {
+    return "SecOC: low 8 bits of the sender's 32-bit freshness counter (docs/secoc.md)";
+  }
+  if (&s == &kSecOcMac) {
+    return std::string("SecOC: first 24 bits of AES-128-CMAC (sender's key) over Data ID ") + id +
+           " (big-endian), payload bytes 0..7 and the 32-bit freshness value; bytes 9..11 "
+           "hold the MAC big-endian";
+  }
   return "";
 }
 
 void WriteComments(std::ostringstream& out, const std::vector<const MessageSpec*>& messages,
                    const std::vector<Node>& nodes, const char* what) {
-  out << "CM_ \"" << what << ": classic CAN, 11-bit ids, " << can::kNominalBitrate_bit_s / 1000
-      << " kbit/s. Generated from hal/catalogue by dct-dbc; do not edit, regenerate.\";\n";
+  const bool fd = std::any_of(messages.begin(), messages.end(),
+                              [](const MessageSpec* m) { return m->secured; });
+  out << "CM_ \"" << what << ": " << (fd ? "CAN FD" : "classic CAN") << ", 11-bit ids, "
+      << can::kNominalBitrate_bit_s / 1000 << " kbit/s";
+  if (fd) {
+    out << " (data phase " << can::kDataBitrate_bit_s / 1000
+        << " kbit/s; the SecOC-secured messages are 12-byte CAN FD frames)";
+  }
+  out << ". Generated from hal/catalogue by dct-dbc; do not edit, regenerate.\";\n";
   for (Node n : nodes) {
     out << "CM_ BU_ " << can::NodeName(n) << " " << Quoted(NodeComment(n)) << ";\n";
   }
@@ -128,32 +150,49 @@ void WriteComments(std::ostringstream& out, const std::vector<const MessageSpec*
     text += m->cycle_ms > 0 ? ". Cycle " + std::to_string(m->cycle_ms) + " ms" : ". Event-driven";
     if (m->timeout_ms > 0) text += ", receiver timeout " + std::to_string(m->timeout_ms) + " ms";
     if (m->has_e2e) text += ", E2E profile 01";
+    if (m->secured) text += ", SecOC (24-bit CMAC, 8-bit freshness; CAN FD)";
     out << "CM_ BO_ " << m->id << " " << Quoted(text) << ";\n";
-    for (std::size_t i = 0; i < m->signal_count; ++i) {
-      const std::string c = SignalComment(*m, *m->signals[i]);
-      if (!c.empty())
-        out << "CM_ SG_ " << m->id << " " << m->signals[i]->name << " " << Quoted(c) << ";\n";
+    std::vector<const SignalSpec*> signals(m->signals, m->signals + m->signal_count);
+    if (m->secured) signals.insert(signals.end(), {&kSecOcFreshness, &kSecOcMac});
+    for (const SignalSpec* sig : signals) {
+      const std::string c = SignalComment(*m, *sig);
+      if (!c.empty()) out << "CM_ SG_ " << m->id << " " << sig->name << " " << Quoted(c) << ";\n";
     }
   }
 }
 
 void WriteAttributes(std::ostringstream& out, const std::vector<const MessageSpec*>& messages) {
+  const bool fd = std::any_of(messages.begin(), messages.end(),
+                              [](const MessageSpec* m) { return m->secured; });
+  const char* bus_type = fd ? "CAN FD" : "CAN";
   out << "BA_DEF_  \"BusType\" STRING ;\n";
   out << "BA_DEF_  \"Baudrate\" INT 0 1000000;\n";
   out << "BA_DEF_ BO_  \"GenMsgCycleTime\" INT 0 65535;\n";
   out << "BA_DEF_ BO_  \"DctTimeoutMs\" INT 0 65535;\n";
   out << "BA_DEF_ BO_  \"DctE2eDataId\" INT 0 65535;\n";
+  if (fd) {  // Vector's frame-format attribute, as canmatrix reads and writes it
+    out << "BA_DEF_ BO_  \"VFrameFormat\" ENUM  \"StandardCAN\",\"ExtendedCAN\",\"reserved\","
+           "\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\","
+           "\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"StandardCAN_FD\","
+           "\"ExtendedCAN_FD\";\n";
+  }
   out << "BA_DEF_DEF_  \"BusType\" \"CAN\";\n";
   out << "BA_DEF_DEF_  \"Baudrate\" 1000000;\n";
   out << "BA_DEF_DEF_  \"GenMsgCycleTime\" 0;\n";
   out << "BA_DEF_DEF_  \"DctTimeoutMs\" 0;\n";
   out << "BA_DEF_DEF_  \"DctE2eDataId\" 0;\n";
-  out << "BA_ \"BusType\" \"CAN\";\n";
+  if (fd) out << "BA_DEF_DEF_  \"VFrameFormat\" \"StandardCAN\";\n";
+  out << "BA_ \"BusType\" \"" << bus_type << "\";\n";
   out << "BA_ \"Baudrate\" " << can::kNominalBitrate_bit_s << ";\n";
   for (const MessageSpec* m : messages) {
     out << "BA_ \"GenMsgCycleTime\" BO_ " << m->id << " " << m->cycle_ms << ";\n";
     out << "BA_ \"DctTimeoutMs\" BO_ " << m->id << " " << m->timeout_ms << ";\n";
     if (m->has_e2e) out << "BA_ \"DctE2eDataId\" BO_ " << m->id << " " << m->e2e_data_id << ";\n";
+    if (fd) {
+      constexpr int kStandardCan = 0, kStandardCanFd = 14;  // the enum's indices above
+      out << "BA_ \"VFrameFormat\" BO_ " << m->id << " "
+          << (m->secured ? kStandardCanFd : kStandardCan) << ";\n";
+    }
   }
 }
 
@@ -177,9 +216,13 @@ std::string Generate(const std::vector<const MessageSpec*>& messages, const char
   const std::vector<Node> nodes = Nodes(messages);
   WriteHeader(out, nodes);
   for (const MessageSpec* m : messages) {
-    out << "BO_ " << m->id << " " << m->name << ": " << int{m->dlc} << " "
+    out << "BO_ " << m->id << " " << m->name << ": " << int{can::FrameLength(*m)} << " "
         << can::NodeName(m->sender) << "\n";
     for (std::size_t i = 0; i < m->signal_count; ++i) WriteSignal(out, *m, *m->signals[i]);
+    if (m->secured) {
+      WriteSignal(out, *m, kSecOcFreshness);
+      WriteSignal(out, *m, kSecOcMac);
+    }
     out << "\n";
   }
   out << "\n";

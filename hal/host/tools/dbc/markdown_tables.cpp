@@ -45,10 +45,12 @@ std::vector<const MessageSpec*> ById(const MessageSpec* const (&all)[N]) {
 }
 
 void MessageTable(std::ostringstream& out, const std::vector<const MessageSpec*>& messages) {
-  out << "| id | message | dlc | cycle | timeout | sender -> receiver | E2E Data ID | content |\n"
-      << "|---|---|---|---|---|---|---|---|\n";
+  out << "| id | message | dlc | frame | cycle | timeout | sender -> receiver | E2E Data ID | "
+         "content |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const MessageSpec* m : messages) {
     out << "| " << Hex(m->id, 3) << " | " << m->name << " | " << int{m->dlc} << " | "
+        << (m->secured ? "12 B CAN FD, SecOC" : "classic") << " | "
         << (m->cycle_ms > 0 ? std::to_string(m->cycle_ms) + " ms" : std::string("event")) << " | "
         << (m->timeout_ms > 0 ? std::to_string(m->timeout_ms) + " ms" : "-") << " | "
         << can::NodeName(m->sender) << " -> " << can::NodeName(m->receiver) << " | "
@@ -73,23 +75,27 @@ void SignalTable(std::ostringstream& out, const std::vector<const MessageSpec*>&
 
 void LoadRows(std::ostringstream& out, const std::vector<const MessageSpec*>& messages) {
   for (const MessageSpec* m : messages) {
-    const double bps = can::WorstCaseBitsPerSecond(*m);
-    out << "| " << m->name << " | " << int{m->dlc} << " | " << can::WorstCaseFrameBits(m->dlc)
-        << " | " << m->cycle_ms << " ms | " << Number(bps) << " | "
-        << Percent(bps / can::kNominalBitrate_bit_s) << " |\n";
+    const double frame_us = can::WorstCaseFrameTime_s(*m) * 1e6;
+    out << "| " << m->name << " | " << int{can::FrameLength(*m)}
+        << (m->secured ? " (FD, secured)" : "") << " | "
+        << (m->secured ? can::WorstCaseFdFrameBits(can::FrameLength(*m))
+                       : can::WorstCaseFrameBits(m->dlc))
+        << " | " << Number(frame_us) << " | " << m->cycle_ms << " ms | "
+        << Percent(can::WorstCaseLoad(*m)) << " |\n";
   }
 }
 
 void LoadTotal(std::ostringstream& out, const char* label, double load) {
-  out << "| **" << label << "** | | | | " << Number(load * can::kNominalBitrate_bit_s) << " | **"
-      << Percent(load) << "** (limit " << Percent(can::kMaxBusLoad) << ") |\n";
+  out << "| **" << label << "** | | | | | **" << Percent(load) << "** (limit "
+      << Percent(can::kMaxBusLoad) << ") |\n";
 }
 
 // The vehicle's messages, their subtotal, then the bench frames and the SIL bus total.
 void LoadTable(std::ostringstream& out, const std::vector<const MessageSpec*>& messages,
                const std::vector<const MessageSpec*>& bench) {
-  out << "| message | dlc | worst-case bits | cycle | bit/s | share of "
-      << can::kNominalBitrate_bit_s / 1000 << " kbit/s |\n|---|---|---|---|---|---|\n";
+  out << "| message | bytes | worst-case bits | worst-case time (us) | cycle | share of the bus ("
+      << can::kNominalBitrate_bit_s / 1000 << " kbit/s, FD data phase "
+      << can::kDataBitrate_bit_s / 1000 << " kbit/s) |\n|---|---|---|---|---|---|\n";
   LoadRows(out, messages);
   LoadTotal(out, "vehicle messages", can::WorstCaseBusLoad());
   LoadRows(out, bench);

@@ -103,6 +103,13 @@ class Receiver {
   // a reset of either side, from the freshness value manager).
   void Resynchronise(std::uint32_t latest) { latest_ = latest; }
 
+  // A PDU that cannot be a secured PDU of this receiver by its frame alone (e.g. not the
+  // frame length it is sent in): counted as wrong length.
+  Verification CountWrongLength() {
+    ++counts_.wrong_length;
+    return Verification::kWrongLength;
+  }
+
   [[nodiscard]] std::uint32_t latest() const { return latest_; }
   [[nodiscard]] const ReceiverCounts& counts() const { return counts_; }
 

@@ -73,9 +73,16 @@ inline constexpr DtcEntry kDtcTable[] = {
     {0x59, 0xD5002A},  // U1500-2A PT_CLUTCH_FAST (DCT_IO) signal stuck in range (frozen)
     {0x5A, 0xC4012A},  // U0401-2A invalid data from ECM: signal stuck in range (frozen)
     {0x5B, 0xC4152A},  // U0415-2A invalid data from ABS/ESP: signal stuck in range (frozen)
+    // SecOC (docs/secoc.md), behind the fixed layouts above (diagnostic_port.hpp indexes it):
+    {0x09, 0x062F46},  // P062F-46 SecOC key store: EEPROM, calibration / parameter memory
+    {0x26, 0xD40183},  // U1401-83 ECM frames fail their SecOC MAC (manufacturer code)
+    {0x36, 0xD41583},  // U1415-83 ABS/ESP frames fail their SecOC MAC (manufacturer code)
 };
 inline constexpr std::size_t kDtcCount = sizeof(kDtcTable) / sizeof(kDtcTable[0]);
 inline constexpr std::size_t kNoDtc = kDtcCount;
+// The longest ReadDTCInformation answer, reportSupportedDTC (0x19 0x0A): 0x59 0x0A, the status
+// availability mask, then DTC (3 bytes) and status per entry of the table.
+inline constexpr std::size_t kDtcReportBytes = 3 + 4 * kDtcCount;
 
 // Index of the DTC of a diagnostic code; kNoDtc when the code has none.
 [[nodiscard]] constexpr std::size_t DtcIndexOf(std::uint8_t diagnostic) {

@@ -91,10 +91,9 @@ enum class Side : std::uint8_t { kTcu, kPlant };
 // Worst-case load of the SIL bus: the vehicle's messages plus the bench frames.
 [[nodiscard]] constexpr double WorstCaseBusLoad(
     std::uint32_t bitrate_bit_s = kNominalBitrate_bit_s) {
-  double bits_per_second = 0.0;
-  for (const MessageSpec* m : kAllMessages) bits_per_second += WorstCaseBitsPerSecond(*m);
-  return can::WorstCaseBusLoad(bitrate_bit_s) +
-         bits_per_second / static_cast<double>(bitrate_bit_s);
+  double load = 0.0;
+  for (const MessageSpec* m : kAllMessages) load += WorstCaseLoad(*m, bitrate_bit_s);
+  return can::WorstCaseBusLoad(bitrate_bit_s) + load;
 }
 
 }  // namespace dct::can::bench

@@ -16,7 +16,11 @@
 
 namespace dct::can {
 
-inline constexpr std::uint32_t kNominalBitrate_bit_s = 1'000'000;  // 1 Mbit/s classic CAN
+inline constexpr std::uint32_t kNominalBitrate_bit_s = 1'000'000;  // 1 Mbit/s arbitration
+// CAN FD data phase of the secured frames (bit-rate switching). Assumed, because 2 Mbit/s is a
+// common vehicle CAN FD data rate, within the 5 Mbit/s ISO 11898-2:2016 specifies
+// transceivers for (docs/secoc.md).
+inline constexpr std::uint32_t kDataBitrate_bit_s = 2'000'000;
 inline constexpr double kMaxBusLoad = 0.50;  // design limit: half the bus stays free
 
 [[nodiscard]] constexpr std::uint32_t WorstCaseFrameBits(std::uint32_t payload_bytes) {
@@ -64,20 +68,39 @@ inline constexpr std::uint32_t kFdTailBits = 9 + 3;      // ACK, delimiter, EOF,
          static_cast<double>(fast) / data_bit_s;
 }
 
-// Bits per second the message takes at its nominal cycle, worst case.
+// Worst-case time of one frame of the message: a classic frame at the nominal rate, a secured
+// one as a 12-byte CAN FD frame with bit-rate switching.
+[[nodiscard]] constexpr double WorstCaseFrameTime_s(const MessageSpec& m,
+                                                    double nominal_bit_s = kNominalBitrate_bit_s,
+                                                    double data_bit_s = kDataBitrate_bit_s) {
+  return m.secured ? WorstCaseFdFrameTime_s(FrameLength(m), nominal_bit_s, data_bit_s)
+                   : static_cast<double>(WorstCaseFrameBits(m.dlc)) / nominal_bit_s;
+}
+
+// The share of the bus the message takes at its nominal cycle, worst case.
+[[nodiscard]] constexpr double WorstCaseLoad(const MessageSpec& m,
+                                             double nominal_bit_s = kNominalBitrate_bit_s,
+                                             double data_bit_s = kDataBitrate_bit_s) {
+  constexpr double kMillisPerSecond = 1000.0;
+  return WorstCaseFrameTime_s(m, nominal_bit_s, data_bit_s) * kMillisPerSecond /
+         static_cast<double>(m.cycle_ms);
+}
+
+// Bits per second a classic message takes at its nominal cycle, worst case.
 [[nodiscard]] constexpr double WorstCaseBitsPerSecond(const MessageSpec& m) {
   constexpr double kMillisPerSecond = 1000.0;
   return static_cast<double>(WorstCaseFrameBits(m.dlc)) * kMillisPerSecond /
          static_cast<double>(m.cycle_ms);
 }
 
-// Fraction of the bus the vehicle's messages take at their nominal cycles, worst case. The SIL
-// bus also carries the bench frames: can::bench::WorstCaseBusLoad (dct/can/bench_messages.hpp).
+// Fraction of the bus the vehicle's messages take at their nominal cycles, worst case (the
+// secured ones' data phase at kDataBitrate_bit_s). The SIL bus also carries the bench frames:
+// can::bench::WorstCaseBusLoad (dct/can/bench_messages.hpp).
 [[nodiscard]] constexpr double WorstCaseBusLoad(
     std::uint32_t bitrate_bit_s = kNominalBitrate_bit_s) {
-  double bits_per_second = 0.0;
-  for (const MessageSpec* m : kAllMessages) bits_per_second += WorstCaseBitsPerSecond(*m);
-  return bits_per_second / static_cast<double>(bitrate_bit_s);
+  double load = 0.0;
+  for (const MessageSpec* m : kAllMessages) load += WorstCaseLoad(*m, bitrate_bit_s);
+  return load;
 }
 
 }  // namespace dct::can

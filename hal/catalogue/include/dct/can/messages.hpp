@@ -4,7 +4,10 @@
 // both read it; the DBC file docs/dct.dbc is generated from it (dct-dbc) and a test keeps the
 // two equal. The SIL bench's own frames are in dct/can/bench_messages.hpp, not here.
 //
-// Bus: classic CAN, 11-bit identifiers, nominal 1 Mbit/s. Worst-case load is computed in
+// Bus: CAN FD, 11-bit identifiers, nominal 1 Mbit/s, data phase 2 Mbit/s. The four
+// vehicle-network messages (ENGINE_STATUS, VEHICLE_STATUS, TCU_ENGINE_REQUEST, TCU_STATUS) are
+// secured (MessageSpec::secured: 12-byte CAN FD frames with a SecOC authenticator); the two
+// 1 ms frames stand in for the TCU's wiring and stay classic (docs/can-bus.md). Worst-case load is computed in
 // docs/can-bus.md (and checked by a test) from the cycles and lengths below.
 //
 // Encodings shared by several signals (all little-endian):
@@ -84,7 +87,7 @@ inline constexpr const SignalSpec* kSignals[] = {&kCrc,          &kCounter,
 inline constexpr MessageSpec kEngineStatus{
     "ENGINE_STATUS", 0x110, 8, 10, 50, Node::kEcm, Node::kTcu, true, 0x0110,
     engine_status::kSignals, sizeof(engine_status::kSignals) / sizeof(void*),
-    "Engine speed, the ECU's net torque estimate and the actual throttle position (0..1)"};
+    "Engine speed, the ECU's net torque estimate and the actual throttle position (0..1)", true};
 
 // 0x120 VEHICLE_STATUS, 10 ms: slow transmission speeds and the driver's inputs. Sent as the
 // ESP's frame (wheel speed, brake switch); it also carries what a vehicle would wire to the
@@ -112,7 +115,7 @@ inline constexpr const SignalSpec* kSignals[] = {&kCrc,           &kCounter,
 inline constexpr MessageSpec kVehicleStatus{
     "VEHICLE_STATUS", 0x120, 8, 10, 50, Node::kEsp, Node::kTcu, true, 0x0120,
     vehicle_status::kSignals, sizeof(vehicle_status::kSignals) / sizeof(void*),
-    "Input shaft 2, output shaft and mean driven-wheel speeds; pedal (0..1), brake switch, launch-mode switch"};
+    "Input shaft 2, output shaft and mean driven-wheel speeds; pedal (0..1), brake switch, launch-mode switch", true};
 
 // ---------------------------------------------------------------------------------------
 // TCU -> DCT_IO, ECM (in SIL: dct-tcu -> dct-plant)
@@ -158,7 +161,7 @@ inline constexpr MessageSpec kTcuEngineRequest{
     "TCU_ENGINE_REQUEST", 0x0B0, 5, 10, 50, Node::kTcu, Node::kEcm, true, 0x00B0,
     tcu_engine_request::kSignals, sizeof(tcu_engine_request::kSignals) / sizeof(void*),
     "Throttle position request (0..1; inactive: the ECU follows the pedal) and engine torque "
-    "intervention (TorqueRequestType none, limit or set; net torque in Nm)"};
+    "intervention (TorqueRequestType none, limit or set; net torque in Nm)", true};
 
 // 0x3A0 TCU_STATUS, 10 ms: phase, mode, diagnostics and the torque targets, for the bench.
 namespace tcu_status {
@@ -185,7 +188,7 @@ inline constexpr const SignalSpec* kSignals[] = {
 inline constexpr MessageSpec kTcuStatus{
     "TCU_STATUS", 0x3A0, 8, 10, 50, Node::kTcu, Node::kEcm, true, 0x03A0,
     tcu_status::kSignals, sizeof(tcu_status::kSignals) / sizeof(void*),
-    "Launch phase, launch mode, latched diagnostic, task overruns, clutch torque targets"};
+    "Launch phase, launch mode, latched diagnostic, task overruns, clutch torque targets", true};
 
 // Every message, for iteration (DBC generation, bus-load computation, id lookup).
 inline constexpr const MessageSpec* kAllMessages[] = {

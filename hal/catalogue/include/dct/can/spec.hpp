@@ -92,6 +92,21 @@ struct MessageSpec {
   const SignalSpec* const* signals;
   std::size_t signal_count;
   const char* comment;
+  // A vehicle-network message authenticated SecOC style (docs/secoc.md): sent as a 12-byte
+  // CAN FD frame, the dlc bytes above zero-padded to 8, then 8 freshness bits and a 24-bit
+  // truncated AES-128-CMAC (kSecuredFrameBytes). dlc stays the E2E-protected payload.
+  bool secured = false;
 };
+
+// The layout of a secured message's frame (docs/secoc.md, "Frames on the bus").
+inline constexpr std::uint8_t kSecuredAuthenticBytes = 8;  // the authentic PDU, zero-padded
+inline constexpr std::uint8_t kSecuredFreshnessBit = 64;   // FV mod 2^8, byte 8
+inline constexpr std::uint8_t kSecuredMacBit = 72;         // MAC bits 0..23, bytes 9..11
+inline constexpr std::uint8_t kSecuredFrameBytes = 12;     // a CAN FD length
+
+// The length of the message's frame on the bus: 12 (CAN FD) when secured, else its dlc.
+[[nodiscard]] constexpr std::uint8_t FrameLength(const MessageSpec& m) {
+  return m.secured ? kSecuredFrameBytes : m.dlc;
+}
 
 }  // namespace dct::can

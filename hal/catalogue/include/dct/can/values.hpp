@@ -62,6 +62,7 @@ enum class FrameFault : std::uint8_t {
   kWrongSequence = 3,  // E2E counter jumped further than allowed
   kWrongLength = 4,    // dlc differs from the catalogue
   kOutOfRange = 5,     // a signal outside its declared physical range
+  kWrongMac = 6,       // SecOC: repeated frames without a valid MAC (forged), debounced
 };
 
 // The high nibble of a frame diagnostic: which message.
@@ -88,6 +89,7 @@ enum class Diagnostic : std::uint8_t {
   kCalibrationTable = 0x06,       // a table axis not strictly increasing, or limits crossed
   kNotInitialised = 0x07,         // Poll() before a successful Init()
   kCalibrationStrategy = 0x08,    // LaunchStrategy names no strategy this firmware has
+  kKeyStore = 0x09,               // SecOC key store missing or invalid (docs/secoc.md)
   kInternal = 0x40,               // programmer error caught by the assert hook
   kWatchdogReset = 0x41,          // the start after a watchdog reset (hal/watchdog.hpp)
   kTaskSupervision = 0x42,        // a task missed its check-in: the watchdog kick is withheld
@@ -120,6 +122,7 @@ inline constexpr ValueName kDiagnosticValues[] = {
     {Raw(Diagnostic::kCalibrationTable), "CALIBRATION_TABLE"},
     {Raw(Diagnostic::kNotInitialised), "NOT_INITIALISED"},
     {Raw(Diagnostic::kCalibrationStrategy), "CALIBRATION_STRATEGY"},
+    {Raw(Diagnostic::kKeyStore), "KEY_STORE"},
     values_detail::Frame(kDiagnosticPtClutchFastBase, FrameFault::kTimeout,
                          "PT_CLUTCH_FAST_TIMEOUT"),
     values_detail::Frame(kDiagnosticPtClutchFastBase, FrameFault::kWrongCrc,
@@ -150,6 +153,10 @@ inline constexpr ValueName kDiagnosticValues[] = {
                          "VEHICLE_STATUS_WRONG_LENGTH"),
     values_detail::Frame(kDiagnosticVehicleStatusBase, FrameFault::kOutOfRange,
                          "VEHICLE_STATUS_OUT_OF_RANGE"),
+    values_detail::Frame(kDiagnosticEngineStatusBase, FrameFault::kWrongMac,
+                         "ENGINE_STATUS_WRONG_MAC"),
+    values_detail::Frame(kDiagnosticVehicleStatusBase, FrameFault::kWrongMac,
+                         "VEHICLE_STATUS_WRONG_MAC"),
     {Raw(Diagnostic::kInternal), "INTERNAL"},
     {Raw(Diagnostic::kWatchdogReset), "WATCHDOG_RESET"},
     {Raw(Diagnostic::kTaskSupervision), "TASK_SUPERVISION"},

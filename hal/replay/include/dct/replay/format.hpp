@@ -4,11 +4,11 @@
 // ReplayBoard, which feeds the same inputs to the firmware and compares every output.
 // Freestanding C++17: the target reads it with the same code the host writes it with.
 //
-// File layout, version 1 (all integers little-endian, no padding; docs/porting.md):
+// File layout, version 2 (all integers little-endian, no padding; docs/porting.md):
 //
 //   header   32 bytes
 //     0  char[8]  magic "DCTRPLAY"
-//     8  u16      format version (1)
+//     8  u16      format version (2; 1 had classic frames only)
 //    10  u16      header size in bytes (32)
 //    12  u8       arithmetic of the firmware that produced it (Arithmetic)
 //    13  u8[3]    reserved, 0
@@ -25,7 +25,8 @@
 // Events (tag byte, then fields):
 //   0x10 StepBegin    u64 now_us (MonotonicTick::NowUs() during the step)
 //   0x11 StepEnd
-//   0x20 Received     frame: u16 id, u8 dlc, u8[8] data, u64 timestamp_us    (an input)
+//   0x20 Received     frame: u16 id, u8 dlc, u8 flags (bit 0: CAN FD), u8[16] data,
+//                     u64 timestamp_us                                        (an input)
 //   0x30 Sent         frame as above, u8 status returned by Send             (an output)
 //   0x31 Solenoid     u8 channel, u32 current_uA, u8 status returned         (an output)
 //   0x32 WatchdogKick                                                        (an output)
@@ -42,7 +43,7 @@
 namespace dct::replay {
 
 inline constexpr char kMagic[8] = {'D', 'C', 'T', 'R', 'P', 'L', 'A', 'Y'};
-inline constexpr std::uint16_t kFormatVersion = 1;
+inline constexpr std::uint16_t kFormatVersion = 2;
 inline constexpr std::size_t kHeaderBytes = 32;
 inline constexpr std::uint32_t kNominalTickPeriod_us = 1000;
 
@@ -50,7 +51,7 @@ inline constexpr std::uint32_t kNominalTickPeriod_us = 1000;
 // a message, never truncated.
 inline constexpr std::size_t kMaxInputsPerStep = 16;
 inline constexpr std::size_t kMaxOutputsPerStep = 16;
-inline constexpr std::size_t kMaxNvBytes = 1024;  // the calibration block is 308 B
+inline constexpr std::size_t kMaxNvBytes = 1024;  // calibration, adaptation, key store: 432 B
 
 enum class Arithmetic : std::uint8_t { kUnknown = 0, kFloat = 1, kFixed = 2 };
 
@@ -67,7 +68,9 @@ enum class Tag : std::uint8_t {
 };
 
 // Encoded sizes after the tag byte.
-inline constexpr std::size_t kFrameBytes = 2 + 1 + 8 + 8;
+inline constexpr std::size_t kFrameDataBytes = 16;  // hal::kCanFdMaxLength
+inline constexpr std::size_t kFrameBytes = 2 + 1 + 1 + kFrameDataBytes + 8;
+inline constexpr std::uint8_t kFrameFlagFd = 0x01;
 inline constexpr std::size_t kStepBeginBytes = 8;
 inline constexpr std::size_t kSentBytes = kFrameBytes + 1;
 inline constexpr std::size_t kSolenoidBytes = 1 + 4 + 1;
@@ -127,7 +130,7 @@ enum class HeaderError : std::uint8_t { kNone, kBadMagic, kBadVersion, kBadSize,
     case HeaderError::kBadMagic:
       return "not a replay record (magic is not DCTRPLAY)";
     case HeaderError::kBadVersion:
-      return "unsupported replay format version (expected 1)";
+      return "unsupported replay format version (expected 2)";
     case HeaderError::kBadSize:
       return "replay header size is not 32";
     case HeaderError::kNvTooLarge:

@@ -36,8 +36,7 @@ struct Step {
 };
 
 [[nodiscard]] constexpr bool FramesEqual(const hal::CanFrame& a, const hal::CanFrame& b) {
-  // Every byte and the FD flag: a record holds classic frames only (EncodeFrame), so an FD
-  // frame that went through a record compares unequal instead of passing truncated.
+  // Every byte and the FD flag (a record holds all 16 bytes and the flag, EncodeFrame).
   if (a.id != b.id || a.dlc != b.dlc || a.fd != b.fd || a.timestamp_us != b.timestamp_us) {
     return false;
   }
@@ -63,18 +62,23 @@ struct Step {
   }
 }
 
+static_assert(kFrameDataBytes == hal::kCanFdMaxLength, "a record frame holds every data byte");
+
 constexpr void EncodeFrame(const hal::CanFrame& f, std::uint8_t* p) {
   PutU16(&p[0], static_cast<std::uint16_t>(f.id));
   p[2] = f.dlc;
-  for (std::size_t i = 0; i < hal::kCanMaxDlc; ++i) p[3 + i] = f.data[i];
-  PutU64(&p[3 + hal::kCanMaxDlc], f.timestamp_us);
+  p[3] = f.fd ? kFrameFlagFd : 0U;
+  for (std::size_t i = 0; i < kFrameDataBytes; ++i) p[4 + i] = f.data[i];
+  PutU64(&p[4 + kFrameDataBytes], f.timestamp_us);
 }
 
+// Flag bits other than kFrameFlagFd make the frame's dlc 0xFF, so IsWellFormed refuses it.
 constexpr void DecodeFrame(const std::uint8_t* p, hal::CanFrame& f) {
   f.id = GetU16(&p[0]);
-  f.dlc = p[2];
-  for (std::size_t i = 0; i < hal::kCanMaxDlc; ++i) f.data[i] = p[3 + i];
-  f.timestamp_us = GetU64(&p[3 + hal::kCanMaxDlc]);
+  f.dlc = (p[3] & static_cast<std::uint8_t>(~kFrameFlagFd)) != 0U ? 0xFFU : p[2];
+  f.fd = (p[3] & kFrameFlagFd) != 0U;
+  for (std::size_t i = 0; i < kFrameDataBytes; ++i) f.data[i] = p[4 + i];
+  f.timestamp_us = GetU64(&p[4 + kFrameDataBytes]);
 }
 
 // Largest encoded step: used by writers to size a buffer.

@@ -20,7 +20,9 @@
 #include <nlohmann/json.hpp>
 
 #include "dct/plant/plant.hpp"
+#include "dct/secoc/key_file.hpp"
 #include "dct/sil/faults.hpp"
+#include "dct/sil/keys.hpp"
 #include "dct/sil/lockstep.hpp"
 #include "dct/sil/observer.hpp"
 #include "dct/sil/plant_node/plant_runner.hpp"
@@ -55,6 +57,7 @@ struct Launch {
   std::string record_path;               // non-empty: the I/O recorder writes this file
   std::vector<std::uint8_t> adaptation;  // the TCU's adaptation NV record (empty: blank)
   std::vector<TesterFrame> tester;       // diagnostic requests to the TCU, in tick order
+  secoc::KeyFile keys = GenerateKeys();  // SecOC keys of every node (random per Launch)
   Link link = Link::kDirect;
   LockstepOptions lockstep;      // kInprocLockstep (pacing: max_speed)
   nlohmann::json metrics_extra;  // blocks merged into metrics.json (dct-sil's "sil" block)

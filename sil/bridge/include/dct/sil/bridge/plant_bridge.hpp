@@ -2,7 +2,8 @@
 // The plant's side of the bus: turns plant outputs and driver inputs into the catalogue's
 // sensor frames, and the TCU's command frames into plant inputs. It stands for the engine
 // ECU's, the chassis unit's and the smart solenoid driver's CAN interfaces, so it checks
-// every TCU frame (length, E2E CRC and counter, range) and applies their timeouts:
+// every TCU frame (SecOC MAC and freshness for the secured ones, then length, E2E CRC and
+// counter, range) and applies their timeouts:
 //   TCU_SOLENOID_CMD lost  -> both currents 0 (normally-low VFS: clutches open),
 //   TCU_ENGINE_REQUEST lost -> request inactive (the ECU follows the pedal) and no engine
 //                              torque intervention.
@@ -13,8 +14,11 @@
 
 #include "dct/can/e2e.hpp"
 #include "dct/can/messages.hpp"
+#include "dct/crypto/cmac.hpp"
 #include "dct/hal/can_frame.hpp"
 #include "dct/plant/plant_io.hpp"
+#include "dct/secoc/key_file.hpp"
+#include "dct/secoc/secured_pdu.hpp"
 #include "dct/sil/tick.hpp"
 
 namespace dct::sil {
@@ -34,11 +38,13 @@ struct TcuStatusView {
 };
 
 enum class TcuFrameResult : std::uint8_t {
-  kApplied,      // a TCU command or status frame, accepted
-  kUnknownId,    // not a TCU frame of the catalogue (ignored)
-  kWrongLength,  // dlc differs from the catalogue
-  kE2eRejected,  // CRC, counter or sequence check failed (ignored)
-  kOutOfRange,   // a signal outside its declared range (ignored)
+  kApplied,       // a TCU command or status frame, accepted
+  kUnknownId,     // not a TCU frame of the catalogue (ignored)
+  kWrongLength,   // dlc differs from the catalogue
+  kE2eRejected,   // CRC, counter or sequence check failed (ignored)
+  kOutOfRange,    // a signal outside its declared range (ignored)
+  kNotAuthentic,  // SecOC: no valid MAC for a fresh freshness value (forged or corrupted)
+  kReplayed,      // SecOC: a valid MAC for an old freshness value (a replay or reorder)
 };
 
 struct BridgeCounters {
@@ -47,6 +53,10 @@ struct BridgeCounters {
   std::uint32_t wrong_length = 0;
   std::uint32_t e2e_rejected = 0;
   std::uint32_t out_of_range = 0;
+  std::uint32_t not_authentic = 0;            // SecOC MAC failed (or not a secured frame's length)
+  std::uint32_t replayed = 0;                 // SecOC: stale freshness
+  std::uint32_t engine_status_sent = 0;       // secured ENGINE_STATUS frames put on the bus
+  std::uint32_t vehicle_status_sent = 0;      // secured VEHICLE_STATUS frames put on the bus
   std::uint32_t solenoid_timeouts = 0;        // transitions into "solenoid command lost"
   std::uint32_t engine_request_timeouts = 0;  // transitions into "engine request lost"
 };
@@ -66,12 +76,27 @@ struct DriverSwitches {
 
 class PlantBridge {
  public:
+  // `keys` must hold the ECM's and the ESP's keys (this side sends as them) and the TCU's (it
+  // checks the TCU's secured frames); HasKeys() tells. Not copyable: the SecOC state refers
+  // to the prepared keys.
+  explicit PlantBridge(const secoc::KeyFile& keys);
+  PlantBridge(const PlantBridge&) = delete;
+  PlantBridge& operator=(const PlantBridge&) = delete;
+  [[nodiscard]] static bool HasKeys(const secoc::KeyFile& keys);
+
   // Frames that report the plant's state at the end of exchange period `tick` (time
-  // tick * 1 ms): PT_CLUTCH_FAST every tick, ENGINE_STATUS when tick % 10 == 0 and
-  // VEHICLE_STATUS when tick % 10 == 5. Returns how many frames were written.
+  // tick * 1 ms): PT_CLUTCH_FAST every tick, ENGINE_STATUS when tick % 10 == 8 and
+  // VEHICLE_STATUS when tick % 10 == 4. Returns how many frames were written. The frames
+  // are the classic, E2E-protected ones: Secure() makes the secured ones what goes on the
+  // bus, after fault injection (so an injected E2E fault is the sender's own, under a valid
+  // MAC, and is found by the TCU's E2E check as before).
   std::size_t PackSensorFrames(std::uint64_t tick, const plant::PlantOutputs& outputs,
                                const plant::PlantInputs& driver, const DriverSwitches& switches,
                                hal::CanFrame (&frames)[kMaxSensorFramesPerTick]);
+
+  // Turns the classic frame of a secured message into its 12-byte CAN FD SecOC frame (other
+  // messages' frames are left as they are). False when it cannot (freshness spent).
+  bool Secure(hal::CanFrame& frame);
 
   // One frame from the TCU, received at now_us.
   TcuFrameResult ApplyTcuFrame(const hal::CanFrame& frame, std::uint64_t now_us);
@@ -100,6 +125,13 @@ class PlantBridge {
   TcuFrameResult ApplyStatus(const hal::CanFrame& frame);
   TcuFrameResult Count(TcuFrameResult r);
 
+  crypto::Cmac tcu_key_;
+  crypto::Cmac ecm_key_;
+  crypto::Cmac esp_key_;
+  secoc::Transmitter engine_auth_{ecm_key_, can::kEngineStatus.e2e_data_id};
+  secoc::Transmitter vehicle_auth_{esp_key_, can::kVehicleStatus.e2e_data_id};
+  secoc::Receiver request_auth_{tcu_key_, can::kTcuEngineRequest.e2e_data_id};
+  secoc::Receiver status_auth_{tcu_key_, can::kTcuStatus.e2e_data_id};
   can::E2eSender fast_sender_;
   can::E2eSender engine_sender_;
   can::E2eSender vehicle_sender_;

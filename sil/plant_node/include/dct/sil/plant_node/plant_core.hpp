@@ -24,9 +24,11 @@ namespace dct::sil {
 
 class PlantCore {
  public:
-  // Null + error when the plant parameters are invalid.
+  // Null + error when the plant parameters are invalid or `keys` lacks the TCU's, the ECM's
+  // or the ESP's SecOC key (PlantBridge).
   static std::unique_ptr<PlantCore> Create(Scenario scenario, const plant::PlantParams& params,
-                                           std::vector<FaultSpec> faults, std::string& error);
+                                           std::vector<FaultSpec> faults,
+                                           const secoc::KeyFile& keys, std::string& error);
 
   // The frames the plant sends for tick `tick` (state at tick * 1 ms), after fault
   // injection. lose_once: ids the fault injection wants kept off the wire once (lockstep).
@@ -48,7 +50,7 @@ class PlantCore {
 
  private:
   PlantCore(Scenario scenario, const plant::PlantParams& params, plant::Plant plant,
-            std::vector<FaultSpec> faults);
+            std::vector<FaultSpec> faults, const secoc::KeyFile& keys);
   [[nodiscard]] TraceRow MakeRow() const;
 
   Scenario scenario_;
@@ -58,6 +60,7 @@ class PlantCore {
   FaultInjector faults_;
   DriverSwitches switches_;
   plant::PlantInputs inputs_;
+  std::uint64_t unsendable_ = 0;  // secured frames that could not be secured (not sent)
 };
 
 // metrics.json "tcu_last_state" from the plant's side: the TCU_STATUS phase, fault and

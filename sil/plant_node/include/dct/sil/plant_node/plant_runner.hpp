@@ -57,6 +57,7 @@ struct PlantProcessConfig {
   Scenario scenario;
   plant::PlantParams params;
   std::vector<FaultSpec> faults;
+  secoc::KeyFile keys;  // SecOC keys (--key-file): TCU, ECM and ESP at least
   std::string out_dir;
   std::string bus_log_channel = "can0";
   bool realtime = false;

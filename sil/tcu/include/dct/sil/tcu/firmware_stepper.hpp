@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dct/replay_host/record_file.hpp"
+#include "dct/secoc/key_file.hpp"
 #include "dct/sil/tcu_runner.hpp"
 #include "dct/tcu/calibration.hpp"
 
@@ -21,6 +22,7 @@ using Arithmetic = replay::Arithmetic;
 struct FirmwareInit {
   std::unique_ptr<TcuStepper> stepper;
   bool calibration_ok = false;  // false: Init() reported a bad block (firmware in safe state)
+  std::uint8_t diagnostic = 0;  // what Init() latched (a calibration code or KEY_STORE)
 };
 
 // Writes `calibration` into NV (serialised with its CRC) and runs Init().
@@ -29,9 +31,11 @@ struct FirmwareInit {
 // Stats()["adaptation"]["nv_hex"] left it) written at tcu::kAdaptationNvOffset; empty: blank.
 // record_path non-empty: every HAL call of Init() and each Poll() is recorded (hal/replay
 // format, docs/porting.md) and written by TcuStepper::Finish().
+// keys: the SecOC keys written as the NV key store (tcu::kKeyStoreNvOffset); null: none (the
+// firmware latches KEY_STORE and stays in its safe state).
 [[nodiscard]] FirmwareInit MakeFirmware(Arithmetic arithmetic,
                                         const tcu::CalibrationBlock& calibration,
-                                        bool corrupt_nv = false,
+                                        const secoc::KeyFile* keys, bool corrupt_nv = false,
                                         const std::string& record_path = "",
                                         const std::vector<std::uint8_t>& adaptation = {});
 

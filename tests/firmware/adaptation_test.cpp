@@ -14,6 +14,7 @@
 #include "dct/tcu/application.hpp"
 #include "dct/tcu/calibration.hpp"
 #include "dct/tcu/controller_params.hpp"
+#include "dct/tcu/key_store_nv.hpp"
 #include "test_frames.hpp"
 
 namespace dct::tcu {
@@ -178,6 +179,24 @@ TYPED_TEST(AdaptationTest, BadRecordFallsBackToTheCalibration) {
     EXPECT_NEAR(ToDouble(app.params().clutch[0].kiss_pressure), 2.0e5, 1.0) << kind;
     EXPECT_NEAR(ToDouble(app.adaptation().friction(0)), 1.0, 1e-6) << kind;
   }
+}
+
+// The NV layout (tcu/key_store_nv.hpp): the three records written over a full NV of other
+// bytes, each read back intact by Init (one overlapping another fails its CRC), and the key
+// store's region the last one of the layout, which every board's NV holds.
+TYPED_TEST(AdaptationTest, CalibrationAdaptationAndKeyStoreDoNotOverlap) {
+  MemoryBoard board;
+  ASSERT_GE(board.nv.size(), kNvLayoutBytes);
+  EXPECT_EQ(kKeyStoreNvOffset + kKeyStoreRegionBytes, kNvLayoutBytes);
+  EXPECT_LE(kAdaptationNvOffset + kAdaptationBlockBytes, kKeyStoreNvOffset);
+  for (std::size_t i = 0; i < board.nv.size(); ++i) board.nv.data()[i] = 0xA5U;
+  StoreRecord(board, 160000, 11500);
+  StoreCalibration(board);  // the calibration block, then the key store
+  Application<MemoryBoard, TypeParam> app{board};
+  ASSERT_TRUE(hal::IsOk(app.Init()));
+  EXPECT_TRUE(app.keys_ok());
+  EXPECT_EQ(app.adaptation_source(), AdaptationSource::kStored);
+  EXPECT_NEAR(ToDouble(app.adaptation().kiss_pressure(0)), 160e3, 1.0);
 }
 
 TYPED_TEST(AdaptationTest, BlankNvIsTheCalibration) {

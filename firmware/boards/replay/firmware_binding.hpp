@@ -19,8 +19,8 @@ inline constexpr replay::Arithmetic kBuildArithmetic = replay::Arithmetic::kFloa
 #endif
 inline constexpr const char* kBuildArithmeticName = BuildArith::kName;
 
-static_assert(tcu::kCalibrationBlockBytes <= replay::kMaxNvBytes,
-              "the replay's NV image must hold the calibration block");
+static_assert(tcu::kNvLayoutBytes <= replay::kMaxNvBytes,
+              "the replay's NV image must hold the TCU's NV layout (key store at its end)");
 
 using ReplayApplication = tcu::Application<replay::ReplayBoard, BuildArith>;
 

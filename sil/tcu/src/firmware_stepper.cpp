@@ -28,8 +28,9 @@ class FirmwareStepper final : public TcuStepper {
 
   bool Init(const tcu::CalibrationBlock& calibration, const secoc::KeyFile* keys, bool corrupt_nv,
             const std::vector<std::uint8_t>& adaptation) {
-    // The NV image: the calibration block at 0, the adaptation's record behind it, the SecOC
-    // key store behind that (tcu/key_store_nv.hpp).
+    // The NV image (tcu/key_store_nv.hpp): the calibration block at 0, the adaptation's record
+    // behind it, the SecOC key store in its fixed region at the end of the layout.
+    static_assert(tcu::kNvImageBytes <= SilNv::kSize, "the SIL's NV holds the TCU's layout");
     std::uint8_t bytes[tcu::kNvImageBytes] = {};
     std::uint8_t calibration_bytes[tcu::kCalibrationBlockBytes] = {};
     tcu::SerialiseCalibration(calibration, calibration_bytes);

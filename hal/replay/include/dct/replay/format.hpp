@@ -51,7 +51,7 @@ inline constexpr std::uint32_t kNominalTickPeriod_us = 1000;
 // a message, never truncated.
 inline constexpr std::size_t kMaxInputsPerStep = 16;
 inline constexpr std::size_t kMaxOutputsPerStep = 16;
-inline constexpr std::size_t kMaxNvBytes = 1024;  // calibration, adaptation, key store: 432 B
+inline constexpr std::size_t kMaxNvBytes = 1024;  // the TCU's NV layout (tcu/key_store_nv.hpp)
 
 enum class Arithmetic : std::uint8_t { kUnknown = 0, kFloat = 1, kFixed = 2 };
 

@@ -7,7 +7,9 @@ stays on that namespace's loopback). A python-can node joins the bus and, after 
 VEHICLE_STATUS of the plant (ESP), sends:
   - a forged VEHICLE_STATUS: pedal 100 %, brake released, the next E2E counter and a correct
     E2E CRC, the next freshness value's low byte, and a random 24-bit MAC;
-  - a replay of a genuine VEHICLE_STATUS it recorded earlier, byte for byte.
+  - a replay of a genuine VEHICLE_STATUS it recorded earlier, byte for byte;
+each once the TCU has run three 1 ms tasks (counted by its TCU_SOLENOID_CMD frames) after the
+frame before it, so the TCU has checked that frame first however late either side runs.
 
 Asserted: the TCU accepts none of them (its SecOC counts: every VEHICLE_STATUS it accepted is
 one the plant sent, the forgeries are counted as wrong MACs, the replays as stale), it keeps
@@ -15,8 +17,9 @@ accepting the genuine frames, latches VEHICLE_STATUS_WRONG_MAC, and never closes
 against the brake.
 
 Control run (so the test can fail): the same attacker holding the ESP's key (it reads the run's
-key file) sends correctly authenticated forgeries at the next freshness value; the TCU accepts
-them and launches against the brake. Needs root (a network namespace), python3-can and
+key file) sends correctly authenticated forgeries at once, with freshness values of its own
+counting on from 100 ahead of the genuine frames'; the TCU accepts them and launches against
+the brake. Needs root (a network namespace), python3-can and
 python3-cryptography. Exit 0 pass, 1 fail, 77 skipped (ctest SKIP_RETURN_CODE).
 """
 
@@ -29,15 +32,27 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 
 GROUP = "239.74.163.2"
 PORT = 43131
 VEHICLE_STATUS = 0x120
+TCU_SOLENOID_CMD = 0x0A0  # the TCU's 1 ms frame: one per run of its clutch task
 DATA_ID = 0x0120
 E2E_COUNTER_MODULO = 15
 WRONG_MAC_VEHICLE_STATUS = 0x36  # FrameDiagnostic(0x30, FrameFault::kWrongMac)
 SKIP = 77
+# Genuine VEHICLE_STATUS before the first forgery: 0.3 s of an undisturbed start (and frames
+# to replay) without the key; with it 2, so that the control's launch starts within 30 ms of the
+# run's start, before a late wake-up of the loaded real-time bench can latch a timeout.
+ATTACK_AFTER_GENUINE = 30
+CONTROL_ATTACK_AFTER_GENUINE = 2
+# TCU 1 ms runs between a genuine frame and the forgery, and between the forgery and the replay:
+# the frame is drained in the first run that starts after it arrived and checked in that run
+# or, after a strategy run, the next one; 3 runs leave one to spare.
+TCU_RUNS_BEFORE_SENDING = 3
+# The control's forged stream starts this many FVs ahead of the genuine one (< 256, the window
+# the receiver rebuilds an FV in): the genuine frames stay stale for the whole run.
+CONTROL_FRESHNESS_LEAD = 100
 
 SCENARIO = """[scenario]
 name = "secoc_attack"
@@ -83,6 +98,18 @@ def forge_payload(genuine):
 
 
 class Attacker(threading.Thread):
+    """Forges after each genuine VEHICLE_STATUS; paced by the TCU's own 1 ms frames, not by time.
+
+    Without the key, the forgery goes out once the TCU has run TCU_RUNS_BEFORE_SENDING 1 ms
+    tasks after the genuine frame reached the bus (so the TCU has drained and checked the
+    genuine one: the forgery does not merely supersede it), and the replay as many runs after
+    the forgery. Counting TCU_SOLENOID_CMD frames rather than sleeping keeps that order on a
+    loaded host, where the TCU and this thread both run late by unknown amounts. With the key
+    the forgery goes out at once, as a stream of its own ahead of the genuine one (forge()):
+    it is fresh whenever it arrives, and the genuine frames are stale (an attacker with the
+    key owns the message), so neither side's lateness decides the outcome.
+    """
+
     def __init__(self, key=None):
         super().__init__(daemon=True)
         import can
@@ -94,12 +121,20 @@ class Attacker(threading.Thread):
         self.forged = 0
         self.replayed = 0
         self.latest_fv = 0
+        self.pending = None  # ("forge" | "replay", TCU runs still to wait)
+        self.own_fv = None  # the control's own FV stream (forge())
+        self.cmac = None
+        if key is not None:
+            from cryptography.hazmat.primitives import cmac
+            from cryptography.hazmat.primitives.ciphers import algorithms
+            self.cmac = lambda: cmac.CMAC(algorithms.AES(key))
+            # The first CMAC initialises OpenSSL (~130 ms here): done now, not after the first
+            # forgery, where the stall made the next one a jump of the E2E counter.
+            self.cmac24(bytes(8), 0)
         self.error = ""
 
     def cmac24(self, payload, fv):
-        from cryptography.hazmat.primitives import cmac
-        from cryptography.hazmat.primitives.ciphers import algorithms
-        c = cmac.CMAC(algorithms.AES(self.key))
+        c = self.cmac()
         c.update(bytes([DATA_ID >> 8, DATA_ID & 0xFF]) + payload + fv.to_bytes(4, "big"))
         return c.finalize()[:3]
 
@@ -109,34 +144,98 @@ class Attacker(threading.Thread):
         self.bus.send(can.Message(arbitration_id=VEHICLE_STATUS, is_extended_id=False,
                                   is_fd=True, bitrate_switch=True, data=data))
 
+    def forge(self):
+        """A forgery of the latest genuine frame. Without the key: the genuine frame's next E2E
+        counter and FV, a random MAC. With it: the genuine frame's next E2E counter (what the
+        TCU expects after the genuine frame or the forgery before) and an FV stream of its own
+        that starts CONTROL_FRESHNESS_LEAD ahead and counts on, so the TCU takes the forgeries
+        and finds the genuine frames stale."""
+        data = self.genuine[-1]
+        counter = ((data[1] & 0x0F) + 1) % E2E_COUNTER_MODULO
+        if self.key is None:
+            fv = self.latest_fv + 1
+        elif self.own_fv is None:
+            fv = self.latest_fv + CONTROL_FRESHNESS_LEAD
+        else:
+            fv = max(self.own_fv + 1, self.latest_fv + 1)
+        self.own_fv = fv
+        payload = e2e_protect(forge_payload(data), counter)
+        mac = self.cmac24(payload, fv) if self.key else random.randbytes(3)
+        self.send(payload + bytes([fv & 0xFF]) + mac)
+        self.forged += 1
+
+    def replay(self):
+        self.send(self.genuine[-6])  # a genuine frame of 50 ms ago, byte for byte
+        self.replayed += 1
+
+    def on_genuine(self, data):
+        # The receiver's rule for the full freshness value (dct/secoc/secured_pdu.hpp).
+        fv = (self.latest_fv & ~0xFF) | data[8]
+        if fv <= self.latest_fv:
+            fv += 256
+        self.latest_fv = fv
+        self.genuine.append(data)
+
+    def on_tcu_runs(self, runs):
+        """The pending frame goes out once the TCU has run often enough since the one before."""
+        while self.pending is not None and runs > 0:
+            action, wait = self.pending
+            if runs < wait:
+                self.pending = (action, wait - runs)
+                return
+            runs -= wait
+            if action == "forge":
+                self.forge()
+                self.pending = ("replay", TCU_RUNS_BEFORE_SENDING)
+            else:
+                self.replay()
+                self.pending = None
+
+    def on_batch(self, frames):
+        """Frames that were waiting together (this thread ran late): acted on as of the newest.
+
+        Every genuine frame updates the freshness, but only the newest is forged: a burst of
+        forgeries of older frames would reach the TCU together and say nothing more."""
+        last = max((i for i, (kind, _) in enumerate(frames) if kind == "genuine"), default=None)
+        if last is None:
+            self.on_tcu_runs(sum(1 for kind, _ in frames if kind == "run"))
+            return
+        for kind, data in frames[:last + 1]:
+            if kind == "genuine":
+                self.on_genuine(data)
+        # Whatever still waited for the TCU's runs is not sent: sent now it would supersede
+        # the new genuine frame. The counts are of frames sent.
+        self.pending = None
+        if len(self.genuine) < (CONTROL_ATTACK_AFTER_GENUINE if self.key else ATTACK_AFTER_GENUINE):
+            return
+        if self.key:
+            self.forge()
+            return
+        self.pending = ("forge", TCU_RUNS_BEFORE_SENDING)
+        self.on_tcu_runs(sum(1 for kind, _ in frames[last + 1:] if kind == "run"))
+
+    def classify(self, msg):
+        if msg.arbitration_id == TCU_SOLENOID_CMD:
+            return ("run", None)
+        if msg.arbitration_id != VEHICLE_STATUS or len(msg.data) != 12:
+            return None
+        data = bytes(msg.data)
+        if data in self.sent:
+            return None  # our own frame back from the loopback
+        return ("genuine", data)
+
     def run(self):
         try:
             while not self.stop.is_set():
                 msg = self.bus.recv(timeout=0.2)
-                if msg is None or msg.arbitration_id != VEHICLE_STATUS or len(msg.data) != 12:
-                    continue
-                data = bytes(msg.data)
-                if data in self.sent:
-                    continue  # our own frame back from the loopback
-                # The receiver's rule for the full freshness value (dct/secoc/secured_pdu.hpp).
-                fv = (self.latest_fv & ~0xFF) | data[8]
-                if fv <= self.latest_fv:
-                    fv += 256
-                self.latest_fv = fv
-                self.genuine.append(data)
-                if len(self.genuine) < 30:  # 0.3 s of an undisturbed start first
-                    continue
-                counter = ((data[1] & 0x0F) + 1) % E2E_COUNTER_MODULO
-                payload = e2e_protect(forge_payload(data), counter)
-                nxt = fv + 1
-                mac = self.cmac24(payload, nxt) if self.key else random.randbytes(3)
-                time.sleep(0.004)  # the TCU has checked the genuine frame by now (1 ms task)
-                self.send(payload + bytes([nxt & 0xFF]) + mac)
-                self.forged += 1
-                if self.key is None:
-                    time.sleep(0.003)
-                    self.send(self.genuine[-6])  # a genuine frame of 50 ms ago, byte for byte
-                    self.replayed += 1
+                frames = []
+                while msg is not None:
+                    c = self.classify(msg)
+                    if c is not None:
+                        frames.append(c)
+                    msg = self.bus.recv(timeout=0)  # everything already waiting
+                if frames:
+                    self.on_batch(frames)
         except Exception as e:  # reported by the test, never a silent thread death
             self.error = repr(e)
         finally:

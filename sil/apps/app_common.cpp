@@ -52,6 +52,22 @@ bool CheckInputFile(const std::string& program, const char* option, const std::s
   return false;
 }
 
+std::optional<secoc::KeyFile> LoadKeysOrReport(const std::string& program,
+                                               const std::string& path) {
+  std::string error;
+  auto keys = ReadKeyFile(path, error);
+  if (!keys) {
+    std::fprintf(stderr, "%s: --key-file %s\n", program.c_str(), error.c_str());
+    return std::nullopt;
+  }
+  if (!HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp}, error)) {
+    std::fprintf(stderr, "%s: --key-file %s: no key for %s\n", program.c_str(), path.c_str(),
+                 error.c_str());
+    return std::nullopt;
+  }
+  return keys;
+}
+
 std::optional<Scenario> LoadScenarioOrReport(const std::string& program, const std::string& path) {
   if (!CheckInputFile(program, "--scenario", path, kMaxScenarioBytes)) return std::nullopt;
   ScenarioResult r = LoadScenarioFile(path);

@@ -11,6 +11,7 @@
 
 #include "cli11.hpp"
 #include "dct/sil/faults.hpp"
+#include "dct/sil/keys.hpp"
 #include "dct/sil/scenario.hpp"
 
 namespace dct::sil::app {
@@ -37,6 +38,11 @@ constexpr std::uintmax_t kMaxScenarioBytes = std::uintmax_t{1} << 20U;
 // the program name) and returns empty.
 [[nodiscard]] std::optional<Scenario> LoadScenarioOrReport(const std::string& program,
                                                            const std::string& path);
+
+// Reads the --key-file (dct/sil/keys.hpp) and checks it holds a key for every node that
+// authenticates its frames (TCU, ECM, ESP), or prints what is wrong and returns empty.
+[[nodiscard]] std::optional<secoc::KeyFile> LoadKeysOrReport(const std::string& program,
+                                                             const std::string& path);
 
 // Parses every --fault spec or prints the first error and returns empty.
 [[nodiscard]] std::optional<std::vector<FaultSpec>> ParseFaultsOrReport(

@@ -45,16 +45,8 @@ int Run(int argc, char** argv) {
     return app::kExitUsage;
   }
   if (!app::RequireOption(kProgram, "--key-file", o.key_file)) return app::kExitUsage;
-  const auto keys = ReadKeyFile(o.key_file, error);
-  if (!keys) {
-    std::fprintf(stderr, "%s: --key-file %s\n", kProgram, error.c_str());
-    return app::kExitUsage;
-  }
-  if (!HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp}, error)) {
-    std::fprintf(stderr, "%s: --key-file %s: no key for %s\n", kProgram, o.key_file.c_str(),
-                 error.c_str());
-    return app::kExitUsage;
-  }
+  const auto keys = app::LoadKeysOrReport(kProgram, o.key_file);
+  if (!keys) return app::kExitUsage;
   const auto address = app::ResolveBusOrReport(kProgram, o.bus);
   if (!address) return app::kExitUsage;
   hal_host::OpenedTransport t = hal_host::OpenTransport(*address, "plant");

@@ -50,17 +50,8 @@ int Run(int argc, char** argv) {
   if (!cal) return app::kExitUsage;
   std::optional<secoc::KeyFile> keys;
   if (!o.key_file.empty()) {
-    std::string error;
-    keys = ReadKeyFile(o.key_file, error);
-    if (!keys) {
-      std::fprintf(stderr, "%s: --key-file %s\n", kProgram, error.c_str());
-      return app::kExitUsage;
-    }
-    if (!HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp}, error)) {
-      std::fprintf(stderr, "%s: --key-file %s: no key for %s\n", kProgram, o.key_file.c_str(),
-                   error.c_str());
-      return app::kExitUsage;
-    }
+    keys = app::LoadKeysOrReport(kProgram, o.key_file);
+    if (!keys) return app::kExitUsage;
   }
   if ((!o.record_path.empty() && !app::CheckOutputFile(kProgram, "--record-io", o.record_path)) ||
       (!o.metrics_path.empty() && !app::CheckOutputFile(kProgram, "--metrics", o.metrics_path))) {

@@ -261,6 +261,35 @@ TEST(Lockstep, ASilentTcuIsNamed) {
   EXPECT_EQ(link.error().find("still running"), std::string::npos) << link.error();
 }
 
+// A TCU stopped in the middle of a tick (SIGSTOP after it sent some of its frames, before
+// its SIL_ACK) answered none of the resends: it went silent, it is not stuck.
+TEST(Lockstep, ATcuStoppedMidTickWentSilent) {
+  Harness h;
+  EchoTcu tcu;
+  LockstepOptions opt;
+  opt.ack_timeout = microseconds{2'000};
+  opt.max_resends = 3;
+  LockstepPlantLink link(*h.plant_end, opt);
+  LockstepTcuLink tcu_link(*h.tcu_end);
+  bool alive = true;
+  const LockstepPlantLink::Pump pump = [&] {
+    if (alive) {
+      ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu));
+    }
+  };
+  std::vector<hal::CanFrame> answer;
+  for (std::uint64_t t = 0; t < 5; ++t) {
+    ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk);
+  }
+  alive = false;
+  hal::CanFrame part;  // one frame of the TCU's answer to tick 5, then nothing
+  part.id = can::kTcuSolenoidCmd.id;
+  part.dlc = can::kTcuSolenoidCmd.dlc;
+  ASSERT_EQ(h.tcu_end->Send(part), hal_host::Status::kOk);
+  EXPECT_EQ(link.ExchangeTick(5, SensorFrames(5), answer, pump), LinkResult::kTimeout);
+  EXPECT_NE(link.error().find("the TCU went silent at tick 5"), std::string::npos) << link.error();
+}
+
 // Loses every frame of one id once `on` is set.
 class DropAll final : public test::ForwardingTransport {
  public:

@@ -229,9 +229,12 @@ LinkResult LockstepPlantLink::ExchangeTick(std::uint64_t tick,
                                            std::vector<hal::CanFrame>& tcu_frames,
                                            const Pump& pump) {
   Clock::time_point started{};  // read only once a resend is needed
-  heard_peer_ = false;
   const LockstepCounters before = counters_;
   for (int attempt = 0;; ++attempt) {
+    // Heard since the first resend: a TCU that sent part of the tick's frames and then
+    // stopped (SIGSTOP, a crash mid-tick) answered none of the resends and went silent; one
+    // that answers resends, wrongly, is stuck.
+    if (attempt <= 1) heard_peer_ = false;
     if (!SendTick(tick, frames, attempt == 0)) return LinkResult::kTransportError;
     const Wait w = AwaitAck(tick, tcu_frames, pump);
     if (w == Wait::kError) return LinkResult::kTransportError;

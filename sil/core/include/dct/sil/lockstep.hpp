@@ -124,7 +124,7 @@ class LockstepPlantLink {
   LockstepCounters counters_;
   bool peer_seen_ = false;
   std::uint64_t peer_source_ = 0;  // the TCU's source, from its first matching SIL_ACK
-  bool heard_peer_ = false;        // a frame from the TCU arrived during this tick's attempts
+  bool heard_peer_ = false;        // a frame from the TCU arrived since the tick's first resend
   std::vector<std::pair<std::uint32_t, std::uint64_t>> lose_once_;
   IntrusionLog intrusions_;
   std::string error_;

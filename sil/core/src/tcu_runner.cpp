@@ -15,7 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::microseconds kStopPoll{50'000};
-constexpr std::uint64_t kNsPerUs = 1000;
 constexpr std::size_t kMaxFramesPerPeriod = 64;  // bounded drain per real-time period
 
 nlohmann::json CountersJson(const LockstepCounters& c) {

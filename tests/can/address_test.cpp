@@ -7,6 +7,8 @@
 #include "dct/hal_host/socketcan_transport.hpp"
 
 namespace dct::hal_host {
+
+using hal::Status;
 namespace {
 
 TEST(Address, Forms) {
@@ -83,12 +85,12 @@ TEST(Address, OpenReportsParseErrorsAndMissingInterfaces) {
 
   t = OpenTransport("socketcan:dctnosuch0");
   EXPECT_EQ(t.transport, nullptr);
-  EXPECT_TRUE(t.status == Status::kUnsupported || t.status == Status::kNoSuchInterface);
+  EXPECT_TRUE(t.status == Status::kUnavailable || t.status == Status::kNotFound);
   EXPECT_NE(t.error.find("socketcan:dctnosuch0"), std::string::npos) << t.error;
 
   t = OpenTransport("udp:239.74.163.2:43113,iface=dctnosuch0");
   EXPECT_EQ(t.transport, nullptr);
-  EXPECT_EQ(t.status, Status::kNoSuchInterface);
+  EXPECT_EQ(t.status, Status::kNotFound);
   EXPECT_NE(t.error.find("'dctnosuch0' does not exist"), std::string::npos) << t.error;
 }
 

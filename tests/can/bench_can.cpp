@@ -17,6 +17,8 @@
 #include "support/netns.hpp"
 
 namespace dct::hal_host {
+
+using hal::Status;
 namespace {
 
 using std::chrono::microseconds;

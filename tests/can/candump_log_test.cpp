@@ -11,6 +11,8 @@
 #include "dct/hal_host/candump_log.hpp"
 
 namespace dct::hal_host {
+
+using hal::Status;
 namespace {
 
 hal::CanFrame Frame(std::uint32_t id, std::initializer_list<std::uint8_t> data) {
@@ -118,10 +120,10 @@ TEST(CandumpLog, WriterAndFileReader) {
   a.timestamp_us = 1000;
   ASSERT_EQ(w.Write(a), Status::kOk);
   ASSERT_EQ(w.Write(Frame(0x6F0, {0, 0, 9}), 2000), Status::kOk);
-  EXPECT_EQ(w.Write(Frame(0x800, {}), 3000), Status::kInvalidFrame);
+  EXPECT_EQ(w.Write(Frame(0x800, {}), 3000), Status::kInvalidArgument);
   EXPECT_EQ(w.lines_written(), 2U);
   ASSERT_EQ(w.Close(), Status::kOk);
-  EXPECT_EQ(w.Write(a), Status::kClosed);
+  EXPECT_EQ(w.Write(a), Status::kFailedPrecondition);
 
   const CandumpFile file = ReadCandumpFile(path);
   ASSERT_TRUE(file.ok) << file.error;
@@ -139,7 +141,7 @@ TEST(CandumpLog, WriterAndFileReader) {
   EXPECT_FALSE(missing.ok);
   EXPECT_NE(missing.error.find("cannot open"), std::string::npos);
   CandumpWriter nowhere;
-  EXPECT_EQ(nowhere.Open("/nonexistent/dir/x.log", "vcan0"), Status::kIoError);
+  EXPECT_EQ(nowhere.Open("/nonexistent/dir/x.log", "vcan0"), Status::kUnavailable);
   EXPECT_EQ(nowhere.Open(path, "two words"), Status::kInvalidArgument);
   std::remove(path.c_str());
   rmdir(folder.c_str());

@@ -10,6 +10,8 @@
 #include "dct/hal_host/inproc_bus.hpp"
 
 namespace dct::hal_host {
+
+using hal::Status;
 namespace {
 
 using std::chrono::microseconds;
@@ -60,7 +62,7 @@ TEST(InprocBus, OverflowIsCountedAndLosesTheNewestFrames) {
     ASSERT_EQ(rx->TryReceive(f), Status::kOk);
     EXPECT_EQ(f.data[0], i);
   }
-  EXPECT_EQ(rx->TryReceive(f), Status::kTimeout);
+  EXPECT_EQ(rx->TryReceive(f), Status::kNotFound);
 }
 
 TEST(InprocBus, AcceptanceFilters) {
@@ -90,13 +92,13 @@ TEST(InprocBus, RejectsMalformedFrames) {
   auto tx = bus->Connect("tx");
   auto rx = bus->Connect("rx");
   hal::CanFrame f = Frame(0x800);
-  EXPECT_EQ(tx->Send(f), Status::kInvalidFrame);
+  EXPECT_EQ(tx->Send(f), Status::kInvalidArgument);
   f = Frame(0x100);
   f.dlc = 9;
-  EXPECT_EQ(tx->Send(f), Status::kInvalidFrame);
+  EXPECT_EQ(tx->Send(f), Status::kInvalidArgument);
   EXPECT_NE(tx->last_error().find("dlc 9"), std::string::npos) << tx->last_error();
   EXPECT_EQ(tx->stats().sent, 0U);
-  EXPECT_EQ(rx->TryReceive(f), Status::kTimeout);
+  EXPECT_EQ(rx->TryReceive(f), Status::kNotFound);
 }
 
 TEST(InprocBus, BlockingReceiveTimesOutAndWakesAcrossThreads) {
@@ -105,7 +107,7 @@ TEST(InprocBus, BlockingReceiveTimesOutAndWakesAcrossThreads) {
   auto rx = bus->Connect("rx");
   hal::CanFrame f;
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(rx->Receive(f, microseconds{20'000}), Status::kTimeout);
+  EXPECT_EQ(rx->Receive(f, microseconds{20'000}), Status::kNotFound);
   EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds{19});
   std::thread sender([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds{5});
@@ -125,7 +127,7 @@ TEST(InprocBus, NamedBusesAreSharedByNameAndIsolatedFromEachOther) {
   ASSERT_EQ(p.transport->Send(Frame(0x100)), Status::kOk);
   hal::CanFrame f;
   EXPECT_EQ(t.transport->TryReceive(f), Status::kOk);
-  EXPECT_EQ(other.transport->TryReceive(f), Status::kTimeout);
+  EXPECT_EQ(other.transport->TryReceive(f), Status::kNotFound);
 }
 
 }  // namespace

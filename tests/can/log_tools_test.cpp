@@ -13,6 +13,8 @@
 #include "support/child_process.hpp"
 
 namespace dct::hal_host {
+
+using hal::Status;
 namespace {
 
 using std::chrono::milliseconds;

@@ -14,6 +14,8 @@
 #include "dct/hal_host/socketcan_transport.hpp"
 
 namespace dct::hal_host {
+
+using hal::Status;
 namespace {
 
 using std::chrono::microseconds;
@@ -68,12 +70,12 @@ std::vector<hal::CanFrame> Drain(CanTransport& t, microseconds quiet = microseco
 TEST(SocketCan, OpenErrorsAreClear) {
   SocketCanTransport t("dctnosuch9");
   if (!SocketCanAvailable()) {
-    EXPECT_EQ(t.open_status(), Status::kUnsupported);
+    EXPECT_EQ(t.open_status(), Status::kUnavailable);
     EXPECT_NE(t.last_error().find("no SocketCAN"), std::string::npos) << t.last_error();
     EXPECT_NE(t.last_error().find("Address family not supported"), std::string::npos)
         << t.last_error();
   } else {
-    EXPECT_EQ(t.open_status(), Status::kNoSuchInterface);
+    EXPECT_EQ(t.open_status(), Status::kNotFound);
     EXPECT_NE(t.last_error().find("'dctnosuch9' does not exist"), std::string::npos)
         << t.last_error();
   }
@@ -88,7 +90,7 @@ TEST(SocketCan, OpenErrorsAreClear) {
 TEST(SocketCan, NotACanInterface) {
   SKIP_WITHOUT_SOCKETCAN();
   SocketCanTransport t("lo");
-  EXPECT_EQ(t.open_status(), Status::kNoSuchInterface);
+  EXPECT_EQ(t.open_status(), Status::kNotFound);
   EXPECT_NE(t.last_error().find("not a CAN interface"), std::string::npos) << t.last_error();
 }
 
@@ -126,8 +128,8 @@ TEST(SocketCan, NonBlockingPollAndTimeout) {
   (void)Drain(t, microseconds{20'000});
   hal::CanFrame f;
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(t.TryReceive(f), Status::kTimeout);
-  EXPECT_EQ(t.Receive(f, microseconds{30'000}), Status::kTimeout);
+  EXPECT_EQ(t.TryReceive(f), Status::kNotFound);
+  EXPECT_EQ(t.Receive(f, microseconds{30'000}), Status::kNotFound);
   const auto waited = std::chrono::steady_clock::now() - t0;
   EXPECT_GE(waited, std::chrono::milliseconds{29});  // it waited; no upper bound (TCG in the VM)
 }
@@ -188,10 +190,10 @@ TEST(SocketCan, RejectsMalformedFramesWithoutSending) {
   ASSERT_EQ(rx.open_status(), Status::kOk) << rx.last_error();
   (void)Drain(rx, microseconds{20'000});
   hal::CanFrame f = Frame(0x800, {1});
-  EXPECT_EQ(tx.Send(f), Status::kInvalidFrame);
+  EXPECT_EQ(tx.Send(f), Status::kInvalidArgument);
   f = Frame(0x100, {1});
   f.dlc = 9;
-  EXPECT_EQ(tx.Send(f), Status::kInvalidFrame);
+  EXPECT_EQ(tx.Send(f), Status::kInvalidArgument);
   EXPECT_TRUE(Drain(rx, microseconds{30'000}).empty());
 }
 

@@ -21,6 +21,8 @@
 #include "support/netns.hpp"
 
 namespace dct::hal_host {
+
+using hal::Status;
 namespace {
 
 using std::chrono::milliseconds;
@@ -281,7 +283,7 @@ print(len(junk), flush=True)
   EXPECT_EQ(udp.stats().junk, junk_sent);
   EXPECT_EQ(udp.stats().received, 1U);
   EXPECT_EQ(udp.stats().errors, 0U);
-  EXPECT_EQ(udp.TryReceive(f), Status::kTimeout);
+  EXPECT_EQ(udp.TryReceive(f), Status::kNotFound);
   EXPECT_EQ(peer.Wait(kPeerTimeout), 0);
 }
 
@@ -302,7 +304,7 @@ TEST_F(UdpPythonTest, TwoOfOurTransportsSeeEachOtherButNotThemselves) {
   while (b.Receive(f, std::chrono::microseconds{300'000}) == Status::kOk) ids.push_back(f.id);
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{0x100, 0x102, 0x104, 0x106, 0x108}));
   EXPECT_EQ(b.stats().filtered, 5U);
-  EXPECT_EQ(a.Receive(f, std::chrono::microseconds{100'000}), Status::kTimeout);
+  EXPECT_EQ(a.Receive(f, std::chrono::microseconds{100'000}), Status::kNotFound);
   EXPECT_EQ(a.stats().own, 10U);  // its own ten, looped back and dropped by source port
   EXPECT_EQ(a.stats().received, 0U);
 }

@@ -14,11 +14,11 @@ class ForwardingTransport : public hal_host::CanTransport {
  public:
   explicit ForwardingTransport(hal_host::CanTransport& inner) : inner_(inner) {}
 
-  hal_host::Status Send(const hal::CanFrame& frame) override { return inner_.Send(frame); }
-  hal_host::Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) override {
+  hal::Status Send(const hal::CanFrame& frame) override { return inner_.Send(frame); }
+  hal::Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) override {
     return inner_.Receive(out, timeout);
   }
-  hal_host::Status SetFilters(std::span<const hal_host::AcceptanceFilter> filters) override {
+  hal::Status SetFilters(std::span<const hal_host::AcceptanceFilter> filters) override {
     return inner_.SetFilters(filters);
   }
   const hal_host::TransportStats& stats() const override { return inner_.stats(); }

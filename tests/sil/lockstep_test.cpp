@@ -42,8 +42,8 @@ class LossyTransport final : public test::ForwardingTransport {
  public:
   LossyTransport(hal_host::CanTransport& inner, std::uint32_t id, int nth)
       : ForwardingTransport(inner), id_(id), nth_(nth) {}
-  hal_host::Status Send(const hal::CanFrame& f) override {
-    if (f.id == id_ && seen_++ == nth_) return hal_host::Status::kOk;  // lost on the wire
+  hal::Status Send(const hal::CanFrame& f) override {
+    if (f.id == id_ && seen_++ == nth_) return hal::Status::kOk;  // lost on the wire
     return inner_.Send(f);
   }
 
@@ -213,12 +213,12 @@ TEST(Lockstep, FramesOfAnotherSenderAreCountedAndKeptForTheLog) {
   for (std::uint64_t t = 0; t < 20; ++t) {
     if (t == 5) {
       hal::CanFrame forged = SensorFrames(t).front();  // PT_CLUTCH_FAST, the plant's id
-      ASSERT_EQ(intruder->Send(forged), hal_host::Status::kOk);
-      ASSERT_EQ(intruder->Send(MakeAck(t + 1000, 0)), hal_host::Status::kOk);
+      ASSERT_EQ(intruder->Send(forged), hal::Status::kOk);
+      ASSERT_EQ(intruder->Send(MakeAck(t + 1000, 0)), hal::Status::kOk);
       hal::CanFrame unknown;
       unknown.id = 0x555;
       unknown.dlc = 1;
-      ASSERT_EQ(intruder->Send(unknown), hal_host::Status::kOk);
+      ASSERT_EQ(intruder->Send(unknown), hal::Status::kOk);
     }
     ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk) << link.error();
     logged += link.intrusions().TakeTickFrames().size();
@@ -285,7 +285,7 @@ TEST(Lockstep, ATcuStoppedMidTickWentSilent) {
   hal::CanFrame part;  // one frame of the TCU's answer to tick 5, then nothing
   part.id = can::kTcuSolenoidCmd.id;
   part.dlc = can::kTcuSolenoidCmd.dlc;
-  ASSERT_EQ(h.tcu_end->Send(part), hal_host::Status::kOk);
+  ASSERT_EQ(h.tcu_end->Send(part), hal::Status::kOk);
   EXPECT_EQ(link.ExchangeTick(5, SensorFrames(5), answer, pump), LinkResult::kTimeout);
   EXPECT_NE(link.error().find("the TCU went silent at tick 5"), std::string::npos) << link.error();
 }
@@ -294,8 +294,8 @@ TEST(Lockstep, ATcuStoppedMidTickWentSilent) {
 class DropAll final : public test::ForwardingTransport {
  public:
   DropAll(hal_host::CanTransport& inner, std::uint32_t id) : ForwardingTransport(inner), id_(id) {}
-  hal_host::Status Send(const hal::CanFrame& f) override {
-    return on && f.id == id_ ? hal_host::Status::kOk : inner_.Send(f);
+  hal::Status Send(const hal::CanFrame& f) override {
+    return on && f.id == id_ ? hal::Status::kOk : inner_.Send(f);
   }
   bool on = false;
 

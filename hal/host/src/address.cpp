@@ -10,6 +10,8 @@
 
 namespace dct::hal_host {
 
+using hal::Status;
+
 namespace {
 
 constexpr std::string_view kSyntax =

@@ -7,6 +7,8 @@
 
 namespace dct::hal_host {
 
+using hal::Status;
+
 namespace {
 
 constexpr std::uint64_t kMicrosPerSecond = 1'000'000;
@@ -191,7 +193,7 @@ Status CandumpWriter::Open(const std::string& path, std::string iface) {
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) {
     error_ = path + ": cannot create: " + std::strerror(errno);
-    return Status::kIoError;
+    return Status::kUnavailable;
   }
   path_ = path;
   iface_ = std::move(iface);
@@ -202,18 +204,18 @@ Status CandumpWriter::Open(const std::string& path, std::string iface) {
 Status CandumpWriter::Write(const hal::CanFrame& frame, std::uint64_t timestamp_us) {
   if (file_ == nullptr) {
     error_ = "candump log is not open";
-    return Status::kClosed;
+    return Status::kFailedPrecondition;
   }
   if (!hal::IsWellFormed(frame)) {
     error_ = "frame id " + std::to_string(frame.id) + " dlc " + std::to_string(frame.dlc) +
              " is not a classic 11-bit CAN frame";
-    return Status::kInvalidFrame;
+    return Status::kInvalidArgument;
   }
   std::string line = FormatCandumpLine(timestamp_us, iface_, frame);
   line += '\n';
   if (std::fwrite(line.data(), 1, line.size(), file_) != line.size()) {
     error_ = path_ + ": write failed: " + std::strerror(errno);
-    return Status::kIoError;
+    return Status::kUnavailable;
   }
   ++lines_;
   return Status::kOk;
@@ -222,7 +224,7 @@ Status CandumpWriter::Write(const hal::CanFrame& frame, std::uint64_t timestamp_
 Status CandumpWriter::Flush() {
   if (file_ != nullptr && std::fflush(file_) != 0) {
     error_ = path_ + ": flush failed: " + std::strerror(errno);
-    return Status::kIoError;
+    return Status::kUnavailable;
   }
   return Status::kOk;
 }
@@ -233,7 +235,7 @@ Status CandumpWriter::Close() {
   file_ = nullptr;
   if (!ok) {
     error_ = path_ + ": close failed: " + std::strerror(errno);
-    return Status::kIoError;
+    return Status::kUnavailable;
   }
   return Status::kOk;
 }

@@ -73,31 +73,31 @@ inline constexpr int kMaxSkipsPastDeadline = 256;
 
 // The socket backends' receive loop. read_one(skipped) reads one queued item without
 // blocking: kOk with skipped == false is a frame for the caller, kOk with skipped == true was
-// dropped, kTimeout means nothing is queued, anything else is an error and is returned. Waits
-// on fd for more until the deadline. A ppoll failure returns kIoError with wait_errno set.
+// dropped, kNotFound means nothing is queued, anything else is an error and is returned. Waits
+// on fd for more until the deadline. A ppoll failure returns kUnavailable with wait_errno set.
 template <typename ReadOne>
-Status ReceiveUntilDeadline(int fd, std::chrono::microseconds timeout, ReadOne&& read_one,
-                            int& wait_errno) {
+hal::Status ReceiveUntilDeadline(int fd, std::chrono::microseconds timeout, ReadOne&& read_one,
+                                 int& wait_errno) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point deadline = Clock::now() + timeout;
   int skipped_count = 0;
   for (;;) {
     bool skipped = false;
-    const Status s = read_one(skipped);
-    if (s == Status::kOk && !skipped) return Status::kOk;
-    if (s == Status::kOk) {  // the next may be queued already
+    const hal::Status s = read_one(skipped);
+    if (s == hal::Status::kOk && !skipped) return hal::Status::kOk;
+    if (s == hal::Status::kOk) {  // the next may be queued already
       if (++skipped_count >= kMaxSkipsPastDeadline && Clock::now() >= deadline) {
-        return Status::kTimeout;
+        return hal::Status::kNotFound;
       }
       continue;
     }
-    if (s != Status::kTimeout) return s;
+    if (s != hal::Status::kNotFound) return s;
     const auto left =
         std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
-    if (left.count() <= 0) return Status::kTimeout;
+    if (left.count() <= 0) return hal::Status::kNotFound;
     const WaitResult w = WaitReadable(fd, left, wait_errno);
-    if (w == WaitResult::kTimeout) return Status::kTimeout;
-    if (w == WaitResult::kError) return Status::kIoError;
+    if (w == WaitResult::kTimeout) return hal::Status::kNotFound;
+    if (w == WaitResult::kError) return hal::Status::kUnavailable;
   }
 }
 

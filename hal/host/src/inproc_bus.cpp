@@ -5,6 +5,8 @@
 
 namespace dct::hal_host {
 
+using hal::Status;
+
 std::shared_ptr<InprocBus> InprocBus::Create() {
   return std::shared_ptr<InprocBus>(new InprocBus());
 }
@@ -101,7 +103,7 @@ InprocEndpoint::~InprocEndpoint() {
 
 Status InprocEndpoint::Send(const hal::CanFrame& frame) {
   if (!IsSendable(frame)) {
-    return Fail(Status::kInvalidFrame,
+    return Fail(Status::kInvalidArgument,
                 "frame id " + std::to_string(frame.id) + " dlc " + std::to_string(frame.dlc) +
                     " is not an 11-bit CAN frame (classic 0..8 bytes, FD 0..8, 12 or 16)");
   }
@@ -111,7 +113,7 @@ Status InprocEndpoint::Send(const hal::CanFrame& frame) {
 }
 
 Status InprocEndpoint::Receive(hal::CanFrame& out, std::chrono::microseconds timeout) {
-  if (!bus_->Pop(port_, out, timeout)) return Status::kTimeout;
+  if (!bus_->Pop(port_, out, timeout)) return Status::kNotFound;
   ++stats_.received;
   return Status::kOk;
 }

@@ -16,6 +16,8 @@
 
 namespace dct::hal_host {
 
+using hal::Status;
+
 namespace {
 
 // A full transmit queue (ENOBUFS/EAGAIN) is retried this often, this far apart, before the
@@ -57,24 +59,24 @@ Status SocketCanTransport::Open() {
   fd_ = OpenRawSocket(err);
   if (fd_ < 0) {
     if (err == EAFNOSUPPORT) {
-      return Fail(Status::kUnsupported,
+      return Fail(Status::kUnavailable,
                   "this kernel has no SocketCAN (socket(PF_CAN, SOCK_RAW, CAN_RAW): " +
                       std::string(std::strerror(err)) +
                       "); load the can and can-raw modules, or use the udp transport");
     }
-    return FailErrno(Status::kIoError, "socket(PF_CAN, SOCK_RAW, CAN_RAW)", err);
+    return FailErrno(Status::kUnavailable, "socket(PF_CAN, SOCK_RAW, CAN_RAW)", err);
   }
   const unsigned index = if_nametoindex(interface_.c_str());
   if (index == 0) {
     close(fd_);
     fd_ = -1;
-    return Fail(Status::kNoSuchInterface,
+    return Fail(Status::kNotFound,
                 "CAN interface '" + interface_ + "' does not exist (create it: ip link add dev " +
                     interface_ + " type vcan && ip link set up " + interface_ + ")");
   }
   const int on = 1;
   if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0) {
-    return FailErrno(Status::kIoError, "setsockopt(SO_TIMESTAMP)", errno);
+    return FailErrno(Status::kUnavailable, "setsockopt(SO_TIMESTAMP)", errno);
   }
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
@@ -84,24 +86,24 @@ Status SocketCanTransport::Open() {
     close(fd_);
     fd_ = -1;
     if (bind_err == ENODEV) {
-      return Fail(Status::kNoSuchInterface, "'" + interface_ + "' is not a CAN interface");
+      return Fail(Status::kNotFound, "'" + interface_ + "' is not a CAN interface");
     }
-    return FailErrno(Status::kIoError, "bind to '" + interface_ + "'", bind_err);
+    return FailErrno(Status::kUnavailable, "bind to '" + interface_ + "'", bind_err);
   }
   // CAN FD frames too (the secured vehicle frames, docs/secoc.md); the kernel then hands
   // classic frames as CAN_MTU and FD frames as CANFD_MTU bytes.
   if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0) {
-    return FailErrno(Status::kUnsupported, "setsockopt(CAN_RAW_FD_FRAMES)", errno);
+    return FailErrno(Status::kUnavailable, "setsockopt(CAN_RAW_FD_FRAMES)", errno);
   }
   return Status::kOk;
 }
 
 Status SocketCanTransport::Send(const hal::CanFrame& frame) {
-  if (fd_ < 0) return Fail(open_status_, "not open");
+  if (fd_ < 0) return Fail(Status::kFailedPrecondition, "not open");
   if (!IsSendable(frame)) {
-    return Fail(Status::kInvalidFrame, "frame id " + std::to_string(frame.id) + " dlc " +
-                                           std::to_string(frame.dlc) +
-                                           " is not an 11-bit CAN frame");
+    return Fail(Status::kInvalidArgument, "frame id " + std::to_string(frame.id) + " dlc " +
+                                              std::to_string(frame.dlc) +
+                                              " is not an 11-bit CAN frame");
   }
   // A classic frame is a can_frame (CAN_MTU), an FD frame a canfd_frame (CANFD_MTU) sent
   // with bit-rate switching.
@@ -117,20 +119,20 @@ Status SocketCanTransport::Send(const hal::CanFrame& frame) {
       ++stats_.sent;
       return Status::kOk;
     }
-    if (n >= 0) return Fail(Status::kIoError, "short write to " + interface_);
+    if (n >= 0) return Fail(Status::kUnavailable, "short write to " + interface_);
     if (errno == EINTR) continue;
     if (frame.fd && errno == EINVAL) {
-      return Fail(Status::kUnsupported,
+      return Fail(Status::kInvalidArgument,
                   "CAN FD frame id " + std::to_string(frame.id) + ": '" + interface_ +
                       "' takes classic frames only (its MTU is 16; for CAN FD: ip link set " +
                       interface_ + " mtu 72)");
     }
     if (errno != ENOBUFS && errno != EAGAIN) {
-      return FailErrno(Status::kIoError, "write to " + interface_, errno);
+      return FailErrno(Status::kUnavailable, "write to " + interface_, errno);
     }
     std::this_thread::sleep_for(kSendRetryPause);
   }
-  return Fail(Status::kIoError, "transmit queue of " + interface_ + " stayed full");
+  return Fail(Status::kUnavailable, "transmit queue of " + interface_ + " stayed full");
 }
 
 Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
@@ -145,8 +147,8 @@ Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
   msg.msg_controllen = sizeof control;
   const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
   if (n < 0) {
-    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Status::kTimeout;
-    return FailErrno(Status::kIoError, "recvmsg on " + interface_, errno);
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Status::kNotFound;
+    return FailErrno(Status::kUnavailable, "recvmsg on " + interface_, errno);
   }
   skipped = true;
   const bool classic = n == static_cast<ssize_t>(CAN_MTU);
@@ -172,12 +174,12 @@ Status SocketCanTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
 }
 
 Status SocketCanTransport::Receive(hal::CanFrame& out, std::chrono::microseconds timeout) {
-  if (fd_ < 0) return Fail(open_status_, "not open");
+  if (fd_ < 0) return Fail(Status::kFailedPrecondition, "not open");
   int wait_errno = 0;
   const Status s = detail::ReceiveUntilDeadline(
       fd_, timeout, [&](bool& skipped) { return ReadOne(out, skipped); }, wait_errno);
   if (s == Status::kOk) ++stats_.received;
-  if (wait_errno != 0) return FailErrno(Status::kIoError, "ppoll", wait_errno);
+  if (wait_errno != 0) return FailErrno(Status::kUnavailable, "ppoll", wait_errno);
   return s;
 }
 
@@ -193,7 +195,7 @@ Status SocketCanTransport::SetFilters(std::span<const AcceptanceFilter> filters)
   }
   if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, k.data(),
                  static_cast<socklen_t>(k.size() * sizeof(can_filter))) != 0) {
-    return FailErrno(Status::kIoError, "setsockopt(CAN_RAW_FILTER)", errno);
+    return FailErrno(Status::kUnavailable, "setsockopt(CAN_RAW_FILTER)", errno);
   }
   return Status::kOk;
 }

@@ -4,32 +4,12 @@
 
 namespace dct::hal_host {
 
+using hal::Status;
+
 namespace {
 // CAN_RAW_FILTER accepts up to 512 filters; the bench never needs more than a few.
 constexpr std::size_t kMaxFilters = 64;
 }  // namespace
-
-const char* ToString(Status status) {
-  switch (status) {
-    case Status::kOk:
-      return "ok";
-    case Status::kTimeout:
-      return "timeout";
-    case Status::kInvalidFrame:
-      return "invalid frame";
-    case Status::kInvalidArgument:
-      return "invalid argument";
-    case Status::kUnsupported:
-      return "unsupported";
-    case Status::kNoSuchInterface:
-      return "no such interface";
-    case Status::kIoError:
-      return "I/O error";
-    case Status::kClosed:
-      return "closed";
-  }
-  return "unknown status";
-}
 
 bool Accepts(std::span<const AcceptanceFilter> filters, std::uint32_t id) {
   if (filters.empty()) return true;
@@ -58,7 +38,7 @@ Status TransportBase::SetFilters(std::span<const AcceptanceFilter> filters) {
 
 Status TransportBase::Fail(Status status, std::string message) {
   last_error_ = name_ + ": " + std::move(message);
-  if (status != Status::kInvalidArgument && status != Status::kInvalidFrame) ++stats_.errors;
+  if (status != Status::kInvalidArgument && status != Status::kInvalidArgument) ++stats_.errors;
   return status;
 }
 

@@ -15,6 +15,8 @@
 
 namespace dct::hal_host {
 
+using hal::Status;
+
 namespace {
 
 // Asked for, not guaranteed: the kernel caps it at net.core.rmem_max. Bursts of a lockstep
@@ -50,8 +52,7 @@ Status UdpTransport::Open() {
   }
   const unsigned ifindex = if_nametoindex(options_.interface.c_str());
   if (ifindex == 0) {
-    return Fail(Status::kNoSuchInterface,
-                "network interface '" + options_.interface + "' does not exist");
+    return Fail(Status::kNotFound, "network interface '" + options_.interface + "' does not exist");
   }
   ip_mreqn mreq{};
   mreq.imr_multiaddr = group;
@@ -63,11 +64,11 @@ Status UdpTransport::Open() {
   // Receive socket: shares the port with every other bus member (python-can binds ""),
   // bound to the group so other groups on the port are not delivered.
   recv_fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (recv_fd_ < 0) return FailErrno(Status::kIoError, "socket(AF_INET, SOCK_DGRAM)", errno);
+  if (recv_fd_ < 0) return FailErrno(Status::kUnavailable, "socket(AF_INET, SOCK_DGRAM)", errno);
   if (setsockopt(recv_fd_, SOL_SOCKET, SO_REUSEADDR, &on, sizeof on) != 0 ||
       setsockopt(recv_fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0 ||
       setsockopt(recv_fd_, IPPROTO_IP, IP_MULTICAST_ALL, &off, sizeof off) != 0) {
-    return FailErrno(Status::kIoError, "setsockopt on the receive socket", errno);
+    return FailErrno(Status::kUnavailable, "setsockopt on the receive socket", errno);
   }
   // Best effort: a smaller buffer still works, it only loses unpaced bursts sooner.
   (void)setsockopt(recv_fd_, SOL_SOCKET, SO_RCVBUF, &kReceiveBufferBytes,
@@ -77,12 +78,12 @@ Status UdpTransport::Open() {
   bind_addr.sin_port = htons(options_.port);
   bind_addr.sin_addr = group;
   if (bind(recv_fd_, reinterpret_cast<const sockaddr*>(&bind_addr), sizeof bind_addr) != 0) {
-    return FailErrno(Status::kIoError,
+    return FailErrno(Status::kUnavailable,
                      "bind " + options_.group + ":" + std::to_string(options_.port), errno);
   }
   if (setsockopt(recv_fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) {
     const int err = errno;
-    return FailErrno(Status::kIoError,
+    return FailErrno(Status::kUnavailable,
                      "joining " + options_.group + " on " + options_.interface +
                          (err == ENODEV ? " (no multicast route: ip route add 224.0.0.0/4 dev " +
                                               options_.interface + ")"
@@ -92,33 +93,33 @@ Status UdpTransport::Open() {
 
   // Send socket: its own ephemeral port identifies our datagrams when they loop back.
   send_fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (send_fd_ < 0) return FailErrno(Status::kIoError, "socket(AF_INET, SOCK_DGRAM)", errno);
+  if (send_fd_ < 0) return FailErrno(Status::kUnavailable, "socket(AF_INET, SOCK_DGRAM)", errno);
   const unsigned char ttl = static_cast<unsigned char>(options_.ttl);
   const unsigned char loop = 1;
   if (setsockopt(send_fd_, IPPROTO_IP, IP_MULTICAST_IF, &mreq, sizeof mreq) != 0 ||
       setsockopt(send_fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl) != 0 ||
       setsockopt(send_fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop) != 0) {
-    return FailErrno(Status::kIoError, "setsockopt on the send socket", errno);
+    return FailErrno(Status::kUnavailable, "setsockopt on the send socket", errno);
   }
   sockaddr_in any{};
   any.sin_family = AF_INET;
   any.sin_addr.s_addr = htonl(INADDR_ANY);
   if (bind(send_fd_, reinterpret_cast<const sockaddr*>(&any), sizeof any) != 0) {
-    return FailErrno(Status::kIoError, "bind the send socket", errno);
+    return FailErrno(Status::kUnavailable, "bind the send socket", errno);
   }
   sockaddr_in local{};
   socklen_t local_len = sizeof local;
   if (getsockname(send_fd_, reinterpret_cast<sockaddr*>(&local), &local_len) != 0) {
-    return FailErrno(Status::kIoError, "getsockname", errno);
+    return FailErrno(Status::kUnavailable, "getsockname", errno);
   }
   send_port_ = ntohs(local.sin_port);
   return Status::kOk;
 }
 
 Status UdpTransport::Send(const hal::CanFrame& frame) {
-  if (send_fd_ < 0) return Fail(open_status_, "not open");
+  if (send_fd_ < 0) return Fail(Status::kFailedPrecondition, "not open");
   if (!IsSendable(frame)) {
-    return Fail(Status::kInvalidFrame,
+    return Fail(Status::kInvalidArgument,
                 "frame id " + std::to_string(frame.id) + " dlc " + std::to_string(frame.dlc) +
                     " is not an 11-bit CAN frame (classic 0..8 bytes, FD 0..8, 12 or 16)");
   }
@@ -133,7 +134,7 @@ Status UdpTransport::Send(const hal::CanFrame& frame) {
         sendto(send_fd_, d.bytes, d.size, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
     if (n == static_cast<ssize_t>(d.size)) break;
     if (n < 0 && errno == EINTR) continue;
-    return FailErrno(Status::kIoError, "sendto " + options_.group, n < 0 ? errno : EMSGSIZE);
+    return FailErrno(Status::kUnavailable, "sendto " + options_.group, n < 0 ? errno : EMSGSIZE);
   }
   ++stats_.sent;
   return Status::kOk;
@@ -154,8 +155,8 @@ Status UdpTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
   msg.msg_controllen = sizeof control;
   const ssize_t n = recvmsg(recv_fd_, &msg, MSG_DONTWAIT);
   if (n < 0) {
-    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Status::kTimeout;
-    return FailErrno(Status::kIoError, "recvmsg", errno);
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Status::kNotFound;
+    return FailErrno(Status::kUnavailable, "recvmsg", errno);
   }
   skipped = true;
   if (ntohs(from.sin_port) == send_port_) {
@@ -184,12 +185,12 @@ Status UdpTransport::ReadOne(hal::CanFrame& out, bool& skipped) {
 }
 
 Status UdpTransport::Receive(hal::CanFrame& out, std::chrono::microseconds timeout) {
-  if (recv_fd_ < 0) return Fail(open_status_, "not open");
+  if (recv_fd_ < 0) return Fail(Status::kFailedPrecondition, "not open");
   int wait_errno = 0;
   const Status s = detail::ReceiveUntilDeadline(
       recv_fd_, timeout, [&](bool& skipped) { return ReadOne(out, skipped); }, wait_errno);
   if (s == Status::kOk) ++stats_.received;
-  if (wait_errno != 0) return FailErrno(Status::kIoError, "ppoll", wait_errno);
+  if (wait_errno != 0) return FailErrno(Status::kUnavailable, "ppoll", wait_errno);
   return s;
 }
 

@@ -124,13 +124,13 @@ bool LockstepPlantLink::SendTick(std::uint64_t tick, std::span<const hal::CanFra
       ++counters_.injected_losses;
       continue;
     }
-    if (bus_.Send(f) != hal_host::Status::kOk) {
+    if (bus_.Send(f) != hal::Status::kOk) {
       error_ = "lockstep: sending frame " + HexId(f.id) + " of tick " + std::to_string(tick) +
                " failed: " + bus_.last_error();
       return false;
     }
   }
-  if (bus_.Send(MakeSync(tick, frames.size())) != hal_host::Status::kOk) {
+  if (bus_.Send(MakeSync(tick, frames.size())) != hal::Status::kOk) {
     error_ = "lockstep: sending SIL_SYNC of tick " + std::to_string(tick) +
              " failed: " + bus_.last_error();
     return false;
@@ -148,10 +148,10 @@ LockstepPlantLink::Wait LockstepPlantLink::AwaitAck(std::uint64_t tick,
   tcu_frames.clear();
   for (;;) {
     hal::CanFrame f;
-    hal_host::Status st;
+    hal::Status st;
     if (pump) {
       st = bus_.TryReceive(f);
-      if (st == hal_host::Status::kTimeout) {
+      if (st == hal::Status::kNotFound) {
         if (idle_pumps++ >= kIdlePumpsBeforeResend) return Wait::kResend;
         pump();
         continue;
@@ -160,9 +160,9 @@ LockstepPlantLink::Wait LockstepPlantLink::AwaitAck(std::uint64_t tick,
       const auto now = Clock::now();
       if (now >= deadline) return Wait::kResend;
       st = bus_.Receive(f, std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
-      if (st == hal_host::Status::kTimeout) continue;
+      if (st == hal::Status::kNotFound) continue;
     }
-    if (st != hal_host::Status::kOk) {
+    if (st != hal::Status::kOk) {
       error_ =
           "lockstep: receive failed at tick " + std::to_string(tick) + ": " + bus_.last_error();
       return Wait::kError;
@@ -325,9 +325,9 @@ LinkResult LockstepTcuLink::WaitTick(std::vector<hal::CanFrame>& frames,
     const auto left = now >= deadline
                           ? std::chrono::microseconds{0}
                           : std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
-    const hal_host::Status st = bus_.Receive(f, left);
-    if (st == hal_host::Status::kTimeout) return LinkResult::kTimeout;
-    if (st != hal_host::Status::kOk) {
+    const hal::Status st = bus_.Receive(f, left);
+    if (st == hal::Status::kNotFound) return LinkResult::kTimeout;
+    if (st != hal::Status::kOk) {
       error_ = "lockstep: receive failed: " + bus_.last_error();
       return LinkResult::kTransportError;
     }
@@ -378,7 +378,7 @@ void LockstepTcuLink::Intrude(const char* what, const hal::CanFrame& f) {
 
 bool LockstepTcuLink::SendAnswer() {
   for (const hal::CanFrame& f : answer_) {
-    if (bus_.Send(f) != hal_host::Status::kOk) {
+    if (bus_.Send(f) != hal::Status::kOk) {
       error_ = "lockstep: sending the answer to tick " + std::to_string(current_) +
                " failed: " + bus_.last_error();
       return false;
@@ -395,7 +395,7 @@ LinkResult LockstepTcuLink::CompleteTick(std::span<const hal::CanFrame> outputs)
       continue;
     }
     ++counters_.diagnostic_frames;  // once, never part of a resent answer
-    if (bus_.Send(f) != hal_host::Status::kOk) {
+    if (bus_.Send(f) != hal::Status::kOk) {
       error_ = "lockstep: sending a diagnostic response in tick " + std::to_string(current_) +
                " failed: " + bus_.last_error();
       return LinkResult::kTransportError;

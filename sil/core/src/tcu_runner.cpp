@@ -196,11 +196,11 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
   hal::CanFrame f;
   bool started = false;
   while (!stop.load() && !started) {
-    const hal_host::Status st = bus.Receive(f, kStopPoll);
-    if (st == hal_host::Status::kOk) {
+    const hal::Status st = bus.Receive(f, kStopPoll);
+    if (st == hal::Status::kOk) {
       rx.push_back(f);
       started = true;
-    } else if (st != hal_host::Status::kTimeout) {
+    } else if (st != hal::Status::kNotFound) {
       return {false, "realtime: receive failed: " + bus.last_error(), {}};
     }
   }
@@ -235,8 +235,8 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
   bool went_silent = false;
   while (!stop.load()) {
     for (std::size_t n = 0; n < kMaxFramesPerPeriod; ++n) {
-      const hal_host::Status st = bus.TryReceive(f);
-      if (st != hal_host::Status::kOk) break;
+      const hal::Status st = bus.TryReceive(f);
+      if (st != hal::Status::kOk) break;
       rx.push_back(f);
     }
     const std::uint64_t now_ns = pacer.ElapsedNs();
@@ -267,7 +267,7 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
     tcu.Step(firmware_ticks * kTickPeriod_us, rx, tx);
     rx.clear();
     for (const hal::CanFrame& out : tx) {
-      if (bus.Send(out) != hal_host::Status::kOk) ++send_errors;
+      if (bus.Send(out) != hal::Status::kOk) ++send_errors;
       commanded = ReadCurrents(out, currents_A) || commanded;
     }
     frames_out += tx.size();

@@ -208,22 +208,22 @@ PlantRunResult RunPlantRealtime(PlantCore& core, hal_host::CanTransport& bus,
     // Latest commands first: everything the TCU sent since the last period.
     hal::CanFrame f;
     for (std::size_t n = 0; n < kMaxFramesPerPeriod; ++n) {
-      const hal_host::Status st = bus.TryReceive(f);
-      if (st != hal_host::Status::kOk) break;
+      const hal::Status st = bus.TryReceive(f);
+      if (st != hal::Status::kOk) break;
       ++received;
       fan.Frame(f, WallClockUs());  // one clock for both directions
       core.OnTcuFrame(f, tick);
     }
     core.BeginTick(tick, out, lose);  // lose-once is a lockstep fault only
     for (const hal::CanFrame& frame : out) {
-      if (bus.Send(frame) != hal_host::Status::kOk) ++send_errors;
+      if (bus.Send(frame) != hal::Status::kOk) ++send_errors;
       fan.Frame(frame, WallClockUs());
     }
     // The plant's clock for the TCU's bench, which keeps the firmware's clock from running
     // ahead of a plant the host did not run (docs/sil.md, real-time mode). Not a handshake:
     // nothing waits for it.
     const hal::CanFrame sync = MakeSync(tick, out.size());
-    if (bus.Send(sync) != hal_host::Status::kOk) ++send_errors;
+    if (bus.Send(sync) != hal::Status::kOk) ++send_errors;
     fan.Frame(sync, WallClockUs());
     fan.Row(core.EndTick(tick));
     pacer.WaitNext();

@@ -45,7 +45,7 @@ struct ParsedAddress {
 
 struct OpenedTransport {
   std::unique_ptr<CanTransport> transport;  // null on failure
-  Status status = Status::kOk;
+  hal::Status status = hal::Status::kOk;
   std::string error;  // names the address and the cause on failure
 };
 

@@ -59,14 +59,14 @@ class CandumpWriter {
   ~CandumpWriter();
 
   // Creates (truncates) path; iface is the interface column, e.g. "vcan0" or "sil".
-  [[nodiscard]] Status Open(const std::string& path, std::string iface);
-  [[nodiscard]] Status Write(const hal::CanFrame& frame, std::uint64_t timestamp_us);
+  [[nodiscard]] hal::Status Open(const std::string& path, std::string iface);
+  [[nodiscard]] hal::Status Write(const hal::CanFrame& frame, std::uint64_t timestamp_us);
   // Uses frame.timestamp_us.
-  [[nodiscard]] Status Write(const hal::CanFrame& frame) {
+  [[nodiscard]] hal::Status Write(const hal::CanFrame& frame) {
     return Write(frame, frame.timestamp_us);
   }
-  [[nodiscard]] Status Flush();
-  [[nodiscard]] Status Close();
+  [[nodiscard]] hal::Status Flush();
+  [[nodiscard]] hal::Status Close();
 
   [[nodiscard]] bool is_open() const { return file_ != nullptr; }
   [[nodiscard]] std::uint64_t lines_written() const { return lines_; }

@@ -68,9 +68,9 @@ class InprocEndpoint final : public TransportBase {
   InprocEndpoint(std::shared_ptr<InprocBus> bus, std::string name, std::size_t capacity);
   ~InprocEndpoint() override;
 
-  [[nodiscard]] Status Send(const hal::CanFrame& frame) override;
-  [[nodiscard]] Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) override;
-  [[nodiscard]] Status SetFilters(std::span<const AcceptanceFilter> filters) override;
+  [[nodiscard]] hal::Status Send(const hal::CanFrame& frame) override;
+  [[nodiscard]] hal::Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) override;
+  [[nodiscard]] hal::Status SetFilters(std::span<const AcceptanceFilter> filters) override;
   [[nodiscard]] const TransportStats& stats() const override;
 
   [[nodiscard]] const std::shared_ptr<InprocBus>& bus() const { return bus_; }

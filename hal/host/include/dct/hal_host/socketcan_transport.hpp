@@ -2,7 +2,7 @@
 // Linux SocketCAN (CAN_RAW) transport: non-blocking socket, kernel receive timestamps
 // (SO_TIMESTAMP), acceptance filters in the kernel (CAN_RAW_FILTER), error frames off.
 // Where the kernel has no AF_CAN (EAFNOSUPPORT, e.g. this project's CI) opening fails with
-// Status::kUnsupported and a message saying so; a missing interface gives kNoSuchInterface.
+// hal::Status::kUnavailable and a message saying so; a missing interface gives kNotFound.
 
 #include <string>
 
@@ -20,20 +20,20 @@ class SocketCanTransport final : public TransportBase {
   explicit SocketCanTransport(std::string interface);
   ~SocketCanTransport() override;
 
-  [[nodiscard]] Status open_status() const { return open_status_; }
-  [[nodiscard]] Status Send(const hal::CanFrame& frame) override;
-  [[nodiscard]] Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) override;
-  [[nodiscard]] Status SetFilters(std::span<const AcceptanceFilter> filters) override;
+  [[nodiscard]] hal::Status open_status() const { return open_status_; }
+  [[nodiscard]] hal::Status Send(const hal::CanFrame& frame) override;
+  [[nodiscard]] hal::Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) override;
+  [[nodiscard]] hal::Status SetFilters(std::span<const AcceptanceFilter> filters) override;
 
   [[nodiscard]] const std::string& interface() const { return interface_; }
   [[nodiscard]] int fd() const { return fd_; }
 
  private:
-  Status Open();
-  Status ReadOne(hal::CanFrame& out, bool& skipped);
+  hal::Status Open();
+  hal::Status ReadOne(hal::CanFrame& out, bool& skipped);
 
   std::string interface_;
-  Status open_status_ = Status::kClosed;
+  hal::Status open_status_ = hal::Status::kFailedPrecondition;
   int fd_ = -1;
 };
 

@@ -3,9 +3,19 @@
 //
 // API summary (library dct_hal_host, namespace dct::hal_host)
 //   CanTransport                 the interface every backend implements (this file)
-//     Send(frame)                -> Status::kOk, or an error; never blocks for long
-//     Receive(frame, timeout)    -> kOk (frame filled), kTimeout (nothing within timeout;
+//     Send(frame)                -> hal::Status::kOk, or an error; never blocks for long
+//     Receive(frame, timeout)    -> kOk (frame filled), kNotFound (nothing within timeout;
 //                                   timeout 0 = non-blocking poll), or an error
+//   The status is hal::Status (dct/hal/status.hpp), the firmware's, one type on both sides of
+//   the HAL; what each code means on the host (last_error() names the cause):
+//     kInvalidArgument           Send: id > 0x7FF, dlc > 8, or an FD frame on socketcan;
+//                                a bad option, filter or address
+//     kNotFound                  Receive: no frame within the timeout (none pending, for a
+//                                poll), as hal::CanController's "none is waiting"; Open: the
+//                                named network interface does not exist or is not CAN
+//     kUnavailable               the kernel lacks the protocol (AF_CAN: EAFNOSUPPORT), or a
+//                                system call failed (errno text in last_error())
+//     kFailedPrecondition        used before a successful open or after Close
 //     TryReceive(frame)          -> Receive(frame, 0us)
 //     SetFilters(filters)        -> acceptance filters (id/mask list; empty = accept all)
 //     stats()                    -> counters: sent, received, filtered, junk, overflow, errors
@@ -27,7 +37,7 @@
 //   - Receive timestamps (CanFrame::timestamp_us): socketcan and udp give the kernel receive
 //     time (CLOCK_REALTIME, microseconds since the epoch); inproc passes the sender's
 //     timestamp_us through unchanged (deterministic). Lockstep code must not depend on them.
-//   - No exceptions escape; every failure is a Status plus last_error() text.
+//   - No exceptions escape; every failure is a hal::Status plus last_error() text.
 //   - A transport object is used from one thread; InprocBus itself is thread-safe, so
 //     endpoints of one bus may live on different threads.
 
@@ -38,21 +48,9 @@
 #include <vector>
 
 #include "dct/hal/can_frame.hpp"
+#include "dct/hal/status.hpp"
 
 namespace dct::hal_host {
-
-enum class Status : std::uint8_t {
-  kOk,
-  kTimeout,          // no frame within the timeout (or none pending, for a poll)
-  kInvalidFrame,     // Send: id > 0x7FF or dlc > 8
-  kInvalidArgument,  // bad option, bad filter, bad address
-  kUnsupported,      // the kernel lacks the protocol (AF_CAN: EAFNOSUPPORT)
-  kNoSuchInterface,  // the named network interface does not exist
-  kIoError,          // a system call failed; last_error() has errno text
-  kClosed,           // the transport or its bus is gone
-};
-
-[[nodiscard]] const char* ToString(Status status);
 
 // Accepts a frame when (frame.id & mask) == (id & mask), as CAN_RAW_FILTER does.
 struct AcceptanceFilter {
@@ -80,12 +78,13 @@ class CanTransport {
   CanTransport& operator=(const CanTransport&) = delete;
   virtual ~CanTransport() = default;
 
-  [[nodiscard]] virtual Status Send(const hal::CanFrame& frame) = 0;
-  [[nodiscard]] virtual Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) = 0;
-  [[nodiscard]] Status TryReceive(hal::CanFrame& out) {
+  [[nodiscard]] virtual hal::Status Send(const hal::CanFrame& frame) = 0;
+  [[nodiscard]] virtual hal::Status Receive(hal::CanFrame& out,
+                                            std::chrono::microseconds timeout) = 0;
+  [[nodiscard]] hal::Status TryReceive(hal::CanFrame& out) {
     return Receive(out, std::chrono::microseconds{0});
   }
-  [[nodiscard]] virtual Status SetFilters(std::span<const AcceptanceFilter> filters) = 0;
+  [[nodiscard]] virtual hal::Status SetFilters(std::span<const AcceptanceFilter> filters) = 0;
 
   [[nodiscard]] virtual const TransportStats& stats() const = 0;
   [[nodiscard]] virtual const std::string& last_error() const = 0;
@@ -105,16 +104,16 @@ class TransportBase : public CanTransport {
  public:
   explicit TransportBase(std::string name) : name_(std::move(name)) {}
 
-  [[nodiscard]] Status SetFilters(std::span<const AcceptanceFilter> filters) override;
+  [[nodiscard]] hal::Status SetFilters(std::span<const AcceptanceFilter> filters) override;
   [[nodiscard]] const TransportStats& stats() const override { return stats_; }
   [[nodiscard]] const std::string& last_error() const override { return last_error_; }
   [[nodiscard]] const std::string& name() const override { return name_; }
 
  protected:
   // Records the error text and counts it; returns status for `return Fail(...)`.
-  Status Fail(Status status, std::string message);
+  hal::Status Fail(hal::Status status, std::string message);
   // Records errno text: "<what>: <strerror(err)>".
-  Status FailErrno(Status status, const std::string& what, int err);
+  hal::Status FailErrno(hal::Status status, const std::string& what, int err);
   [[nodiscard]] bool PassesFilters(std::uint32_t id) const { return Accepts(filters_, id); }
 
   TransportStats stats_;

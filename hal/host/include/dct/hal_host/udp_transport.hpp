@@ -31,9 +31,9 @@ class UdpTransport final : public TransportBase {
   explicit UdpTransport(UdpOptions options);
   ~UdpTransport() override;
 
-  [[nodiscard]] Status open_status() const { return open_status_; }
-  [[nodiscard]] Status Send(const hal::CanFrame& frame) override;
-  [[nodiscard]] Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) override;
+  [[nodiscard]] hal::Status open_status() const { return open_status_; }
+  [[nodiscard]] hal::Status Send(const hal::CanFrame& frame) override;
+  [[nodiscard]] hal::Status Receive(hal::CanFrame& out, std::chrono::microseconds timeout) override;
 
   [[nodiscard]] const UdpOptions& options() const { return options_; }
   // The local port the sender socket is bound to (its datagrams' source port).
@@ -43,13 +43,13 @@ class UdpTransport final : public TransportBase {
   [[nodiscard]] std::uint64_t last_source() const override { return last_source_; }
 
  private:
-  Status Open();
-  // One datagram: kOk with a frame, kTimeout when nothing, or kIoError. `skipped` is set
+  hal::Status Open();
+  // One datagram: kOk with a frame, kNotFound when nothing, or kUnavailable. `skipped` is set
   // when a datagram arrived but was not a frame for the caller (own, junk, filtered).
-  Status ReadOne(hal::CanFrame& out, bool& skipped);
+  hal::Status ReadOne(hal::CanFrame& out, bool& skipped);
 
   UdpOptions options_;
-  Status open_status_ = Status::kClosed;
+  hal::Status open_status_ = hal::Status::kFailedPrecondition;
   int send_fd_ = -1;
   int recv_fd_ = -1;
   std::uint16_t send_port_ = 0;

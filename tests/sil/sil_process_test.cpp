@@ -199,12 +199,14 @@ TEST(SilProcess, LostFramesAreResentAndChangeNothing) {
       0);
   const test::Result r =
       RunProgram({Bin("dct-sil"), "--scenario", ShortScenario(), "--inproc", "--fault",
-                  "lose:PT_CLUTCH_FAST@0.5", "--fault", "lose:VEHICLE_STATUS@0.7", "--out", lossy});
+                  "lose:PT_CLUTCH_FAST@0.5", "--fault", "lose:VEHICLE_STATUS@0.7", "--fault",
+                  "lose:SIL_SYNC@0.6", "--out", lossy});
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(FileBytes(clean + "/trace.csv"), FileBytes(lossy + "/trace.csv"));
   const nlohmann::json m = Metrics(lossy);
-  EXPECT_EQ(m["run"]["lockstep"]["injected_losses"], 2);
-  EXPECT_GE(m["run"]["lockstep"]["resends"], 2);
+  EXPECT_EQ(m["run"]["lockstep"]["injected_losses"], 3);
+  // A lost frame costs at least one resend, a lost SIL_SYNC two (docs/sil.md).
+  EXPECT_GE(m["run"]["lockstep"]["resends"], 4);
 }
 
 TEST(SilProcess, RealTimeRunReportsPacing) {
@@ -262,6 +264,10 @@ TEST(SilProcess, BadArgumentsAndFilesAreRejected) {
       {{Bin("dct-sil"), "--scenario", bad_cal, "--inproc", "--out", out},
        "tcu.overrides.NoSuchParam: not a calibration parameter"},
       {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--fault", "drop:0x999@1"},
+       "is not a frame the plant sends"},
+      {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--fault", "drop:SIL_SYNC@1"},
+       "SIL_SYNC can only be lost once (lose:SIL_SYNC@T)"},
+      {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--fault", "lose:SIL_ACK@1"},
        "is not a frame the plant sends"},
       {{Bin("dct-sil"), "--scenario", Scenario("launch_50_flat_one"), "--fault", "drop:FOO@1"},
        "'FOO' is not a catalogue message name or 0xID"},

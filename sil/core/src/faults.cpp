@@ -17,6 +17,9 @@ std::optional<std::uint32_t> ParseId(const std::string& s) {
   for (const can::MessageSpec* m : can::kAllMessages) {
     if (s == m->name) return m->id;
   }
+  for (const can::MessageSpec* m : can::bench::kAllMessages) {
+    if (s == m->name) return m->id;
+  }
   if (s.size() > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
     std::uint32_t id = 0;
     const auto r = std::from_chars(s.data() + 2, s.data() + s.size(), id, 16);
@@ -51,11 +54,18 @@ ParsedFault ParseFault(const std::string& text) {
   const auto id = ParseId(id_text);
   if (!id)
     return {{}, "fault '" + text + "': '" + id_text + "' is not a catalogue message name or 0xID"};
-  const can::MessageSpec* m = can::FindMessage(*id);
-  if (m == nullptr || can::bench::SideOf(m->sender) != can::bench::Side::kPlant) {
+  if (*id == can::bench::kSilSync.id) {
+    // The bench's own frame: losing one is a lockstep fault the protocol must recover from;
+    // dropping or corrupting it would test nothing but the run's end.
+    if (f.kind != FaultKind::kLose) {
+      return {{}, "fault '" + text + "': SIL_SYNC can only be lost once (lose:SIL_SYNC@T)"};
+    }
+  } else if (const can::MessageSpec* m = can::FindMessage(*id);
+             m == nullptr || can::bench::SideOf(m->sender) != can::bench::Side::kPlant) {
     return {{},
             "fault '" + text + "': '" + id_text +
-                "' is not a frame the plant sends (PT_CLUTCH_FAST, ENGINE_STATUS, VEHICLE_STATUS)"};
+                "' is not a frame the plant sends (PT_CLUTCH_FAST, ENGINE_STATUS, "
+                "VEHICLE_STATUS, or SIL_SYNC for lose)"};
   }
   f.id = *id;
   double t = 0.0;
@@ -74,6 +84,13 @@ std::vector<std::uint32_t> FaultInjector::Apply(std::uint64_t tick,
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const FaultSpec& f = faults_[i];
     if (tick < f.tick) continue;
+    if (f.id == can::bench::kSilSync.id) {  // sent after the frames, by the lockstep link
+      if (!fired_[i]) {
+        lose.push_back(f.id);
+        fired_[i] = true;
+      }
+      continue;
+    }
     const auto it = std::find_if(frames.begin(), frames.end(),
                                  [&](const hal::CanFrame& fr) { return fr.id == f.id; });
     if (it == frames.end()) continue;

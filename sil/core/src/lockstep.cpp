@@ -130,6 +130,12 @@ bool LockstepPlantLink::SendTick(std::uint64_t tick, std::span<const hal::CanFra
       return false;
     }
   }
+  const auto lost_sync = std::find(lose_once_.begin(), lose_once_.end(),
+                                   std::make_pair(std::uint32_t{can::bench::kSilSync.id}, tick));
+  if (first_attempt && lost_sync != lose_once_.end()) {
+    ++counters_.injected_losses;
+    return true;
+  }
   if (bus_.Send(MakeSync(tick, frames.size())) != hal::Status::kOk) {
     error_ = "lockstep: sending SIL_SYNC of tick " + std::to_string(tick) +
              " failed: " + bus_.last_error();

@@ -5,7 +5,8 @@
 //   lose:ID@T     the first frame ID at or after T is kept off the wire once; lockstep must
 //                 detect the loss and resend, so the run's results do not change
 // ID is a catalogue name (PT_CLUTCH_FAST) or a hexadecimal id (0x100). Only frames the plant
-// sends can be named. Faults act on simulated time, so they are deterministic.
+// sends can be named; the bench's SIL_SYNC only with lose (the tick's frames arrive, the
+// SYNC that completes them does not). Faults act on simulated time, so they are deterministic.
 
 #include <cstdint>
 #include <optional>

@@ -240,54 +240,54 @@ TEST(Lockstep, FramesOfAnotherSenderAreCountedAndKeptForTheLog) {
 }
 
 // A TCU that stops answering is named as such, with the tick: the peer went silent.
-TEST(Lockstep, ASilentTcuIsNamed) {
-  Harness h;
+// An in-process TCU that answers until Silence(): then it takes no part in the bus.
+struct SilencedTcu {
+  explicit SilencedTcu(LockstepOptions options = {})
+      : link(*harness.plant_end, options), tcu_link(*harness.tcu_end) {}
+  // Runs ticks 0 .. ticks-1 with the TCU answering, then silences it.
+  void AnswerThenSilence(std::uint64_t ticks) {
+    for (std::uint64_t t = 0; t < ticks; ++t) {
+      ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk);
+    }
+    alive = false;
+  }
+  Harness harness;
   EchoTcu tcu;
-  LockstepPlantLink link(*h.plant_end, {});
-  LockstepTcuLink tcu_link(*h.tcu_end);
+  LockstepPlantLink link;
+  LockstepTcuLink tcu_link;
   bool alive = true;
-  const LockstepPlantLink::Pump pump = [&] {
+  const LockstepPlantLink::Pump pump = [this] {
     if (alive) {
       ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu));
     }
   };
   std::vector<hal::CanFrame> answer;
-  for (std::uint64_t t = 0; t < 10; ++t) {
-    ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk);
-  }
-  alive = false;
-  EXPECT_EQ(link.ExchangeTick(10, SensorFrames(10), answer, pump), LinkResult::kTimeout);
-  EXPECT_NE(link.error().find("the TCU went silent at tick 10"), std::string::npos) << link.error();
-  EXPECT_EQ(link.error().find("still running"), std::string::npos) << link.error();
+};
+
+TEST(Lockstep, ASilentTcuIsNamed) {
+  SilencedTcu s;
+  s.AnswerThenSilence(10);
+  EXPECT_EQ(s.link.ExchangeTick(10, SensorFrames(10), s.answer, s.pump), LinkResult::kTimeout);
+  EXPECT_NE(s.link.error().find("the TCU went silent at tick 10"), std::string::npos)
+      << s.link.error();
+  EXPECT_EQ(s.link.error().find("still running"), std::string::npos) << s.link.error();
 }
 
 // A TCU stopped in the middle of a tick (SIGSTOP after it sent some of its frames, before
 // its SIL_ACK) answered none of the resends: it went silent, it is not stuck.
 TEST(Lockstep, ATcuStoppedMidTickWentSilent) {
-  Harness h;
-  EchoTcu tcu;
   LockstepOptions opt;
   opt.ack_timeout = microseconds{2'000};
   opt.max_resends = 3;
-  LockstepPlantLink link(*h.plant_end, opt);
-  LockstepTcuLink tcu_link(*h.tcu_end);
-  bool alive = true;
-  const LockstepPlantLink::Pump pump = [&] {
-    if (alive) {
-      ASSERT_TRUE(ServiceTcuOnce(tcu_link, tcu));
-    }
-  };
-  std::vector<hal::CanFrame> answer;
-  for (std::uint64_t t = 0; t < 5; ++t) {
-    ASSERT_EQ(link.ExchangeTick(t, SensorFrames(t), answer, pump), LinkResult::kOk);
-  }
-  alive = false;
+  SilencedTcu s(opt);
+  s.AnswerThenSilence(5);
   hal::CanFrame part;  // one frame of the TCU's answer to tick 5, then nothing
   part.id = can::kTcuSolenoidCmd.id;
   part.dlc = can::kTcuSolenoidCmd.dlc;
-  ASSERT_EQ(h.tcu_end->Send(part), hal::Status::kOk);
-  EXPECT_EQ(link.ExchangeTick(5, SensorFrames(5), answer, pump), LinkResult::kTimeout);
-  EXPECT_NE(link.error().find("the TCU went silent at tick 5"), std::string::npos) << link.error();
+  ASSERT_EQ(s.harness.tcu_end->Send(part), hal::Status::kOk);
+  EXPECT_EQ(s.link.ExchangeTick(5, SensorFrames(5), s.answer, s.pump), LinkResult::kTimeout);
+  EXPECT_NE(s.link.error().find("the TCU went silent at tick 5"), std::string::npos)
+      << s.link.error();
 }
 
 // Loses every frame of one id once `on` is set.

@@ -8,7 +8,6 @@
 // also with a scripted UDS session running during the launch (docs/diagnostics.md).
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include "dct/sil/record/record_launch.hpp"
 #include "dct/tcu/application.hpp"
 #include "qemu_run.hpp"
+#include "scratch_dir.hpp"
 
 namespace dct::mcu_test {
 namespace {
@@ -110,10 +110,7 @@ class McuReplay : public ::testing::Test {
     }
   }
 
-  // Per process: ctest -j runs the tests of this suite as parallel processes.
-  static std::string Scratch(const std::string& name) {
-    return ::testing::TempDir() + "mcu_" + std::to_string(getpid()) + "_" + name;
-  }
+  static std::string Scratch(const std::string& name) { return ScratchPath(name); }
   static std::string RecordPath(replay::Arithmetic a, bool diagnostics = false) {
     return Scratch(std::string("launch_") + replay::ArithmeticName(a) +
                    (diagnostics ? "_uds" : "") + ".rec");

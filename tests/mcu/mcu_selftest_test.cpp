@@ -3,13 +3,13 @@
 // digests the host computes; the instruction-count plugin must see both marker windows.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <string>
 
 #include "catalogue_digest.hpp"
 #include "qemu_run.hpp"
+#include "scratch_dir.hpp"
 
 namespace dct::mcu_test {
 namespace {
@@ -36,7 +36,9 @@ void ExpectSelftestMatchesHost(const std::string& machine, const std::string& el
       << run.output;
 }
 
+// Prints the line the selftest image must print (docs/porting.md's qemu command).
 TEST(McuSelftest, HostDigestsAreTheKnownValues) {
+  std::printf("mcu figure: the host computes \"%s\"\n", ExpectedLine().c_str());
   const board::selftest::Digests d = board::selftest::ComputeDigests();
   EXPECT_EQ(d.crc8_check, 0x4BU);  // CRC-8 SAE J1850 check value
   EXPECT_EQ(d.frame_count, board::selftest::kRounds * can::kMessageCount);
@@ -70,8 +72,7 @@ TEST(McuSelftest, PluginCountsTheMarkedWindows) {
   const std::string elf = M4fImage("dct-selftest");
   const std::string missing = MissingForRun(elf);
   if (!missing.empty()) GTEST_SKIP() << missing;
-  const std::string counts =
-      ::testing::TempDir() + "mcu_" + std::to_string(getpid()) + "_selftest_counts.txt";
+  const std::string counts = ScratchPath("selftest_counts.txt");
   const CountedRun r = RunCounted({"mps2-an386", elf, {}, ""}, counts);
   ASSERT_TRUE(r.error.empty()) << r.error;
   ASSERT_EQ(r.run.exit_code, 0) << r.run.output;

@@ -3,6 +3,8 @@
 #include <cstdio>
 
 #include "app_common.hpp"
+#include "dct/can/messages.hpp"
+#include "dct/can/values.hpp"
 #include "exit_codes.hpp"
 
 namespace dct::sil::app {
@@ -49,14 +51,24 @@ void Line(std::string& s, const char* label, const std::string& text) {
   s += head + text + "\n";
 }
 
+// " (SAFE)": the catalogue's name of the value, so nobody looks the number up.
+std::string NameInParentheses(const can::SignalSpec& signal, const nlohmann::json& value) {
+  if (!value.is_number_unsigned()) return "";
+  const char* name = can::ValueNameOf(signal, value.get<std::uint32_t>());
+  return name == nullptr ? "" : std::string(" (") + name + ")";
+}
+
 std::string TcuLine(const nlohmann::json& tcu) {
   const nlohmann::json& board = At(tcu, "board");
-  std::string s = "final phase " + Number(At(board, "final_phase"), "%.0f");
+  const nlohmann::json& phase = At(board, "final_phase");
+  std::string s =
+      "final phase " + Number(phase, "%.0f") + NameInParentheses(can::tcu_status::kPhase, phase);
   const nlohmann::json& code = At(board, "diagnostic_code");
   if (code.is_number() && code.get<int>() != 0) {
     char hex[16];
     std::snprintf(hex, sizeof hex, "0x%02X", code.get<unsigned>());
-    s += std::string(", diagnostic ") + hex;
+    s += std::string(", diagnostic ") + hex +
+         NameInParentheses(can::tcu_status::kDiagnosticCode, code);
   }
   if (At(board, "fault_latched") == true) s += ", fault latched (safe state)";
   if (At(tcu, "calibration_ok") == false) s += ", calibration REJECTED";

@@ -20,6 +20,10 @@ import tempfile
 # of the rows so that a campaign is bit-identical between runs and worker counts.
 NON_DETERMINISTIC = ("run.wall_time_s", "run.realtime_factor", "scenario.source")
 SKIPPED_SECTIONS = ("sil.", "comfort.jerk_filter.")  # how the run was made, not what it did
+# The catalogue's value tables (generated with the DBC: dct-dbc --values-json), not copies.
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
+                       "can-values.json"), encoding="utf-8") as _values:
+    PHASE = json.load(_values)["TCU_STATUS"]["Phase"]
 BRAKE_HELD_Nm = 1.0  # brake torque above which the car counts as held by the driver
 STALL_MARGIN_rad_s = -5.0  # no stall: engine never below idle - 5 rad/s (docs/controller.md)
 
@@ -67,7 +71,8 @@ def derived_figures(m):
     idle = m.get("comfort.engine_idle_speed_rad_s")
     low = m.get("comfort.min_engine_speed_rad_s")
     phase = m.get("launch.max_tcu_phase")
-    aborted = (phase is not None and phase >= 5) or bool(m.get("tcu.board.fault_latched"))
+    aborted = ((phase is not None and phase in (PHASE["ABORT"], PHASE["SAFE"])) or
+               bool(m.get("tcu.board.fault_latched")))
     c1 = m.get("launch.clutch1.stick_slip_transitions")
     c1_break = m.get("launch.clutch1.breakaways_after_lockup")
     c2_locks = m.get("comfort.clutch2_slip_to_lock_transitions")

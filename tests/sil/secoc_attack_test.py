@@ -39,7 +39,14 @@ VEHICLE_STATUS = 0x120
 TCU_SOLENOID_CMD = 0x0A0  # the TCU's 1 ms frame: one per run of its clutch task
 DATA_ID = 0x0120
 E2E_COUNTER_MODULO = 15
-WRONG_MAC_VEHICLE_STATUS = 0x36  # FrameDiagnostic(0x30, FrameFault::kWrongMac)
+# The catalogue's value tables (generated with the DBC: dct-dbc --values-json), not copies.
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
+                       "can-values.json"), encoding="utf-8") as _values:
+    CAN_VALUES = json.load(_values)
+PHASE = CAN_VALUES["TCU_STATUS"]["Phase"]
+DIAGNOSTIC = CAN_VALUES["TCU_STATUS"]["DiagnosticCode"]
+WRONG_MAC_VEHICLE_STATUS = DIAGNOSTIC["VEHICLE_STATUS_WRONG_MAC"]
+LAUNCH_PHASES = (PHASE["FILL"], PHASE["SLIP"], PHASE["SYNC"], PHASE["LOCKED"])
 SKIP = 77
 # Genuine VEHICLE_STATUS before the first forgery: 0.3 s of an undisturbed start (and frames
 # to replay) without the key; with it 2, so that the control's launch starts within 30 ms of the
@@ -274,7 +281,7 @@ def run(sil, out, key_file, with_key):
 def launched_against_brake(rows):
     """Rows where the TCU was in a launch phase or a clutch carried torque with the brake on."""
     return [row for row in rows if float(row["brake_torque_Nm"]) > 0 and
-            (int(row["tcu_phase_enum"]) in (1, 2, 3, 4) or
+            (int(row["tcu_phase_enum"]) in LAUNCH_PHASES or
              float(row["clutch1_torque_Nm"]) + float(row["clutch2_torque_Nm"]) > 20.0)]
 
 
@@ -339,7 +346,7 @@ def inside(sil):
                   f"{r.returncode}; sent {attacker.forged} authenticated forgeries; TCU: "
                   f"{json.dumps(vs)}, diagnostic 0x{diagnostic:02X}, {len(bad)} rows launching "
                   f"against the brake")
-            if bad or diagnostic != 0x11:
+            if bad or diagnostic != DIAGNOSTIC["PT_CLUTCH_FAST_TIMEOUT"]:
                 break
         check(failures, not attacker.error, f"attacker ran ({attacker.error})")
         check(failures, vs["accepted"] > m["bridge"]["secoc_vehicle_status_sent"] // 2 and

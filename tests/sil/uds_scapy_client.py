@@ -8,7 +8,9 @@ VEHICLE_STATUS (0x120) dropped at DROP_S. Prints one "PASS <sequence>" line per 
 exits 0, or prints "FAIL <sequence>: <why>" and exits 1. Usage:
   uds_scapy_client.py GROUP PORT
 """
+import json
 import logging
+import os
 import socket
 import subprocess
 import sys
@@ -31,7 +33,14 @@ PHYSICAL, RESPONSE, FUNCTIONAL = 0x7E1, 0x7E9, 0x7DF
 VIN = b"DCTBENCH000000001"
 KEY_MASK = 0x54435531  # docs/diagnostics.md: the development key
 U0121_87 = (0xC1, 0x21, 0x87)  # VEHICLE_STATUS (ESP) missing message
-PHASE_SAFE = 6
+# The catalogue's value tables (generated with the DBC: dct-dbc --values-json), not copies.
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
+                       "can-values.json"), encoding="utf-8") as _values:
+    CAN_VALUES = json.load(_values)
+PHASE = CAN_VALUES["TCU_STATUS"]["Phase"]
+DIAGNOSTIC = CAN_VALUES["TCU_STATUS"]["DiagnosticCode"]
+PHASE_SAFE = PHASE["SAFE"]
+LAUNCH_PHASES = (PHASE["FILL"], PHASE["SLIP"], PHASE["SYNC"], PHASE["LOCKED"])
 
 
 class Failure(Exception):
@@ -223,7 +232,8 @@ def run(group, port):
             both = positive(phys, UDS() / UDS_RDBI(identifiers=[0xF190, 0xF197]))
             check(both == b"\x62\xf1\x90" + VIN + b"\xf1\x97DCT LAUNCH TCU", "two DIDs")
             state = read_did(phys, 0x0100)
-            check(state[0] == 0 and state[2] == 0, "READY without a fault: %s" % state.hex())
+            check(state[0] == PHASE["READY"] and state[2] == 0,
+                  "READY without a fault: %s" % state.hex())
         sequence("read-identification", identification)
 
         def sessions_and_security():
@@ -296,7 +306,7 @@ def run(group, port):
         sequence("ecu-reset-standstill", reset_at_standstill)
 
         def refused_during_launch():
-            wait_until(phys, lambda s: s[0] in (1, 2, 3, 4), "a launch phase", 15.0)
+            wait_until(phys, lambda s: s[0] in LAUNCH_PHASES, "a launch phase", 15.0)
             negative(phys, UDS() / UDS_ER(resetType=1), 0x22)
             check(positive(phys, UDS() / UDS_DSC(diagnosticSessionType=3))[1] == 3, "extended")
             seed = int.from_bytes(positive(phys, UDS() / UDS_SA(securityAccessType=1))[2:], "big")
@@ -309,7 +319,8 @@ def run(group, port):
 
         def dtcs_after_fault():
             state = wait_until(phys, lambda s: s[0] == PHASE_SAFE, "the safe state", 15.0)
-            check(state[2] == 1 and state[3] == 0x31, "VEHICLE_STATUS timeout latched: %s" %
+            check(state[2] == 1 and state[3] == DIAGNOSTIC["VEHICLE_STATUS_TIMEOUT"],
+                  "VEHICLE_STATUS timeout latched: %s" %
                   state.hex())
             time.sleep(0.05)
             count = positive(phys, UDS() / UDS_RDTCI(reportType=0x01, DTCStatusMask=0x08))

@@ -90,9 +90,12 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 2 bad option or input file (nothing written), 3 cannot create "
       "OUT/trace.csv, 4 writing it failed."};
   std::string scenario_path, out_dir, params_file;
-  bool print_params = false, vfs_curve = false, modes = false;
+  bool print_params = false, vfs_curve = false, modes = false, force = false;
   app.add_option("--scenario", scenario_path, "scenario TOML file")->check(CLI::ExistingFile);
-  app.add_option("--out", out_dir, "output directory (created)");
+  app.add_option("--out", out_dir,
+                 "output directory (created); one that holds a trace.csv is refused without "
+                 "--force");
+  app.add_flag("--force", force, "overwrite the trace.csv of an earlier run in --out");
   app.add_flag("--print-params", print_params, "print the parameter table (Markdown) and exit");
   app.add_flag("--vfs-curve", vfs_curve,
                "print the steady-state pressure vs current table (Markdown) and exit");
@@ -149,9 +152,16 @@ int main(int argc, char** argv) {
   const auto params = WithOverrides(s.params, params_file);
   if (!params) return 2;
   s.params = *params;
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
   const std::string trace_path = (std::filesystem::path(out_dir) / "trace.csv").string();
+  std::error_code ec;
+  if (std::filesystem::exists(trace_path, ec) && !force) {
+    std::fprintf(stderr,
+                 "dct-plant-sim: --out %s holds an earlier run (trace.csv); choose another "
+                 "folder, or --force to overwrite it\n",
+                 out_dir.c_str());
+    return 2;
+  }
+  std::filesystem::create_directories(out_dir, ec);
   std::FILE* f = std::fopen(trace_path.c_str(), "w");
   if (f == nullptr) {
     std::fprintf(stderr, "dct-plant-sim: cannot write %s\n", trace_path.c_str());

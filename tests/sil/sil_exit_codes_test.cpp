@@ -329,6 +329,11 @@ TEST(SilExitCodes, ToolsUseTheirDocumentedCodes) {
       {{plant_sim, "--scenario", plant_scenario, "--out", file + "/p"},
        kCannotOpen,
        "cannot write"},
+      {{plant_sim, "--scenario", plant_scenario, "--out", dir + "/again"}, kOk, ""},
+      {{plant_sim, "--scenario", plant_scenario, "--out", dir + "/again"},
+       kUsage,
+       "holds an earlier run (trace.csv); choose another folder, or --force"},
+      {{plant_sim, "--scenario", plant_scenario, "--out", dir + "/again", "--force"}, kOk, ""},
       {{plant_sim, "--help"}, kOk, "Exit codes:"},
   });
   // 4: the trace did not fit (a 16 KiB tmpfs in a private mount namespace).

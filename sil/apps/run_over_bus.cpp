@@ -13,6 +13,7 @@
 #include "dct/sil/crash_safe_file.hpp"
 #include "dct/sil/plant_node/plant_core.hpp"
 #include "dct/sil/plant_node/plant_runner.hpp"
+#include "dct/sil/tick.hpp"
 #include "exit_codes.hpp"
 
 namespace dct::sil::app {
@@ -41,7 +42,7 @@ int PlantExitToCode(int plant_code) {
 // is still recovering a tick is never taken for dead.
 double TcuSilenceLimit_s(const SilOptions& o) {
   const double resends_s = o.lockstep.ack_timeout_ms * 1e-3 * (o.lockstep.max_resends + 1);
-  const double paced_tick_s = o.lockstep.speed > 0.0 ? 1e-3 / o.lockstep.speed : 0.0;
+  const double paced_tick_s = o.lockstep.speed > 0.0 ? kTickPeriod_s / o.lockstep.speed : 0.0;
   constexpr double kMargin_s = 1.0;
   constexpr double kMax_s = 3600.0;  // dct-tcu's --idle-exit range
   return std::min(kMax_s, resends_s + paced_tick_s + kMargin_s);

@@ -6,11 +6,12 @@
 
 #include "dct/can/bench_messages.hpp"
 #include "dct/can/messages.hpp"
+#include "dct/sil/tick.hpp"
 
 namespace dct::sil {
 namespace {
 
-constexpr double kTicksPerSecond = 1000.0;
+constexpr double kTicksPerSecond = 1.0e6 / static_cast<double>(kTickPeriod_us);
 constexpr double kMaxFaultTime_s = 1.0e5;
 
 std::optional<std::uint32_t> ParseId(const std::string& s) {

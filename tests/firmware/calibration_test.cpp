@@ -111,6 +111,36 @@ TEST(Calibration, SlipTorqueCapOutsideItsRangeIsRejected) {
   }
 }
 
+// The comfort micro-slip close (docs/controller.md, strategy item 7): slip 0 .. 10 rad/s,
+// hold 0 .. 1 s, close 0.05 .. 1 s (its inverse is a Q26 of at most 32 /s in the fixed build).
+TEST(Calibration, MicroSlipParametersOutsideTheirRangesAreRejected) {
+  struct Range {
+    Param param;
+    float good[2];
+    float bad[3];
+  };
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  const Range ranges[] = {
+      {Param::kComfortMicroSlip_rad_s, {0.0F, 10.0F}, {-0.01F, 10.01F, kNaN}},
+      {Param::kComfortMicroSlipTime_s, {0.0F, 1.0F}, {-0.01F, 1.01F, kNaN}},
+      {Param::kComfortMicroCloseTime_s, {0.05F, 1.0F}, {0.049F, 1.01F, kNaN}},
+  };
+  for (const Range& r : ranges) {
+    for (const float v : r.good) {
+      CalibrationBlock block = DefaultCalibration();
+      block.Set(r.param, v);
+      EXPECT_EQ(ValidateCalibration(block), Diagnostic::kNone) << v;
+    }
+    for (const float v : r.bad) {
+      CalibrationBlock block = DefaultCalibration();
+      block.Set(r.param, v);
+      const Bytes b = Serialised(block);
+      CalibrationBlock out;
+      EXPECT_EQ(ParseCalibration(b.b, sizeof(b.b), out), Diagnostic::kCalibrationRange) << v;
+    }
+  }
+}
+
 TEST(Calibration, AStrategyTheFirmwareDoesNotKnowIsNamedAsSuch) {
   for (const float v : {0.0F, 1.0F}) {
     CalibrationBlock block = DefaultCalibration();

@@ -1,7 +1,9 @@
 // Prints issue 11's targets against what one strategy measures on the 12 standard launches,
 // a 70 % launch on 5 % and the two judder launches (sil/scenarios on the bench, float build,
 // sil/core metrics):
-//   launch_table [0|1] [Name=value ...]   0 paper baseline, 1 comfort (default); overrides
+//   launch_table [0|1] [Name=value ...] [--torque-estimate-bias=B]
+//     0 paper baseline, 1 comfort (default); calibration overrides; B: the plant ECU's torque
+//     estimate off by this fraction (docs/plant-model.md section 4), e.g. -0.1; overrides
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -14,7 +16,18 @@ int main(int argc, char** argv) {
   using namespace dct::tcu::test;
   const auto strategy = static_cast<Strategy>(argc > 1 ? std::atoi(argv[1]) : 1);
   CalibrationBlock calibration = WithStrategy(strategy);
+  double bias = 0.0;
+  constexpr const char* kBias = "--torque-estimate-bias=";
   for (int a = 2; a < argc; ++a) {  // NAME=VALUE calibration overrides (tuning)
+    if (std::strncmp(argv[a], kBias, std::strlen(kBias)) == 0) {
+      char* end = nullptr;
+      bias = std::strtod(argv[a] + std::strlen(kBias), &end);
+      if (end == argv[a] + std::strlen(kBias) || *end != '\0' || !(bias > -0.5 && bias < 0.5)) {
+        std::fprintf(stderr, "bad %s (a fraction in -0.5 .. 0.5)\n", argv[a]);
+        return 2;
+      }
+      continue;
+    }
     const char* eq = std::strchr(argv[a], '=');
     const auto length = eq == nullptr ? 0U : static_cast<std::size_t>(eq - argv[a]);
     bool found = false;
@@ -70,6 +83,7 @@ int main(int argc, char** argv) {
       launch.scenario.pedal = dct::sil::Profile(points);
     }
     if (row.grade >= 0.0) launch.scenario.road_grade = row.grade;
+    launch.params.engine.torque_estimate_bias_fraction = bias;
     const LaunchFigures f = MeasureLaunch(launch);
     const auto& c = f.comfort;
     std::printf("| %s | %.1f | %.2f | %.3f | %.3f | %.2f | %.3f | %.3f | %.1f | %d/%d | %.1f |\n",

@@ -14,7 +14,8 @@ namespace dct::tcu::test {
 namespace {
 
 constexpr double kIdle_rad_s = 83.776;
-constexpr double kMargin = 1.10;  // at most 10 % over what is reached
+constexpr double kMargin = 1.10;        // at most 10 % over what is reached
+constexpr double kDampingTarget = 0.3;  // first-mode damping ratio after lock-up
 
 struct Case {
   const char* name;
@@ -26,6 +27,11 @@ struct Case {
   // is kept, so no bound is loosened
   double peak_jerk, rms_jerk, p2p, delay_s, work_per_ke;
   double baseline_lock_s;  // paper baseline's time to lock-up (launch_table 0)
+  // first-mode damping ratio after lock-up as reached (bound: the 0.3 target where met, else
+  // this / 1.1), only on the launches the micro-slip close (strategy item 7) raised; 0: no
+  // bound (on the 30 % launches and 50_grade10_one the comfort strategy without the micro-slip
+  // and the paper baseline reach about as much, so such a bound could not fail on them)
+  double zeta = 0.0;
 };
 
 constexpr LaunchMode kOne = LaunchMode::kOneClutch;
@@ -35,14 +41,14 @@ const Case kCases[] = {
     {"30_flat_two", 0.3, 0.0, kTwo, 8.0, 2.98, 0.024, 0.077, 1.04, 1.666},
     {"30_grade10_one", 0.3, 0.1, kOne, 32.2, 6.42, 0.034, 0.129, 1.15, 2.040},
     {"30_grade10_two", 0.3, 0.1, kTwo, 32.2, 5.89, 0.031, 0.134, 1.72, 2.452},
-    {"50_flat_one", 0.5, 0.0, kOne, 9.5, 4.50, 0.030, 0.069, 0.69, 1.615},
-    {"50_flat_two", 0.5, 0.0, kTwo, 8.1, 3.58, 0.035, 0.074, 0.85, 1.686},
+    {"50_flat_one", 0.5, 0.0, kOne, 9.5, 4.50, 0.030, 0.069, 0.69, 1.615, 0.311},
+    {"50_flat_two", 0.5, 0.0, kTwo, 8.1, 3.58, 0.035, 0.074, 0.85, 1.686, 0.308},
     {"50_grade10_one", 0.5, 0.1, kOne, 32.2, 7.02, 0.027, 0.135, 0.99, 1.791},
-    {"50_grade10_two", 0.5, 0.1, kTwo, 32.2, 6.02, 0.031, 0.140, 1.20, 2.331},
-    {"100_flat_one", 1.0, 0.0, kOne, 9.6, 4.53, 0.097, 0.063, 0.69, 2.424},
-    {"100_flat_two", 1.0, 0.0, kTwo, 8.1, 3.58, 0.097, 0.068, 0.85, 2.528},
-    {"100_grade10_one", 1.0, 0.1, kOne, 32.2, 7.10, 0.136, 0.139, 1.00, 2.699},
-    {"100_grade10_two", 1.0, 0.1, kTwo, 32.2, 6.11, 0.083, 0.143, 1.24, 2.822},
+    {"50_grade10_two", 0.5, 0.1, kTwo, 32.2, 6.02, 0.031, 0.140, 1.20, 2.331, 0.317},
+    {"100_flat_one", 1.0, 0.0, kOne, 9.6, 4.53, 0.097, 0.063, 0.69, 2.424, 0.293},
+    {"100_flat_two", 1.0, 0.0, kTwo, 8.1, 3.58, 0.097, 0.068, 0.85, 2.528, 0.2995},
+    {"100_grade10_one", 1.0, 0.1, kOne, 32.2, 7.10, 0.136, 0.139, 1.00, 2.699, 0.302},
+    {"100_grade10_two", 1.0, 0.1, kTwo, 32.2, 6.11, 0.083, 0.143, 1.24, 2.822, 0.310},
 };
 
 double PeakJerkTarget(const Case& c) {
@@ -52,6 +58,11 @@ double PeakJerkTarget(const Case& c) {
 // never loosened to 1.1 x what happens to be reached under it).
 double Bound(double target, double reached) {
   return reached <= target ? target : kMargin * reached;
+}
+
+// A lower bound: the target where met, else what is reached with at most 10 % margin.
+double DampingBound(double reached) {
+  return reached >= kDampingTarget ? kDampingTarget : reached / kMargin;
 }
 
 LaunchFigures RunLaunchCase(const Case& c, Strategy strategy) {
@@ -84,6 +95,10 @@ TEST_P(LaunchTarget, ComfortStrategyMeetsItsBounds) {
   EXPECT_LE(f.pressure_rms_error_Pa, 15e3);
   EXPECT_EQ(m.slip_to_lock_transitions[0], 1);  // exactly one lock-up, on clutch 1
   EXPECT_EQ(m.slip_to_lock_transitions[1], 0);  // clutch 2 is released before it
+  if (c.zeta > 0.0) {
+    ASSERT_TRUE(m.shuffle.has_value());
+    EXPECT_GE(m.shuffle->damping_ratio, DampingBound(c.zeta));
+  }
 }
 
 // The paper's strategy fails the bounds: the response delay on every launch, the peak jerk on
@@ -124,6 +139,32 @@ TEST(TorqueHold, WithoutItPartLoadFailsTheP2pBound) {
     EXPECT_GT(*f.comfort.post_lockup_accel_p2p_m_s2, Bound(0.15, c.p2p)) << c.name;
   }
   EXPECT_EQ(part_load, 8);
+}
+
+// The micro-slip close (strategy item 7) is what meets the damping bounds: without it
+// (ComfortMicroSlip_rad_s 0, the controller before it) 6 of the 7 bounded launches fail them,
+// 0.219..0.282 (50_flat_two, 0.309, meets its bound either way: a regression guard only there);
+// the paper baseline fails them on 50_grade10_two (0.240).
+TEST(MicroSlip, WithoutItTheDampingBoundFails) {
+  CalibrationBlock calibration = WithStrategy(Strategy::kComfort);
+  calibration.Set(Param::kComfortMicroSlip_rad_s, 0.0F);
+  int failed = 0;
+  for (const Case& c : kCases) {
+    if (c.zeta <= 0.0 || std::string(c.name) == "50_flat_two") continue;
+    const LaunchFigures f =
+        MeasureLaunch(StandardLaunch(std::string("launch_") + c.name, calibration));
+    ASSERT_TRUE(f.comfort.shuffle.has_value()) << c.name;
+    EXPECT_LT(f.comfort.shuffle->damping_ratio, DampingBound(c.zeta)) << c.name;
+    ++failed;
+  }
+  EXPECT_EQ(failed, 6);
+}
+
+TEST(MicroSlip, PaperBaselineFailsTheDampingBoundOnTheGrade) {
+  const LaunchFigures f = MeasureLaunch(
+      StandardLaunch("launch_50_grade10_two", WithStrategy(Strategy::kPaperBaseline)));
+  ASSERT_TRUE(f.comfort.shuffle.has_value());
+  EXPECT_LT(f.comfort.shuffle->damping_ratio, DampingBound(0.317));
 }
 
 std::string Name(const ::testing::TestParamInfo<Case>& info) {

@@ -157,4 +157,14 @@
   X(kComfortSlipTorqueCap, "1", 0.8, 2, 1.0,                                                       \
     "comfort: slip-phase clutch torque at most this times the ECU torque estimate (the "           \
     "hill-hold floor excepted), so the clutch never pulls the engine down; 2 = no cap [tuned, "    \
-    "launch_table: 0.95 lengthened 30_flat_two's lock-up to 1.81 s of 1.83 allowed]")
+    "launch_table: 0.95 lengthened 30_flat_two's lock-up to 1.81 s of 1.83 allowed]")              \
+  X(kComfortMicroSlip_rad_s, "rad/s", 0, 10, 2.0,                                                  \
+    "comfort: the synchronisation trajectory ends at this slip (slip rate 0), which is then "      \
+    "closed to zero over ComfortMicroCloseTime_s; 0 = off [tuned, launch_table: damping ratio "    \
+    ">= 0.3 in 5 of 12 instead of 2]")                                                             \
+  X(kComfortMicroSlipTime_s, "s", 0, 1, 0,                                                         \
+    "comfort: how long the micro-slip is held before the close [tuned, launch_table: 0.1..0.2 s "  \
+    "made 30_flat_two lock 1.11..1.2 x the baseline's time]")                                      \
+  X(kComfortMicroCloseTime_s, "s", 0.05, 1, 0.08,                                                  \
+    "comfort: slip-to-zero time of the micro-slip's close (slip and slip rate to zero "            \
+    "together) [tuned, launch_table]")

@@ -90,6 +90,10 @@ struct ControllerParams {
   typename A::Ratio torque_hold_pedal_max{};
   typename A::Ratio comfort_handback_step{};  // per 10 ms tick
   typename A::Ratio slip_torque_cap{};        // times the ECU torque estimate
+  typename A::Speed micro_slip{};             // rad/s, synchronisation ends here (0: off)
+  std::uint32_t micro_hold_ticks = 0;         // 1 ms ticks the micro-slip is held
+  typename A::Time micro_close_time{};        // s, then slip to zero over this
+  typename A::InverseTime micro_close_inv{};  // 1/s
 };
 
 namespace params_detail {
@@ -124,6 +128,11 @@ void DeriveComfortParams(const CalibrationBlock& c, ControllerParams<A>& r) {
   r.comfort_handback_step = FromFloat<typename A::Ratio>(c.Get(Param::kComfortHandbackRate_per_s) *
                                                          kStrategyTaskPeriod_s);
   r.slip_torque_cap = FromFloat<typename A::Ratio>(c.Get(Param::kComfortSlipTorqueCap));
+  r.micro_slip = FromFloat<typename A::Speed>(c.Get(Param::kComfortMicroSlip_rad_s));
+  r.micro_hold_ticks = params_detail::Ticks(c.Get(Param::kComfortMicroSlipTime_s));
+  r.micro_close_time = FromFloat<typename A::Time>(c.Get(Param::kComfortMicroCloseTime_s));
+  r.micro_close_inv =
+      FromFloat<typename A::InverseTime>(1.0F / c.Get(Param::kComfortMicroCloseTime_s));
 }
 
 // Builds the parameters from a block that passed ValidateCalibration.

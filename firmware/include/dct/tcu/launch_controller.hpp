@@ -54,6 +54,8 @@ struct ControllerState {
   typename A::Time sync_duration{};
   typename A::InverseTime sync_inv_duration{};  // 1 / sync_duration, once at entry
   typename A::Time sync_elapsed{};
+  Speed micro_slip{};             // rad/s, comfort: the slip the trajectory ends at, still to close
+  std::uint32_t micro_ticks = 0;  // 1 ms ticks the micro-slip has been held
   std::uint32_t lock_ticks = 0;
   // rate estimation rings (clutch 1 slip and hub 1 speed)
   Speed slip_ring[kRateWindowTicks]{};  // samples / kRateWindowTicks

@@ -490,7 +490,10 @@ void LaunchController<A>::StepSlip(const SensorInputs<A>& in, const ControllerPa
       Min(p.sync_entry_slip_max, Cast<Speed>(kHalf * Cast<Speed>(decel * sync_time)));
   const Speed slip = s_.slip_mean;
   if (slip >= entry) return;
-  const Speed slip0 = Max(slip, Speed{});
+  // Comfort: the trajectory ends at the micro-slip (StepSync), so it spans the slip above it.
+  s_.micro_slip = comfort(p) ? p.micro_slip : Speed{};
+  s_.micro_ticks = 0;
+  const Speed slip0 = Max(slip - s_.micro_slip, Speed{});
   s_.sync_slip0 = slip0;
   s_.sync_duration =
       Clamp(Div<typename A::Time>(slip0 + slip0, decel), p.sync_time_min, p.sync_time_max);
@@ -540,9 +543,20 @@ void LaunchController<A>::StepSync(const SensorInputs<A>& in, const ControllerPa
   using Time = typename A::Time;
   constexpr Time kPeriod = Lit<Time>(lc_detail::kClutchTaskPeriod_s);
   constexpr Ratio kOne = Lit<Ratio>(1.0);
+  // Comfort micro-slip: the trajectory ended at micro_slip; held there for micro_hold_ticks
+  // (the slipping clutch passes no shuffle back to the engine and dissipates it), then the
+  // same law closes it: s* = s_m (1 - tau/T_c)^2, slip and slip rate to zero together.
+  if (s_.micro_slip > Speed{} && s_.sync_elapsed == s_.sync_duration &&
+      ++s_.micro_ticks >= p.micro_hold_ticks) {
+    s_.sync_slip0 = s_.micro_slip;
+    s_.micro_slip = Speed{};
+    s_.sync_elapsed = Time{};
+    s_.sync_duration = p.micro_close_time;
+    s_.sync_inv_duration = p.micro_close_inv;
+  }
   s_.sync_elapsed = Min(s_.sync_elapsed + kPeriod, s_.sync_duration);
   const Ratio r = Max(kOne - Cast<Ratio>(s_.sync_elapsed * s_.sync_inv_duration), Ratio{});
-  const Speed slip_target = Cast<Speed>(Cast<Ratio>(r * r) * s_.sync_slip0);
+  const Speed slip_target = Cast<Speed>(Cast<Ratio>(r * r) * s_.sync_slip0) + s_.micro_slip;
   const Speed r_slip0 = Cast<Speed>(r * s_.sync_slip0);
   const typename A::Accel slip_target_rate =
       -Cast<typename A::Accel>((r_slip0 + r_slip0) * s_.sync_inv_duration);

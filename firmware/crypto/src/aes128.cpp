@@ -101,6 +101,31 @@ inline std::uint32_t FinalColumn(std::uint32_t a, std::uint32_t b, std::uint32_t
          round_key;
 }
 
+// AddRoundKey and the nine full rounds: `s` is the state before the last round.
+inline void FullRounds(const Aes128RoundKeys& keys, const AesWords& in, std::uint32_t (&s)[4]) {
+  const std::uint32_t* rk = keys.word;
+  std::uint32_t s0 = in[0] ^ rk[0];
+  std::uint32_t s1 = in[1] ^ rk[1];
+  std::uint32_t s2 = in[2] ^ rk[2];
+  std::uint32_t s3 = in[3] ^ rk[3];
+  for (std::size_t round = 1; round < kAes128Rounds; ++round) {
+    rk += 4;
+    // ShiftRows: column j takes row r from column j + r.
+    const std::uint32_t t0 = RoundColumn(s0, s1, s2, s3, rk[0]);
+    const std::uint32_t t1 = RoundColumn(s1, s2, s3, s0, rk[1]);
+    const std::uint32_t t2 = RoundColumn(s2, s3, s0, s1, rk[2]);
+    const std::uint32_t t3 = RoundColumn(s3, s0, s1, s2, rk[3]);
+    s0 = t0;
+    s1 = t1;
+    s2 = t2;
+    s3 = t3;
+  }
+  s[0] = s0;
+  s[1] = s1;
+  s[2] = s2;
+  s[3] = s3;
+}
+
 }  // namespace
 
 std::uint8_t AesSbox(std::uint8_t x) {
@@ -121,41 +146,21 @@ void Aes128ExpandKey(const Aes128Key& key, Aes128RoundKeys& out) {
   }
 }
 
-std::uint32_t LoadBigEndian32(const std::uint8_t* bytes) {
-  return (std::uint32_t{bytes[0]} << 24U) | (std::uint32_t{bytes[1]} << 16U) |
-         (std::uint32_t{bytes[2]} << 8U) | std::uint32_t{bytes[3]};
-}
-
-void StoreBigEndian32(std::uint32_t word, std::uint8_t* bytes) {
-  bytes[0] = static_cast<std::uint8_t>(word >> 24U);
-  bytes[1] = static_cast<std::uint8_t>(word >> 16U);
-  bytes[2] = static_cast<std::uint8_t>(word >> 8U);
-  bytes[3] = static_cast<std::uint8_t>(word);
-}
-
 void Aes128EncryptWords(const Aes128RoundKeys& keys, const AesWords& in, AesWords& out) {
-  const std::uint32_t* rk = keys.word;
-  std::uint32_t s0 = in[0] ^ rk[0];
-  std::uint32_t s1 = in[1] ^ rk[1];
-  std::uint32_t s2 = in[2] ^ rk[2];
-  std::uint32_t s3 = in[3] ^ rk[3];
-  for (std::size_t round = 1; round < kAes128Rounds; ++round) {
-    rk += 4;
-    // ShiftRows: column j takes row r from column j + r.
-    const std::uint32_t t0 = RoundColumn(s0, s1, s2, s3, rk[0]);
-    const std::uint32_t t1 = RoundColumn(s1, s2, s3, s0, rk[1]);
-    const std::uint32_t t2 = RoundColumn(s2, s3, s0, s1, rk[2]);
-    const std::uint32_t t3 = RoundColumn(s3, s0, s1, s2, rk[3]);
-    s0 = t0;
-    s1 = t1;
-    s2 = t2;
-    s3 = t3;
-  }
-  rk += 4;
+  std::uint32_t s[4];
+  FullRounds(keys, in, s);
+  const std::uint32_t s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
+  const std::uint32_t* rk = &keys.word[4 * kAes128Rounds];
   out[0] = FinalColumn(s0, s1, s2, s3, rk[0]);
   out[1] = FinalColumn(s1, s2, s3, s0, rk[1]);
   out[2] = FinalColumn(s2, s3, s0, s1, rk[2]);
   out[3] = FinalColumn(s3, s0, s1, s2, rk[3]);
+}
+
+std::uint32_t Aes128EncryptFirstWord(const Aes128RoundKeys& keys, const AesWords& in) {
+  std::uint32_t s[4];
+  FullRounds(keys, in, s);
+  return FinalColumn(s[0], s[1], s[2], s[3], keys.word[4 * kAes128Rounds]);
 }
 
 void Aes128Encrypt(const Aes128RoundKeys& keys, const AesBlock& in, AesBlock& out) {

@@ -33,7 +33,7 @@ void Cmac::SetKey(const Aes128Key& key) {
   }
 }
 
-void Cmac::ComputeWords(const std::uint8_t* message, std::size_t length, AesWords& x) const {
+void Cmac::LastBlockInput(const std::uint8_t* message, std::size_t length, AesWords& x) const {
   // n blocks, the last one complete only for a non-empty message of a multiple of 16 bytes.
   const std::size_t blocks = length == 0 ? 1 : (length + kAesBlockBytes - 1) / kAesBlockBytes;
   const std::size_t last_offset = (blocks - 1) * kAesBlockBytes;
@@ -51,19 +51,26 @@ void Cmac::ComputeWords(const std::uint8_t* message, std::size_t length, AesWord
   if (!last_complete) last[tail] = 0x80;
   const AesWords& subkey = last_complete ? k1_words_ : k2_words_;
   for (std::size_t c = 0; c < 4; ++c) x[c] ^= LoadBigEndian32(&last[4 * c]) ^ subkey[c];
-  Aes128EncryptWords(round_keys_, x, x);
 }
 
 void Cmac::Compute(const std::uint8_t* message, std::size_t length, AesBlock& mac) const {
   AesWords x{};
-  ComputeWords(message, length, x);
+  LastBlockInput(message, length, x);
+  Aes128EncryptWords(round_keys_, x, x);
   for (std::size_t c = 0; c < 4; ++c) StoreBigEndian32(x[c], &mac[4 * c]);
 }
 
 std::uint32_t Cmac::ComputeFirst32(const std::uint8_t* message, std::size_t length) const {
   AesWords x{};
-  ComputeWords(message, length, x);
-  return x[0];
+  LastBlockInput(message, length, x);
+  return Aes128EncryptFirstWord(round_keys_, x);
+}
+
+std::uint32_t Cmac::ComputeFirst32Padded(const AesWords& padded_block) const {
+  // One incomplete block: X_0 = 0, so the cipher's input is M_1 (padded) XOR K2.
+  const AesWords x = {padded_block[0] ^ k2_words_[0], padded_block[1] ^ k2_words_[1],
+                      padded_block[2] ^ k2_words_[2], padded_block[3] ^ k2_words_[3]};
+  return Aes128EncryptFirstWord(round_keys_, x);
 }
 
 bool ConstantTimeEqual(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {

@@ -9,12 +9,13 @@ hal::Status SecureFrame(Transmitter& tx, const can::MessageSpec& spec, hal::CanF
       spec.dlc > can::kSecuredAuthenticBytes) {
     return hal::Status::kInvalidArgument;
   }
-  std::uint8_t pdu[can::kSecuredAuthenticBytes] = {};
-  for (std::uint8_t i = 0; i < spec.dlc; ++i) pdu[i] = frame.data[i];
-  std::uint8_t secured[can::kSecuredFrameBytes] = {};
-  const hal::Status s = tx.Protect(pdu, sizeof pdu, secured, sizeof secured);
+  if (tx.last_sent() == kFreshnessMax) return hal::Status::kResourceExhausted;  // unchanged
+  // In place: the authentic PDU is the payload zero-padded to 8 bytes, the authenticator
+  // follows it (no copies of the frame on the MAC path).
+  for (std::uint8_t i = spec.dlc; i < can::kSecuredAuthenticBytes; ++i) frame.data[i] = 0;
+  const hal::Status s =
+      tx.Protect(frame.data, can::kSecuredAuthenticBytes, frame.data, sizeof frame.data);
   if (!hal::IsOk(s)) return s;
-  for (std::uint8_t i = 0; i < can::kSecuredFrameBytes; ++i) frame.data[i] = secured[i];
   frame.dlc = can::kSecuredFrameBytes;
   frame.fd = true;
   return hal::Status::kOk;

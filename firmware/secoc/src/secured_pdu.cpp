@@ -9,25 +9,35 @@ constexpr std::size_t kDataIdBytes = 2;
 constexpr std::size_t kFreshnessBytes = 4;
 constexpr std::size_t kMaxAuthenticatedBytes =
     kDataIdBytes + kMaxAuthenticPduBytes + kFreshnessBytes;
+// The catalogue's secured PDUs (8 bytes): the authenticated message is 14 bytes, one CMAC
+// block, assembled directly as words (the same bytes as the general path below).
+constexpr std::size_t kWordPathPduBytes = 8;
+static_assert(kDataIdBytes + kWordPathPduBytes + kFreshnessBytes < crypto::kAesBlockBytes,
+              "one incomplete block");
 
 std::uint32_t ReadMac24(const std::uint8_t* bytes) {
   return (std::uint32_t{bytes[0]} << 16U) | (std::uint32_t{bytes[1]} << 8U) |
          std::uint32_t{bytes[2]};
 }
 
-// The 24-bit MACs compared without an early exit.
+// The 24-bit MACs compared without an early exit: one XOR of the whole value, no branch per byte.
 bool SameMac(std::uint32_t a, std::uint32_t b) {
-  const std::uint8_t x[3] = {static_cast<std::uint8_t>(a >> 16U),
-                             static_cast<std::uint8_t>(a >> 8U), static_cast<std::uint8_t>(a)};
-  const std::uint8_t y[3] = {static_cast<std::uint8_t>(b >> 16U),
-                             static_cast<std::uint8_t>(b >> 8U), static_cast<std::uint8_t>(b)};
-  return crypto::ConstantTimeEqual(x, y, sizeof(x));
+  return ((a ^ b) & 0xFFFFFFU) == 0U;
 }
 
 }  // namespace
 
 std::uint32_t Mac24(const crypto::Cmac& key, std::uint16_t data_id, const std::uint8_t* pdu,
                     std::size_t length, std::uint32_t freshness) {
+  if (length == kWordPathPduBytes) {
+    // Data ID (2) || pdu (8) || FV (4) || 0x80 || 0x00: the padded block as column words.
+    const crypto::AesWords block = {
+        (std::uint32_t{data_id} << 16U) | (std::uint32_t{pdu[0]} << 8U) | std::uint32_t{pdu[1]},
+        crypto::LoadBigEndian32(&pdu[2]),
+        (std::uint32_t{pdu[6]} << 24U) | (std::uint32_t{pdu[7]} << 16U) | (freshness >> 16U),
+        (freshness << 16U) | 0x8000U};
+    return key.ComputeFirst32Padded(block) >> 8U;
+  }
   std::uint8_t message[kMaxAuthenticatedBytes];
   if (length > kMaxAuthenticPduBytes) length = kMaxAuthenticPduBytes;  // callers check first
   message[0] = static_cast<std::uint8_t>(data_id >> 8U);
@@ -45,7 +55,9 @@ hal::Status Transmitter::Protect(const std::uint8_t* pdu, std::size_t length, st
   if (last_sent_ == kFreshnessMax) return hal::Status::kResourceExhausted;
   const std::uint32_t freshness = last_sent_ + 1U;
   const std::uint32_t mac = Mac24(*key_, data_id_, pdu, length, freshness);
-  for (std::size_t i = 0; i < length; ++i) secured[i] = pdu[i];
+  if (secured != pdu) {  // SecureFrame protects the frame's bytes in place
+    for (std::size_t i = 0; i < length; ++i) secured[i] = pdu[i];
+  }
   secured[length] = static_cast<std::uint8_t>(freshness);
   secured[length + 1] = static_cast<std::uint8_t>(mac >> 16U);
   secured[length + 2] = static_cast<std::uint8_t>(mac >> 8U);

@@ -179,13 +179,6 @@ class Application {
   void Restart();
   void FillLiveData(uds::LiveData& v) const;
   void DrainReceived(std::uint64_t now_us);
-  [[nodiscard]] std::uint32_t AcceptedFrames() const {
-    std::uint32_t n = 0;
-    for (std::uint8_t m = 0; m < kRxMessageCount; ++m) {
-      n += rx_.health(static_cast<RxMessage>(m)).accepted;
-    }
-    return n;
-  }
   // rx_.Accept, and the frozen-signal check fed with every frame it accepted.
   void AcceptFrame(const hal::CanFrame& frame, std::uint64_t now_us);
   [[nodiscard]] Diagnostic LoadKeys();
@@ -576,10 +569,10 @@ void Application<Board, Arith>::DrainReceived(std::uint64_t now_us) {
 
 template <class Board, class Arith>
 void Application<Board, Arith>::AcceptFrame(const hal::CanFrame& frame, std::uint64_t now_us) {
-  const std::uint32_t before = AcceptedFrames();
+  const std::uint32_t before = rx_.accepted_frames();
   const FrameFault f = rx_.Accept(frame, now_us);
   (void)f;  // kept in rx_ (first fault) and latched by Poll
-  if (AcceptedFrames() != before) {
+  if (rx_.accepted_frames() != before) {
     // The signals must move: the clutch slips and the car rolls (output shaft over
     // 2 rad/s, ~0.16 m/s in 1st: every speed signal changes by more than its LSB per frame).
     constexpr typename A::Speed kRolling = Lit<typename A::Speed>(2.0);

@@ -52,6 +52,9 @@ class RxMonitor {
     return health_[static_cast<std::uint8_t>(m)];
   }
   [[nodiscard]] std::uint32_t ignored_frames() const { return ignored_; }
+  // Frames accepted over all messages (the sum of health(m).accepted), kept as one count so
+  // the caller can tell an accepted frame by it without summing.
+  [[nodiscard]] std::uint32_t accepted_frames() const { return accepted_; }
 
  private:
   FrameFault Fail(RxMessage m, FrameFault f);
@@ -62,6 +65,7 @@ class RxMonitor {
   RxHealth health_[kRxMessageCount]{};
   std::uint64_t start_us_ = 0;
   std::uint32_t ignored_ = 0;
+  std::uint32_t accepted_ = 0;
   std::uint8_t first_fault_code_ = 0;
 };
 

@@ -70,38 +70,65 @@ FrameFault RxMonitor<A>::Accept(const hal::CanFrame& frame, std::uint64_t now_us
     ++h.repeated;
     return FrameFault::kNone;
   }
-  // Decode into a copy so that a frame with one bad signal changes nothing.
-  SensorInputs<A> next = inputs_;
+  // Decode into locals so that a frame with one bad signal changes nothing (only this
+  // message's signals: a copy of all the inputs would cost more than the decode).
   const std::uint64_t word = can::LoadPayload(frame.data);
-  bool in_range = false;
+  SensorInputs<A>& in = inputs_;
   if (m == RxMessage::kPtClutchFast) {
     namespace s = can::pt_clutch_fast;
-    in_range = rx_detail::Read<s::kClutch1Pressure>(word, next.clutch1_pressure) &&
-               rx_detail::Read<s::kClutch2Pressure>(word, next.clutch2_pressure) &&
-               rx_detail::Read<s::kDrumSpeed>(word, next.drum_speed) &&
-               rx_detail::Read<s::kInputShaft1Speed>(word, next.shaft1_speed);
+    typename A::Pressure p1{}, p2{};
+    typename A::Speed drum{}, shaft1{};
+    if (!(rx_detail::Read<s::kClutch1Pressure>(word, p1) &&
+          rx_detail::Read<s::kClutch2Pressure>(word, p2) &&
+          rx_detail::Read<s::kDrumSpeed>(word, drum) &&
+          rx_detail::Read<s::kInputShaft1Speed>(word, shaft1))) {
+      return Fail(m, FrameFault::kOutOfRange);
+    }
+    in.clutch1_pressure = p1;
+    in.clutch2_pressure = p2;
+    in.drum_speed = drum;
+    in.shaft1_speed = shaft1;
   } else if (m == RxMessage::kEngineStatus) {
     namespace s = can::engine_status;
-    in_range = rx_detail::Read<s::kEngineSpeed>(word, next.engine_speed) &&
-               rx_detail::Read<s::kEngineTorque>(word, next.engine_torque) &&
-               rx_detail::Read<s::kThrottlePosition>(word, next.throttle_position) &&
-               rx_detail::ReadFlag<s::kIdleGovernorActive>(word, next.idle_governor_active);
+    typename A::Speed speed{};
+    typename A::Torque torque{};
+    typename A::Ratio throttle{};
+    bool idle = false;
+    if (!(rx_detail::Read<s::kEngineSpeed>(word, speed) &&
+          rx_detail::Read<s::kEngineTorque>(word, torque) &&
+          rx_detail::Read<s::kThrottlePosition>(word, throttle) &&
+          rx_detail::ReadFlag<s::kIdleGovernorActive>(word, idle))) {
+      return Fail(m, FrameFault::kOutOfRange);
+    }
+    in.engine_speed = speed;
+    in.engine_torque = torque;
+    in.throttle_position = throttle;
+    in.idle_governor_active = idle;
   } else {
     namespace s = can::vehicle_status;
+    typename A::Speed shaft2{}, output{}, wheel{};
+    typename A::Ratio pedal{};
+    bool brake = false;
     std::int32_t mode = 0;
-    in_range = rx_detail::Read<s::kInputShaft2Speed>(word, next.shaft2_speed) &&
-               rx_detail::Read<s::kOutputShaftSpeed>(word, next.output_speed) &&
-               rx_detail::Read<s::kWheelSpeed>(word, next.wheel_speed) &&
-               rx_detail::Read<s::kPedalPosition>(word, next.pedal) &&
-               rx_detail::ReadFlag<s::kBrakePressed>(word, next.brake_pressed) &&
-               ReadRaw<s::kLaunchModeRequest>(word, mode);
-    next.launch_mode_request = static_cast<std::uint8_t>(mode);
+    if (!(rx_detail::Read<s::kInputShaft2Speed>(word, shaft2) &&
+          rx_detail::Read<s::kOutputShaftSpeed>(word, output) &&
+          rx_detail::Read<s::kWheelSpeed>(word, wheel) &&
+          rx_detail::Read<s::kPedalPosition>(word, pedal) &&
+          rx_detail::ReadFlag<s::kBrakePressed>(word, brake) &&
+          ReadRaw<s::kLaunchModeRequest>(word, mode))) {
+      return Fail(m, FrameFault::kOutOfRange);
+    }
+    in.shaft2_speed = shaft2;
+    in.output_speed = output;
+    in.wheel_speed = wheel;
+    in.pedal = pedal;
+    in.brake_pressed = brake;
+    in.launch_mode_request = static_cast<std::uint8_t>(mode);
   }
-  if (!in_range) return Fail(m, FrameFault::kOutOfRange);
-  inputs_ = next;
   h.last_good_us = now_us;
   h.ever_good = true;
   ++h.accepted;
+  ++accepted_;
   return FrameFault::kNone;
 }
 

@@ -41,8 +41,21 @@ void Aes128Encrypt(const Aes128RoundKeys& keys, const AesBlock& in, AesBlock& ou
 // cipher without the byte loads and stores (what CMAC chains on). `in` may alias `out`.
 using AesWords = std::uint32_t[4];
 void Aes128EncryptWords(const Aes128RoundKeys& keys, const AesWords& in, AesWords& out);
-[[nodiscard]] std::uint32_t LoadBigEndian32(const std::uint8_t* bytes);
-void StoreBigEndian32(std::uint32_t word, std::uint8_t* bytes);
+// Column 0 of the same cipher's output only (what a MAC truncated to at most 32 bits keeps):
+// the last round computes one column instead of four.
+[[nodiscard]] std::uint32_t Aes128EncryptFirstWord(const Aes128RoundKeys& keys, const AesWords& in);
+
+// Inline: called per word on the MAC path, where a call costs as much as the load.
+[[nodiscard]] inline std::uint32_t LoadBigEndian32(const std::uint8_t* bytes) {
+  return (std::uint32_t{bytes[0]} << 24U) | (std::uint32_t{bytes[1]} << 16U) |
+         (std::uint32_t{bytes[2]} << 8U) | std::uint32_t{bytes[3]};
+}
+inline void StoreBigEndian32(std::uint32_t word, std::uint8_t* bytes) {
+  bytes[0] = static_cast<std::uint8_t>(word >> 24U);
+  bytes[1] = static_cast<std::uint8_t>(word >> 16U);
+  bytes[2] = static_cast<std::uint8_t>(word >> 8U);
+  bytes[3] = static_cast<std::uint8_t>(word);
+}
 
 // The S-box entry for `x` (FIPS-197 Figure 7), exposed for the tests.
 [[nodiscard]] std::uint8_t AesSbox(std::uint8_t x);

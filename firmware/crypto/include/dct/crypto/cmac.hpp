@@ -34,12 +34,18 @@ class Cmac {
   // (the leading bits, NIST SP 800-38B 6.2), without storing the other twelve bytes.
   [[nodiscard]] std::uint32_t ComputeFirst32(const std::uint8_t* message, std::size_t length) const;
 
+  // The same for a message of 0..15 bytes handed over as its padded block's four big-endian
+  // column words (message || 0x80 || 0..., i.e. M_1 before the K2 XOR): one AES block and no
+  // byte handling, for callers that assemble the message from words anyway (SecOC).
+  [[nodiscard]] std::uint32_t ComputeFirst32Padded(const AesWords& padded_block) const;
+
   // RFC 4493 2.3 subkeys (for the tests).
   [[nodiscard]] const AesBlock& k1() const { return k1_; }
   [[nodiscard]] const AesBlock& k2() const { return k2_; }
 
  private:
-  void ComputeWords(const std::uint8_t* message, std::size_t length, AesWords& mac) const;
+  // X_{n-1} XOR M_n XOR subkey: the input of the last block's cipher.
+  void LastBlockInput(const std::uint8_t* message, std::size_t length, AesWords& x) const;
 
   Aes128RoundKeys round_keys_{};
   AesBlock k1_{};

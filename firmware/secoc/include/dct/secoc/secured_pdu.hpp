@@ -63,6 +63,7 @@ class Transmitter {
   // Writes pdu[0..length) and the authenticator into secured[0..length + 4), advancing the
   // FV. kInvalidArgument when length > kMaxAuthenticPduBytes or capacity is too small,
   // kResourceExhausted when the FV has reached kFreshnessMax (nothing is written).
+  // `secured` may be `pdu` (protection in place); otherwise the two must not overlap.
   hal::Status Protect(const std::uint8_t* pdu, std::size_t length, std::uint8_t* secured,
                       std::size_t capacity);
 

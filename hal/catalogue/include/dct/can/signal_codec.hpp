@@ -16,18 +16,22 @@ namespace dct::can {
 template <std::size_t N>
 constexpr std::uint64_t LoadPayload(const std::uint8_t (&data)[N]) {
   static_assert(N >= hal::kCanMaxDlc, "a payload buffer holds at least 8 bytes");
-  std::uint64_t word = 0;
-  for (unsigned i = 0; i < hal::kCanMaxDlc; ++i) {
-    word |= static_cast<std::uint64_t>(data[i]) << (8U * i);
-  }
-  return word;
+  // Two 32-bit halves: a loop over 64-bit shifts costs ~12 instructions a byte on a 32-bit core.
+  const std::uint32_t low = std::uint32_t{data[0]} | (std::uint32_t{data[1]} << 8U) |
+                            (std::uint32_t{data[2]} << 16U) | (std::uint32_t{data[3]} << 24U);
+  const std::uint32_t high = std::uint32_t{data[4]} | (std::uint32_t{data[5]} << 8U) |
+                             (std::uint32_t{data[6]} << 16U) | (std::uint32_t{data[7]} << 24U);
+  return (std::uint64_t{high} << 32U) | low;
 }
 
 template <std::size_t N>
 constexpr void StorePayload(std::uint64_t word, std::uint8_t (&data)[N]) {
   static_assert(N >= hal::kCanMaxDlc, "a payload buffer holds at least 8 bytes");
-  for (unsigned i = 0; i < hal::kCanMaxDlc; ++i) {
-    data[i] = static_cast<std::uint8_t>(word >> (8U * i));
+  const auto low = static_cast<std::uint32_t>(word);
+  const auto high = static_cast<std::uint32_t>(word >> 32U);
+  for (unsigned i = 0; i < 4U; ++i) {
+    data[i] = static_cast<std::uint8_t>(low >> (8U * i));
+    data[4U + i] = static_cast<std::uint8_t>(high >> (8U * i));
   }
 }
 

@@ -62,6 +62,8 @@ struct ControllerState {
   Speed hub_ring[kRateWindowTicks]{};
   Speed slip_mean{};  // rad/s, mean over the ring
   Speed hub_mean{};
+  Speed slip_rebuild{};  // the rings' sums so far in this 40-tick cycle (the next means)
+  Speed hub_rebuild{};
   std::uint8_t ring_index = 0;
   std::uint8_t ring_fill = 0;
   // closed-loop pressure (comfort)
@@ -110,7 +112,6 @@ class LaunchController {
   void SpeedControl(const SensorInputs<A>& in, const ControllerParams<A>& p, Speed error,
                     Torque feedforward);
   [[nodiscard]] Torque FollowJerkLimited(Torque demand, const ControllerParams<A>& p) const;
-  [[nodiscard]] Speed RingSum(const Speed (&ring)[kRateWindowTicks]) const;
   [[nodiscard]] typename A::Ratio HubTorqueFactor(const ControllerParams<A>& p) const;
   [[nodiscard]] typename A::Accel ModelSlipRate(const ControllerParams<A>& p) const;
   void StepReady(const SensorInputs<A>& in, const ControllerParams<A>& p);

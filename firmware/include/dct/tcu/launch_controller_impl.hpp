@@ -270,11 +270,21 @@ void LaunchController<A>::UpdateRings(const SensorInputs<A>& in) {
   s_.hub_mean = s_.hub_mean - s_.hub_ring[s_.ring_index] + hub;
   s_.slip_ring[s_.ring_index] = slip;
   s_.hub_ring[s_.ring_index] = hub;
+  // The rebuilt sum, one term per tick: entry i is written at ring tick i of this 40-tick
+  // cycle and not again before the wrap, so adding it now in index order is the same sum
+  // (0 + ring[0] + ... + ring[39], the same roundings and saturations) as summing the ring at
+  // the wrap, without 80 additions in one run.
+  if (s_.ring_index == 0) {
+    s_.slip_rebuild = Speed{};
+    s_.hub_rebuild = Speed{};
+  }
+  s_.slip_rebuild += slip;
+  s_.hub_rebuild += hub;
   s_.ring_index = static_cast<std::uint8_t>((s_.ring_index + 1) % kRateWindowTicks);
   if (s_.ring_fill < kRateWindowTicks) ++s_.ring_fill;
   if (s_.ring_index == 0) {
-    s_.slip_mean = RingSum(s_.slip_ring);
-    s_.hub_mean = RingSum(s_.hub_ring);
+    s_.slip_mean = s_.slip_rebuild;
+    s_.hub_mean = s_.hub_rebuild;
   }
 }
 
@@ -348,13 +358,6 @@ void LaunchController<A>::StepFill(const SensorInputs<A>& in, const ControllerPa
   s_.speed_pi.Reset();
   s_.total_torque = preload;  // the slip torque builds on from the preload
   s_.share = s_.mode == LaunchMode::kTwoClutch ? p.two_clutch_share : typename A::Ratio{};
-}
-
-template <class A>
-typename A::Speed LaunchController<A>::RingSum(const Speed (&ring)[kRateWindowTicks]) const {
-  Speed sum{};
-  for (int i = 0; i < kRateWindowTicks; ++i) sum += ring[i];
-  return sum;
 }
 
 // Launch model (docs/controller.md, "Synchronisation"): total clutch torque T at the drum,

@@ -83,11 +83,19 @@ class Q {
   [[nodiscard]] static constexpr Q Lowest() { return FromRaw(kRawMin); }
   [[nodiscard]] constexpr std::int32_t raw() const { return raw_; }
 
+  // The int32 operation with its overflow flag (the core's V flag: a few instructions, where
+  // the int64 sum and its two 64-bit comparisons took about ten): the same results as
+  // Saturate32 of the exact sum, since a sum or difference overflows only past the side of
+  // a's sign, and FromRaw takes INT32_MIN to kRawMin.
   friend constexpr DCT_TCU_INLINE Q operator+(Q a, Q b) {
-    return FromRaw(Saturate32(std::int64_t{a.raw_} + b.raw_));
+    std::int32_t r = 0;
+    if (__builtin_add_overflow(a.raw_, b.raw_, &r)) return FromRaw(a.raw_ >= 0 ? kRawMax : kRawMin);
+    return FromRaw(r);
   }
   friend constexpr DCT_TCU_INLINE Q operator-(Q a, Q b) {
-    return FromRaw(Saturate32(std::int64_t{a.raw_} - b.raw_));
+    std::int32_t r = 0;
+    if (__builtin_sub_overflow(a.raw_, b.raw_, &r)) return FromRaw(a.raw_ >= 0 ? kRawMax : kRawMin);
+    return FromRaw(r);
   }
   friend constexpr DCT_TCU_INLINE Q operator-(Q a) { return FromRaw(-a.raw_); }
   constexpr Q& operator+=(Q b) { return *this = *this + b; }

@@ -101,8 +101,12 @@ inline std::uint32_t FinalColumn(std::uint32_t a, std::uint32_t b, std::uint32_t
          round_key;
 }
 
-// AddRoundKey and the nine full rounds: `s` is the state before the last round.
-inline void FullRounds(const Aes128RoundKeys& keys, const AesWords& in, std::uint32_t (&s)[4]) {
+// The cipher; with kFirstWordOnly the last round computes output column 0 alone. Inlined
+// into both entry points: as a shared function returning the state, the round loop spilled
+// registers (about 50 instructions more per block on the Cortex-M4).
+template <bool kFirstWordOnly>
+inline __attribute__((always_inline)) void Encrypt(const Aes128RoundKeys& keys, const AesWords& in,
+                                                   AesWords& out) {
   const std::uint32_t* rk = keys.word;
   std::uint32_t s0 = in[0] ^ rk[0];
   std::uint32_t s1 = in[1] ^ rk[1];
@@ -120,10 +124,13 @@ inline void FullRounds(const Aes128RoundKeys& keys, const AesWords& in, std::uin
     s2 = t2;
     s3 = t3;
   }
-  s[0] = s0;
-  s[1] = s1;
-  s[2] = s2;
-  s[3] = s3;
+  rk += 4;
+  out[0] = FinalColumn(s0, s1, s2, s3, rk[0]);
+  if constexpr (!kFirstWordOnly) {
+    out[1] = FinalColumn(s1, s2, s3, s0, rk[1]);
+    out[2] = FinalColumn(s2, s3, s0, s1, rk[2]);
+    out[3] = FinalColumn(s3, s0, s1, s2, rk[3]);
+  }
 }
 
 }  // namespace
@@ -147,20 +154,13 @@ void Aes128ExpandKey(const Aes128Key& key, Aes128RoundKeys& out) {
 }
 
 void Aes128EncryptWords(const Aes128RoundKeys& keys, const AesWords& in, AesWords& out) {
-  std::uint32_t s[4];
-  FullRounds(keys, in, s);
-  const std::uint32_t s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
-  const std::uint32_t* rk = &keys.word[4 * kAes128Rounds];
-  out[0] = FinalColumn(s0, s1, s2, s3, rk[0]);
-  out[1] = FinalColumn(s1, s2, s3, s0, rk[1]);
-  out[2] = FinalColumn(s2, s3, s0, s1, rk[2]);
-  out[3] = FinalColumn(s3, s0, s1, s2, rk[3]);
+  Encrypt<false>(keys, in, out);
 }
 
 std::uint32_t Aes128EncryptFirstWord(const Aes128RoundKeys& keys, const AesWords& in) {
-  std::uint32_t s[4];
-  FullRounds(keys, in, s);
-  return FinalColumn(s[0], s[1], s[2], s[3], keys.word[4 * kAes128Rounds]);
+  AesWords out{};
+  Encrypt<true>(keys, in, out);
+  return out[0];
 }
 
 void Aes128Encrypt(const Aes128RoundKeys& keys, const AesBlock& in, AesBlock& out) {

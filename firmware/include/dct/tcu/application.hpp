@@ -41,8 +41,9 @@
 // a 24-bit CMAC; the MAC is checked before E2E, and a frame failing it is dropped and counted
 // (ENGINE_/VEHICLE_STATUS_WRONG_MAC latched after kMacStrikesToLatch). The keys come from the
 // NV key store (key_store_nv.hpp); without a valid one Init latches KEY_STORE. One MAC costs
-// about 900 instructions, so the strategy run computes none, no other run more than two, and a
-// diagnostic request is served only in a run without one: a received frame is checked in the
+// about 700 instructions on the Cortex-M4 (docs/porting.md, section 4), so the strategy run
+// computes none, no other run more than two, and a diagnostic request is served only in a run
+// without one: a received frame is checked in the
 // first run after it was drained that is not a strategy run (the SIL's ECM and ESP send them
 // 8 and 4 ms after it), and the two frames the strategy packs go out secured in the two runs
 // after it.

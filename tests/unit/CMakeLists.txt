@@ -6,3 +6,5 @@ if(TARGET dct_calibration_file)
 endif()
 dct_add_gtest(redundant_nv_test unit SOURCES redundant_nv_test.cpp
   LIBS dct_hal_memory dct_hal_host dct_firmware_headers)
+dct_add_gtest(can_controller_test unit SOURCES can_controller_test.cpp
+  LIBS dct_hal Threads::Threads)

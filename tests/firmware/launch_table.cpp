@@ -11,9 +11,31 @@
 
 #include "launch_targets.hpp"
 
+namespace {
+
+constexpr const char* kUsage =
+    "launch_table: issue 11's targets against one strategy on the 12 standard launches, a 70 %\n"
+    "launch on a 5 % grade and the two judder launches (float build, the SIL's metrics).\n"
+    "usage: launch_table [0|1] [Name=value ...] [--torque-estimate-bias=B]\n"
+    "  0 paper baseline, 1 comfort (default)\n"
+    "  Name=value              a calibration override (docs/controller.md names them)\n"
+    "  --torque-estimate-bias=B  the plant ECU's torque estimate off by the fraction B\n"
+    "                          (-0.5 < B < 0.5, e.g. -0.1)\n"
+    "Exit codes: 0 table printed, 2 bad argument or rejected calibration.\n";
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace dct::tcu;
   using namespace dct::tcu::test;
+  if (argc > 1 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (argc > 1 && std::strcmp(argv[1], "0") != 0 && std::strcmp(argv[1], "1") != 0) {
+    std::fprintf(stderr, "launch_table: the strategy is 0 or 1, got '%s'\n%s", argv[1], kUsage);
+    return 2;
+  }
   const auto strategy = static_cast<Strategy>(argc > 1 ? std::atoi(argv[1]) : 1);
   CalibrationBlock calibration = WithStrategy(strategy);
   double bias = 0.0;

@@ -172,6 +172,8 @@ EnergyAccounts Plant::energy() const {
   e.road_load_J = s_.road_load_J;
   e.brake_J = s_.friction_J[kBrakeLeft] + s_.friction_J[kBrakeRight];
   e.tyre_J = s_.tyre_J;
+  e.clutch1_cooling_J = s_.cooling_heat_J[0];
+  e.clutch2_cooling_J = s_.cooling_heat_J[1];
   return e;
 }
 
@@ -275,7 +277,7 @@ void Plant::StartAtRest(const PlantInputs& in) {
 
 // Lumped thermal model per clutch (docs/plant-model.md section 16): the tick's friction work
 // heats the pack, the cooling oil pulls it towards the oil temperature, exactly over 1 ms:
-// T <- T_oil + (T + dE / C - T_oil) exp(-G dt / C). Truth only: nothing depends on it yet.
+// T <- T_oil + (T + dE / C - T_oil) exp(-G dt / C). Truth only: nothing in the plant depends on it.
 void Plant::HeatClutches(double friction1_before_J, double friction2_before_J) {
   const double before[2] = {friction1_before_J, friction2_before_J};
   const ClutchParams* clutch[2] = {&p_.clutch1, &p_.clutch2};
@@ -284,7 +286,10 @@ void Plant::HeatClutches(double friction1_before_J, double friction2_before_J) {
     const double c = clutch[k]->thermal_capacity_J_K;
     const double heat_J = s_.friction_J[k] - before[k];
     const double decay = std::exp(-clutch[k]->cooling_conductance_W_K * kExchangePeriod_s / c);
-    s_.clutch_temperature_C[k] = oil + (s_.clutch_temperature_C[k] + heat_J / c - oil) * decay;
+    const double heated_C = s_.clutch_temperature_C[k] + heat_J / c;
+    s_.clutch_temperature_C[k] = oil + (heated_C - oil) * decay;
+    // The exact integral of G (T - T_oil) over the tick: what the pack lost to the oil.
+    s_.cooling_heat_J[k] += c * (heated_C - s_.clutch_temperature_C[k]);
   }
 }
 
@@ -306,6 +311,7 @@ void Plant::UpdateOutputs(const PlantInputs& in, bool clamped, double governor) 
   o.engine_torque_target_Nm = torque_target_;
   o.clutch1_temperature_C = s_.clutch_temperature_C[0];
   o.clutch2_temperature_C = s_.clutch_temperature_C[1];
+  o.oil_temperature_C = p_.hydraulics.oil_temperature_C;
   // Contact torques at the end state, from the same equations the integrator used.
   const Ctx c = MakeCtx(in);
   Vec a;

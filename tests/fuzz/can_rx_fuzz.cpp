@@ -103,10 +103,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       {kTcuKey, 0},
       {kEcmKey, dct::can::kEngineStatus.e2e_data_id},
       {kEspKey, dct::can::kVehicleStatus.e2e_data_id},
+      {kTcuKey, 0},  // PT_CLUTCH_THERMAL: not secured
       {kTcuKey, 0},
       {kTcuKey, dct::can::kTcuEngineRequest.e2e_data_id},
       {kTcuKey, dct::can::kTcuStatus.e2e_data_id}};
-  static_assert(dct::can::kMessageCount == 6,
+  static_assert(dct::can::kMessageCount == 7,
                 "one authenticator per message, in kAllMessages order");
   std::uint64_t now_us = 0;
   float_rx.Reset(now_us);
@@ -118,7 +119,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t length = in.Byte();
     now_us += std::uint64_t{in.Byte()} * 250U;
     dct::hal::CanFrame frame;
-    const std::size_t index = selector % 8U;
+    const std::size_t index = selector % (dct::can::kMessageCount + 2U);  // 2 of 9: any id
     const dct::can::MessageSpec* spec =
         index < dct::can::kMessageCount ? dct::can::kAllMessages[index] : nullptr;
     frame.id = spec != nullptr ? spec->id : (in.U16() & dct::hal::kCanStandardIdMax);

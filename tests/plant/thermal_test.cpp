@@ -63,5 +63,46 @@ TEST(Thermal, AfterLockUpTheTemperatureFallsByEOverOneTimeConstant) {
   EXPECT_NEAR(plant.outputs().clutch1_temperature_C - 40.0, rise * std::exp(-1.0), 1e-9 * rise);
 }
 
+// Energy balance of each pack over a launch and 10 s of cooling after it (most of the heat has
+// left by then, C / G = 7 s): heat stored C (T - T_oil) plus heat carried to the oil equals
+// the friction work. The plant's own cooling account closes to rounding (1e-9 relative).
+// Independently of it, the cooling heat integrated from the reported temperatures,
+// sum G (T_k - T_oil) dt with T_k the tick's end value, must agree within 2e-4: that rectangle
+// rule reads T after the tick's cooling, low by (1 - e^-x) / (x e^-x) - 1 = x / 2 = 7.1e-5
+// with x = G dt / C = 1 / 7000 (bound: 3x that).
+TEST(Thermal, HeatStoredPlusHeatCooledIsTheFrictionWork) {
+  PlantParams p = DefaultParams();
+  p.hydraulics.oil_temperature_C = 90.0;
+  Plant plant(p);
+  const double oil = plant.params().hydraulics.oil_temperature_C;
+  const double c = p.clutch1.thermal_capacity_J_K, g = p.clutch1.cooling_conductance_W_K;
+  ASSERT_EQ(p.clutch2.thermal_capacity_J_K, c);
+  ASSERT_EQ(p.clutch2.cooling_conductance_W_K, g);
+  double integrated_J[2] = {0.0, 0.0};
+  const int n = static_cast<int>((test::kLaunchDuration_s + 10.0) / kExchangePeriod_s);
+  for (int k = 0; k < n; ++k) {
+    const double t = std::min(k * kExchangePeriod_s, test::kLaunchDuration_s);
+    plant.Advance(test::LaunchInputs(t, true));
+    integrated_J[0] += g * (plant.outputs().clutch1_temperature_C - oil) * kExchangePeriod_s;
+    integrated_J[1] += g * (plant.outputs().clutch2_temperature_C - oil) * kExchangePeriod_s;
+  }
+  const EnergyAccounts e = plant.energy();
+  const double friction_J[2] = {e.clutch1_friction_J, e.clutch2_friction_J};
+  const double cooling_J[2] = {e.clutch1_cooling_J, e.clutch2_cooling_J};
+  const double stored_J[2] = {c * (plant.outputs().clutch1_temperature_C - oil),
+                              c * (plant.outputs().clutch2_temperature_C - oil)};
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_GT(friction_J[k], 1000.0);
+    EXPECT_GT(cooling_J[k], 0.7 * friction_J[k]);  // 10 s > C / G: most has gone to the oil
+    EXPECT_NEAR(stored_J[k] + cooling_J[k], friction_J[k], 1e-9 * friction_J[k]);
+    EXPECT_NEAR(stored_J[k] + integrated_J[k], friction_J[k], 2e-4 * friction_J[k]);
+    std::printf(
+        "clutch %d: friction %.3f J = stored %.3f J + cooled %.3f J (balance %.2e J); "
+        "cooling integrated from the temperatures %.3f J (%.2e relative)\n",
+        k + 1, friction_J[k], stored_J[k], cooling_J[k], stored_J[k] + cooling_J[k] - friction_J[k],
+        integrated_J[k], (stored_J[k] + integrated_J[k] - friction_J[k]) / friction_J[k]);
+  }
+}
+
 }  // namespace
 }  // namespace dct::plant

@@ -13,6 +13,9 @@ namespace {
 // uses ENGINE_STATUS 2 ms old (docs/secoc.md, "The firmware's receive and send path").
 constexpr std::uint64_t kStatusTickPhase = 8;
 constexpr std::uint64_t kVehicleTickPhase = 4;
+// PT_CLUTCH_THERMAL on ticks with tick % 100 == 7: never with the two secured frames, and
+// the firmware's 10 ms window on run 7, which has no MAC, strategy or fault-memory work.
+constexpr std::uint64_t kThermalTickPhase = 7;
 constexpr double kBrakePressedThreshold_Nm = 1.0;  // assumed: brake switch closes above 1 Nm
 
 hal::CanFrame EmptyFrame(const can::MessageSpec& spec, std::uint64_t time_us) {
@@ -99,6 +102,15 @@ std::size_t PlantBridge::PackSensorFrames(std::uint64_t tick, const plant::Plant
                    driver.brake_torque_Nm > kBrakePressedThreshold_Nm ? 1U : 0U);
     can::InsertRaw(f.data, m::kLaunchModeRequest, switches.launch_mode_request);
     vehicle_sender_.Protect(can::kVehicleStatus, f);
+    frames[n++] = f;
+  }
+  if (IsDue(tick, can::kPtClutchThermal, kThermalTickPhase)) {
+    namespace m = can::pt_clutch_thermal;
+    hal::CanFrame f = EmptyFrame(can::kPtClutchThermal, time_us);
+    can::EncodeInto(f.data, m::kClutch1Temperature, out.clutch1_temperature_C);
+    can::EncodeInto(f.data, m::kClutch2Temperature, out.clutch2_temperature_C);
+    can::EncodeInto(f.data, m::kOilTemperature, out.oil_temperature_C);
+    thermal_sender_.Protect(can::kPtClutchThermal, f);
     frames[n++] = f;
   }
   return n;

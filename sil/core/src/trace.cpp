@@ -57,6 +57,8 @@ const Column kColumns[] = {
     I("tcu_phase_enum", &TraceRow::tcu_phase),
     I("tcu_fault_bool", &TraceRow::tcu_fault),
     I("tcu_diagnostic_code", &TraceRow::tcu_diagnostic),
+    D("clutch1_temperature_C", &TraceRow::clutch1_temperature_C),
+    D("clutch2_temperature_C", &TraceRow::clutch2_temperature_C),
 };
 
 std::string BuildHeader() {

@@ -122,6 +122,8 @@ TraceRow PlantCore::MakeRow() const {
   r.tcu_phase = s.phase;
   r.tcu_fault = s.fault_latched ? 1 : 0;
   r.tcu_diagnostic = s.diagnostic_code;
+  r.clutch1_temperature_C = o.clutch1_temperature_C;
+  r.clutch2_temperature_C = o.clutch2_temperature_C;
   return r;
 }
 
@@ -145,6 +147,8 @@ nlohmann::json PlantCore::Summary() const {
            {{"engine_work_J", e.engine_work_J},
             {"clutch1_friction_J", e.clutch1_friction_J},
             {"clutch2_friction_J", e.clutch2_friction_J},
+            {"clutch1_cooling_J", e.clutch1_cooling_J},
+            {"clutch2_cooling_J", e.clutch2_cooling_J},
             {"energy_residual_J", e.Residual_J()}}}};
 }
 
@@ -166,6 +170,14 @@ nlohmann::json RunMetricsJson(const PlantCore& core, const std::vector<TraceRow>
   const LaunchMetrics launch = ComputeLaunchMetrics(rows);
   m["launch"] = ToJson(launch);
   m["comfort"] = ToJson(ComputeComfortMetrics(rows, launch, core.vehicle()));
+  double peak1_C = rows.empty() ? 0.0 : rows.front().clutch1_temperature_C;
+  double peak2_C = rows.empty() ? 0.0 : rows.front().clutch2_temperature_C;
+  for (const TraceRow& r : rows) {
+    peak1_C = std::max(peak1_C, r.clutch1_temperature_C);
+    peak2_C = std::max(peak2_C, r.clutch2_temperature_C);
+  }
+  m["plant"]["clutch1_peak_temperature_C"] = peak1_C;
+  m["plant"]["clutch2_peak_temperature_C"] = peak2_C;
   m["bus_log_lines"] = frames_logged;
   m["trace_rows"] = rows.size();
   m["run"] = run;

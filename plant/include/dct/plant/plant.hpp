@@ -55,6 +55,10 @@ struct EnergyAccounts {
   double road_load_J = 0.0;  // rolling, aero and grade
   double brake_J = 0.0;
   double tyre_J = 0.0;  // tyre losses: contact slip and carcass damping
+  // Clutch thermal model (docs/plant-model.md section 16): heat the cooling oil carried from
+  // each pack to the sump since Reset; stored + cooling = friction work.
+  double clutch1_cooling_J = 0.0;
+  double clutch2_cooling_J = 0.0;
   // engine work minus everything it went into (J)
   double Residual_J() const {
     return engine_work_J - (kinetic_J - kinetic0_J) - (spring_J - spring0_J) - clutch1_friction_J -
@@ -80,6 +84,7 @@ struct PlantState {
   std::array<std::uint32_t, 2> breakaway_events{};
   std::uint64_t rng_state = 0;
   std::array<double, 2> clutch_temperature_C{};  // lumped thermal model, per clutch
+  std::array<double, 2> cooling_heat_J{};        // heat the cooling oil carried away, per clutch
   double vehicle_accel_m_s2 = 0.0;
   double jerk_m_s3 = 0.0;
   std::uint64_t tick = 0;  // exchange periods since Reset

@@ -78,9 +78,11 @@ struct PlantOutputs {
   // Engine ECU torque intervention:
   double spark_torque_reduction_Nm = 0.0;  // torque removed by spark retard now (>= 0)
   double engine_torque_target_Nm = 0.0;    // the ECU's net torque target (request in force)
-  // Lumped clutch temperatures (plates + oil in the pack), truth; not on the bus yet.
+  // Lumped clutch temperatures (plates + oil in the pack) and the sump oil temperature the
+  // cooling oil comes from; the sensors of PT_CLUTCH_THERMAL (no sensor noise modelled).
   double clutch1_temperature_C = 0.0;
   double clutch2_temperature_C = 0.0;
+  double oil_temperature_C = 0.0;
 };
 
 }  // namespace dct::plant

@@ -14,6 +14,7 @@
 //   shaft speed   14 bit, 0.05 rad/s, offset -100 rad/s  -> -100 .. 719.15 rad/s
 //   pressure      12 bit, 1 kPa                          ->    0 .. 4.095 MPa
 //   current       16 bit, 50 uA                          ->    0 .. 3.27675 A
+//   temperature   12 bit, 0.1 C, offset -40 C            ->  -40 .. 369.5 C
 
 #include <cstddef>
 
@@ -30,6 +31,9 @@ inline constexpr double kPressureScale_Pa = 1000.0;
 inline constexpr double kPressureMax_Pa = 4.095e6;
 inline constexpr double kCurrentScale_A = 50e-6;
 inline constexpr double kCurrentMax_A = 3.27675;
+inline constexpr double kTemperatureScale_C = 0.1;
+inline constexpr double kTemperatureOffset_C = -40.0;
+inline constexpr double kTemperatureMax_C = 369.5;
 
 constexpr SignalSpec Crc() { return {"CRC", kE2eCrcStartBit, 8, false, 1, 0, 0, 255, ""}; }
 constexpr SignalSpec Counter() {
@@ -44,6 +48,10 @@ constexpr SignalSpec Pressure(const char* name, std::uint8_t start_bit) {
 }
 constexpr SignalSpec Current(const char* name, std::uint8_t start_bit) {
   return {name, start_bit, 16, false, kCurrentScale_A, 0, 0, kCurrentMax_A, "A"};
+}
+constexpr SignalSpec Temperature(const char* name, std::uint8_t start_bit) {
+  return {name, start_bit, 12, false, kTemperatureScale_C, kTemperatureOffset_C,
+          kTemperatureOffset_C, kTemperatureMax_C, "degC"};
 }
 }  // namespace detail
 
@@ -116,6 +124,24 @@ inline constexpr MessageSpec kVehicleStatus{
     "VEHICLE_STATUS", 0x120, 8, 10, 50, Node::kEsp, Node::kTcu, true, 0x0120,
     vehicle_status::kSignals, sizeof(vehicle_status::kSignals) / sizeof(void*),
     "Input shaft 2, output shaft and mean driven-wheel speeds; pedal (0..1), brake switch, launch-mode switch", true};
+
+// 0x130 PT_CLUTCH_THERMAL, 100 ms: the transmission's temperature sensing (in SIL: the
+// plant's lumped clutch temperatures and its sump oil temperature, docs/plant-model.md
+// section 16). Wiring stand-in like PT_CLUTCH_FAST, so classic and not SecOC-secured. A slow
+// frame: a pack's temperature moves with a 7 s time constant.
+namespace pt_clutch_thermal {
+inline constexpr SignalSpec kCrc = detail::Crc();
+inline constexpr SignalSpec kCounter = detail::Counter();
+inline constexpr SignalSpec kClutch1Temperature = detail::Temperature("Clutch1Temperature", 12);
+inline constexpr SignalSpec kClutch2Temperature = detail::Temperature("Clutch2Temperature", 24);
+inline constexpr SignalSpec kOilTemperature = detail::Temperature("OilTemperature", 36);
+inline constexpr const SignalSpec* kSignals[] = {&kCrc, &kCounter, &kClutch1Temperature,
+                                                 &kClutch2Temperature, &kOilTemperature};
+}  // namespace pt_clutch_thermal
+inline constexpr MessageSpec kPtClutchThermal{
+    "PT_CLUTCH_THERMAL", 0x130, 6, 100, 500, Node::kDctIo, Node::kTcu, true, 0x0130,
+    pt_clutch_thermal::kSignals, sizeof(pt_clutch_thermal::kSignals) / sizeof(void*),
+    "Clutch 1 and clutch 2 pack temperatures and the sump oil temperature (sensors)"};
 
 // ---------------------------------------------------------------------------------------
 // TCU -> DCT_IO, ECM (in SIL: dct-tcu -> dct-plant)
@@ -192,7 +218,7 @@ inline constexpr MessageSpec kTcuStatus{
 
 // Every message, for iteration (DBC generation, bus-load computation, id lookup).
 inline constexpr const MessageSpec* kAllMessages[] = {
-    &kPtClutchFast,   &kEngineStatus,     &kVehicleStatus,
+    &kPtClutchFast,   &kEngineStatus,     &kVehicleStatus,   &kPtClutchThermal,
     &kTcuSolenoidCmd, &kTcuEngineRequest, &kTcuStatus};
 inline constexpr std::size_t kMessageCount = sizeof(kAllMessages) / sizeof(kAllMessages[0]);
 

@@ -43,6 +43,9 @@ struct TraceRow {
   int tcu_phase = 0;  // TCU_STATUS Phase (see docs/controller.md)
   int tcu_fault = 0;  // TCU_STATUS FaultLatched
   int tcu_diagnostic = 0;
+  // Lumped clutch pack temperatures (plant truth; PT_CLUTCH_THERMAL carries them at 100 ms).
+  double clutch1_temperature_C = 0.0;
+  double clutch2_temperature_C = 0.0;
 };
 
 // The CSV header: column names carry the unit ("_rad_s", "_Pa", ...; "_1" = dimensionless).

@@ -85,8 +85,9 @@ class PlantBridge {
   [[nodiscard]] static bool HasKeys(const secoc::KeyFile& keys);
 
   // Frames that report the plant's state at the end of exchange period `tick` (time
-  // tick * 1 ms): PT_CLUTCH_FAST every tick, ENGINE_STATUS when tick % 10 == 8 and
-  // VEHICLE_STATUS when tick % 10 == 4. Returns how many frames were written. The frames
+  // tick * 1 ms): PT_CLUTCH_FAST every tick, ENGINE_STATUS when tick % 10 == 8,
+  // VEHICLE_STATUS when tick % 10 == 4 and PT_CLUTCH_THERMAL when tick % 100 == 7. Returns
+  // how many frames were written (at most kMaxSensorFramesPerTick). The frames
   // are the classic, E2E-protected ones: Secure() makes the secured ones what goes on the
   // bus, after fault injection (so an injected E2E fault is the sender's own, under a valid
   // MAC, and is found by the TCU's E2E check as before).
@@ -135,6 +136,7 @@ class PlantBridge {
   can::E2eSender fast_sender_;
   can::E2eSender engine_sender_;
   can::E2eSender vehicle_sender_;
+  can::E2eSender thermal_sender_;
   can::E2eReceiver solenoid_receiver_;
   can::E2eReceiver engine_request_receiver_;
   can::E2eReceiver status_receiver_;

@@ -33,20 +33,16 @@ import sys
 import tempfile
 import threading
 
+from can_values import DIAGNOSTIC, LAUNCH_PHASES
+
 GROUP = "239.74.163.2"
 PORT = 43131
 VEHICLE_STATUS = 0x120
 TCU_SOLENOID_CMD = 0x0A0  # the TCU's 1 ms frame: one per run of its clutch task
 DATA_ID = 0x0120
 E2E_COUNTER_MODULO = 15
-# The catalogue's value tables (generated with the DBC: dct-dbc --values-json), not copies.
-with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
-                       "can-values.json"), encoding="utf-8") as _values:
-    CAN_VALUES = json.load(_values)
-PHASE = CAN_VALUES["TCU_STATUS"]["Phase"]
-DIAGNOSTIC = CAN_VALUES["TCU_STATUS"]["DiagnosticCode"]
 WRONG_MAC_VEHICLE_STATUS = DIAGNOSTIC["VEHICLE_STATUS_WRONG_MAC"]
-LAUNCH_PHASES = (PHASE["FILL"], PHASE["SLIP"], PHASE["SYNC"], PHASE["LOCKED"])
+LATENESS_TIMEOUTS = (DIAGNOSTIC["PT_CLUTCH_FAST_TIMEOUT"], DIAGNOSTIC["VEHICLE_STATUS_TIMEOUT"])
 SKIP = 77
 # Genuine VEHICLE_STATUS before the first forgery: 0.3 s of an undisturbed start (and frames
 # to replay) without the key; with it 2, so that the control's launch starts within 30 ms of the
@@ -335,8 +331,10 @@ def inside(sil):
               f"{bad[0]['time_s'] if bad else '-'} s)")
 
         # The control may meet the real-time bench's own lateness: a 1 ms wake-up late enough
-        # latches PT_CLUTCH_FAST_TIMEOUT (0x11, issue 13 part 6) before the forged pedal could
-        # start a launch. Such a run says nothing about SecOC; it is run again, at most 3 times.
+        # latches PT_CLUTCH_FAST_TIMEOUT (issue 13 part 6), or the attacker's frames, which
+        # supersede the genuine ones, come late and VEHICLE_STATUS_TIMEOUT latches (seen at
+        # load 5), before the forged pedal could start a launch. Such a run says nothing about
+        # SecOC; it is run again, at most 3 times.
         for attempt in range(3):
             r, attacker, m, rows = run(sil, out, key_file, with_key=True)
             vs = m["tcu"]["board"]["secoc"]["VEHICLE_STATUS"]
@@ -346,7 +344,7 @@ def inside(sil):
                   f"{r.returncode}; sent {attacker.forged} authenticated forgeries; TCU: "
                   f"{json.dumps(vs)}, diagnostic 0x{diagnostic:02X}, {len(bad)} rows launching "
                   f"against the brake")
-            if bad or diagnostic != DIAGNOSTIC["PT_CLUTCH_FAST_TIMEOUT"]:
+            if bad or diagnostic not in LATENESS_TIMEOUTS:
                 break
         check(failures, not attacker.error, f"attacker ran ({attacker.error})")
         check(failures, vs["accepted"] > m["bridge"]["secoc_vehicle_status_sent"] // 2 and

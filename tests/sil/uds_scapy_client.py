@@ -8,9 +8,7 @@ VEHICLE_STATUS (0x120) dropped at DROP_S. Prints one "PASS <sequence>" line per 
 exits 0, or prints "FAIL <sequence>: <why>" and exits 1. Usage:
   uds_scapy_client.py GROUP PORT
 """
-import json
 import logging
-import os
 import socket
 import subprocess
 import sys
@@ -29,18 +27,13 @@ from scapy.contrib.isotp import ISOTPSoftSocket  # noqa: E402
 import can  # noqa: E402
 import msgpack  # noqa: E402
 
+from can_values import DIAGNOSTIC, LAUNCH_PHASES, PHASE  # noqa: E402
+
 PHYSICAL, RESPONSE, FUNCTIONAL = 0x7E1, 0x7E9, 0x7DF
 VIN = b"DCTBENCH000000001"
 KEY_MASK = 0x54435531  # docs/diagnostics.md: the development key
 U0121_87 = (0xC1, 0x21, 0x87)  # VEHICLE_STATUS (ESP) missing message
-# The catalogue's value tables (generated with the DBC: dct-dbc --values-json), not copies.
-with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
-                       "can-values.json"), encoding="utf-8") as _values:
-    CAN_VALUES = json.load(_values)
-PHASE = CAN_VALUES["TCU_STATUS"]["Phase"]
-DIAGNOSTIC = CAN_VALUES["TCU_STATUS"]["DiagnosticCode"]
 PHASE_SAFE = PHASE["SAFE"]
-LAUNCH_PHASES = (PHASE["FILL"], PHASE["SLIP"], PHASE["SYNC"], PHASE["LOCKED"])
 
 
 class Failure(Exception):

@@ -27,12 +27,9 @@ constexpr const char* kUsage =
     "  ARITH          float or fixed (the firmware build)\n"
     "  EVERY_MS       print every this many 1 ms ticks, 1..10000 (default 20)\n"
     "  NAME=VALUE     calibration overrides (docs/controller.md's parameter names)\n"
-    "Columns (the SIL trace's names, docs/sil.md): t time_s, ph tcu_phase_enum,\n"
-    "eng engine_speed_rad_s, drum drum_speed_rad_s, hub1/hub2 hubN_speed_rad_s,\n"
-    "v vehicle_speed_m_s, acc vehicle_accel_m_s2, jerk jerk_m_s3, p1/p2 clutchN_pressure_Pa,\n"
-    "T1/T2 clutchN_torque_Nm, T1*/T2* the TCU's clutch torque targets (Nm), thr the TCU's\n"
-    "throttle_request_1 (* = throttle_request_active_bool), thp throttle_1, i1/i2\n"
-    "solenoidN_current_A, Te engine_torque_Nm. Exit 0 ok, 1 the run failed, 2 bad argument.\n";
+    "Columns: the SIL trace's names and units (docs/sil.md), space-separated; the TCU's\n"
+    "throttle_request_1 is marked * when throttle_request_active_bool is set.\n"
+    "Exit 0 ok, 1 the run failed, 2 bad argument.\n";
 
 int Usage(const std::string& why) {
   std::fprintf(stderr, "launch_probe: %s\n%s", why.c_str(), kUsage);
@@ -108,8 +105,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf(
-      "t     ph eng   drum  hub1  hub2  v     acc   jerk   p1     p2     T1    T2    T1*   T2*   "
-      "thr  thp  i1    i2    Te\n");
+      "time_s tcu_phase_enum engine_speed_rad_s drum_speed_rad_s hub1_speed_rad_s "
+      "hub2_speed_rad_s vehicle_speed_m_s vehicle_accel_m_s2 jerk_m_s3 clutch1_pressure_Pa "
+      "clutch2_pressure_Pa clutch1_torque_Nm clutch2_torque_Nm tcu_clutch1_torque_target_Nm "
+      "tcu_clutch2_torque_target_Nm throttle_request_1 throttle_1 solenoid1_current_A "
+      "solenoid2_current_A engine_torque_Nm\n");
   for (std::size_t i = 0; i < r.rows.size(); i += every) {
     const TraceRow& p = r.rows[i];
     const TcuProbe& q = r.tcu[i];

@@ -14,6 +14,7 @@
 #include <tuple>
 #include <vector>
 
+#include "dct/can/values.hpp"
 #include "dct/sil/bench/bench.hpp"
 
 namespace dct::sil {
@@ -52,7 +53,9 @@ double FeedForwardError(const LaunchResult& r, const Adapted& in_force) {
   for (std::size_t i = 0; i < r.rows.size() && i < r.tcu.size(); ++i) {
     const int phase = r.tcu[i].phase;
     const double t = r.rows[i].clutch1_torque_Nm;
-    if ((phase != 2 && phase != 3) || t <= 20.0) continue;
+    const bool slipping = phase == static_cast<int>(can::LaunchPhase::kSlip) ||
+                          phase == static_cast<int>(can::LaunchPhase::kSync);
+    if (!slipping || t <= 20.0) continue;
     const double model = (r.rows[i].clutch1_pressure_Pa - in_force.kiss_Pa) * kTorquePerPressure1 *
                          in_force.friction;
     error += std::abs(model - t);

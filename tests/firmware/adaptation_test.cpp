@@ -129,10 +129,7 @@ TYPED_TEST(AdaptationTest, ApplyMovesTheActuationChain) {
 using hal::memory::MemoryBoard;
 
 void StoreCalibration(MemoryBoard& board) {
-  std::uint8_t bytes[kCalibrationBlockBytes] = {};
-  SerialiseCalibration(DefaultCalibration(), bytes);
-  ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, sizeof bytes)));
-  ASSERT_TRUE(test::StoreKeys(board.nv));
+  ASSERT_TRUE(test::StoreCalibration(board.nv));
 }
 
 void StoreRecord(MemoryBoard& board, std::int32_t kiss1_Pa, std::int32_t friction1_e4) {

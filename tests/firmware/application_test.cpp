@@ -20,10 +20,7 @@ using test::FrameFactory;
 using test::SensorValues;
 
 void StoreCalibration(MemoryBoard& board, const CalibrationBlock& block) {
-  std::uint8_t bytes[kCalibrationBlockBytes] = {};
-  SerialiseCalibration(block, bytes);
-  ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, kCalibrationBlockBytes)));
-  ASSERT_TRUE(test::StoreKeys(board.nv));
+  ASSERT_TRUE(test::StoreCalibration(board.nv, block));
 }
 
 template <class A>

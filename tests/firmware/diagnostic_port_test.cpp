@@ -25,10 +25,7 @@ template <class A>
 class DiagnosticPortTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::uint8_t bytes[kCalibrationBlockBytes] = {};
-    SerialiseCalibration(DefaultCalibration(), bytes);
-    ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, kCalibrationBlockBytes)));
-    ASSERT_TRUE(test::StoreKeys(board.nv));
+    ASSERT_TRUE(test::StoreCalibration(board.nv));
     ASSERT_EQ(app.Init(), hal::Status::kOk);
     make.noise = true;  // a launch: its signals move
   }

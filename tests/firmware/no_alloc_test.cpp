@@ -76,10 +76,7 @@ hal::memory::MemoryBoard g_board;  // static storage: nothing on the heap, littl
 template <class A>
 void RunFirmware() {
   g_board = hal::memory::MemoryBoard{};
-  std::uint8_t bytes[kCalibrationBlockBytes] = {};
-  SerialiseCalibration(DefaultCalibration(), bytes);
-  ASSERT_TRUE(hal::IsOk(g_board.nv.Write(0, bytes, kCalibrationBlockBytes)));
-  ASSERT_TRUE(test::StoreKeys(g_board.nv));
+  ASSERT_TRUE(test::StoreCalibration(g_board.nv));
   test::FrameFactory make{test::Frames::kSecured};
   make.noise = true;  // a launch: its signals move
   test::SensorValues v;

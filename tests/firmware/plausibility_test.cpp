@@ -22,10 +22,7 @@ class PlausibilityTest : public ::testing::Test {
  protected:
   void SetUp() override { Store(DefaultCalibration()); }
   void Store(const CalibrationBlock& block) {
-    std::uint8_t bytes[kCalibrationBlockBytes] = {};
-    SerialiseCalibration(block, bytes);
-    ASSERT_TRUE(hal::IsOk(board.nv.Write(0, bytes, kCalibrationBlockBytes)));
-    ASSERT_TRUE(test::StoreKeys(board.nv));
+    ASSERT_TRUE(test::StoreCalibration(board.nv, block));
     make.noise = true;
     ASSERT_EQ(app.Init(), hal::Status::kOk);
   }

@@ -14,6 +14,7 @@
 #include "dct/secoc/key_file.hpp"
 #include "dct/secoc/key_store.hpp"
 #include "dct/secoc/secured_frame.hpp"
+#include "dct/tcu/calibration.hpp"
 #include "dct/tcu/key_store_nv.hpp"
 
 namespace dct::tcu::test {
@@ -36,6 +37,15 @@ template <class Nv>
   std::uint8_t record[secoc::kKeyStoreRecordBytes] = {};
   return secoc::SerialiseKeyStore(keys, record) &&
          hal::IsOk(nv.Write(kKeyStoreNvOffset, record, sizeof record));
+}
+
+// Writes a calibration block and the test keys into a board's NV: what a flashed TCU holds
+// before Init.
+template <class Nv>
+[[nodiscard]] bool StoreCalibration(Nv& nv, const CalibrationBlock& block = DefaultCalibration()) {
+  std::uint8_t bytes[kCalibrationBlockBytes] = {};
+  SerialiseCalibration(block, bytes);
+  return hal::IsOk(nv.Write(0, bytes, sizeof bytes)) && StoreKeys(nv);
 }
 
 // The secured frames a TCU sends, opened as the engine ECU would (MAC with the TCU's key).

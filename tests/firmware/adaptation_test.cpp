@@ -8,8 +8,13 @@
 #include <cmath>
 #include <cstdint>
 
+#include "dct/can/e2e.hpp"
+#include "dct/can/messages.hpp"
+#include "dct/can/signal_codec.hpp"
+#include "dct/can/signal_physical.hpp"
 #include "dct/hal/memory/memory_board.hpp"
 #include "dct/tcu/adaptation.hpp"
+#include "dct/tcu/adaptation_frame.hpp"
 #include "dct/tcu/adaptation_nv.hpp"
 #include "dct/tcu/application.hpp"
 #include "dct/tcu/calibration.hpp"
@@ -194,6 +199,55 @@ TYPED_TEST(AdaptationTest, CalibrationAdaptationAndKeyStoreDoNotOverlap) {
   EXPECT_TRUE(app.keys_ok());
   EXPECT_EQ(app.adaptation_source(), AdaptationSource::kStored);
   EXPECT_NEAR(ToDouble(app.adaptation().kiss_pressure(0)), 160e3, 1.0);
+}
+
+// TCU_ADAPTATION: every 100 ms on the run with period % 100 == 57, E2E-protected, carrying
+// the stored estimates (kiss 1 kPa, friction 0.001, launches saturating at 7 on the bus).
+TYPED_TEST(AdaptationTest, AdaptationFrameReportsTheEstimatesEvery100ms) {
+  MemoryBoard board;
+  StoreCalibration(board);
+  ClutchAdaptationRecord r[2];
+  r[0] = {163000, 11500, 3};
+  r[1] = {241000, 8700, 9};
+  std::uint8_t bytes[kAdaptationBlockBytes] = {};
+  SerialiseAdaptation(r, bytes);
+  ASSERT_TRUE(hal::IsOk(board.nv.Write(kAdaptationNvOffset, bytes, sizeof bytes)));
+  Application<MemoryBoard, TypeParam> app{board};
+  ASSERT_TRUE(hal::IsOk(app.Init()));
+  ASSERT_EQ(app.adaptation_source(), AdaptationSource::kStored);
+  test::FrameFactory make{test::Frames::kSecured};
+  const test::SensorValues v;
+  can::E2eReceiver rx;
+  int frames = 0;
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    ASSERT_TRUE(hal::IsOk(board.can.Deliver(make.Fast(v))));
+    if (k % 10 == 8) {
+      ASSERT_TRUE(hal::IsOk(board.can.Deliver(make.Engine(v))));
+    }
+    if (k % 10 == 4) {
+      ASSERT_TRUE(hal::IsOk(board.can.Deliver(make.Vehicle(v))));
+    }
+    board.tick.Set(k * 1000);
+    app.Poll();
+    hal::CanFrame f;
+    while (hal::IsOk(board.can.TakeSent(f))) {
+      if (f.id != can::kTcuAdaptation.id) continue;
+      ++frames;
+      EXPECT_EQ(k % kAdaptationFrameDivider, kAdaptationFramePhase) << k;
+      EXPECT_FALSE(f.fd);
+      ASSERT_EQ(f.dlc, can::kTcuAdaptation.dlc);
+      EXPECT_TRUE(can::E2eStatusIsUsable(rx.Check(can::kTcuAdaptation, f))) << k;
+      namespace m = can::tcu_adaptation;
+      EXPECT_EQ(can::DecodePhysical<double>(f.data, m::kClutch1KissPressure), 163000.0);
+      EXPECT_NEAR(can::DecodePhysical<double>(f.data, m::kClutch1FrictionFactor), 1.150, 1e-9);
+      EXPECT_EQ(can::ExtractRaw(f.data, m::kClutch1AdaptedLaunches), 3U);
+      EXPECT_EQ(can::DecodePhysical<double>(f.data, m::kClutch2KissPressure), 241000.0);
+      EXPECT_NEAR(can::DecodePhysical<double>(f.data, m::kClutch2FrictionFactor), 0.870, 1e-9);
+      EXPECT_EQ(can::ExtractRaw(f.data, m::kClutch2AdaptedLaunches), 7U);  // 9, saturated
+    }
+  }
+  EXPECT_FALSE(app.fault_latched()) << static_cast<int>(app.diagnostic());
+  EXPECT_EQ(frames, 3);
 }
 
 TYPED_TEST(AdaptationTest, BlankNvIsTheCalibration) {

@@ -1,8 +1,8 @@
 // Fuzz target: catalogue decode and E2E checks on a stream of received frames, on both sides
 // of the bus: the firmware's RxMonitor (length, E2E CRC / counter, range, decode into
 // SensorInputs), in the float and the fixed-point build, and the plant's PlantBridge
-// (TCU commands). Each 4-byte record header chooses a message (or any id), flags and a time
-// step, then the payload follows. Flags can seal the frame with a correct E2E counter and CRC,
+// (TCU commands and reports). Each 4-byte record header chooses a message (or any id), flags and a
+// time step, then the payload follows. Flags can seal the frame with a correct E2E counter and CRC,
 // so the decode behind the CRC is reached as often as the CRC check itself.
 // Properties: both arithmetics give every frame the same verdict and latch the same first
 // fault; every accepted value is finite and the two builds decode it to the same number; the
@@ -106,8 +106,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       {kTcuKey, 0},  // PT_CLUTCH_THERMAL: not secured
       {kTcuKey, 0},
       {kTcuKey, dct::can::kTcuEngineRequest.e2e_data_id},
-      {kTcuKey, dct::can::kTcuStatus.e2e_data_id}};
-  static_assert(dct::can::kMessageCount == 7,
+      {kTcuKey, dct::can::kTcuStatus.e2e_data_id},
+      {kTcuKey, 0}};  // TCU_ADAPTATION: not secured
+  static_assert(dct::can::kMessageCount == 8,
                 "one authenticator per message, in kAllMessages order");
   std::uint64_t now_us = 0;
   float_rx.Reset(now_us);
@@ -119,7 +120,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t length = in.Byte();
     now_us += std::uint64_t{in.Byte()} * 250U;
     dct::hal::CanFrame frame;
-    const std::size_t index = selector % (dct::can::kMessageCount + 2U);  // 2 of 9: any id
+    const std::size_t index = selector % (dct::can::kMessageCount + 2U);  // 2 of 10: any id
     const dct::can::MessageSpec* spec =
         index < dct::can::kMessageCount ? dct::can::kAllMessages[index] : nullptr;
     frame.id = spec != nullptr ? spec->id : (in.U16() & dct::hal::kCanStandardIdMax);
@@ -152,6 +153,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (r == dct::sil::TcuFrameResult::kApplied) {
       DCT_FUZZ_CHECK(std::isfinite(status.clutch1_torque_target_Nm) &&
                      std::isfinite(status.clutch2_torque_target_Nm));
+    }
+    const dct::sil::TcuAdaptationView& adaptation = bridge.tcu_adaptation();
+    for (int k = 0; k < 2; ++k) {  // what an accepted TCU_ADAPTATION left: finite, in range
+      DCT_FUZZ_CHECK(std::isfinite(adaptation.kiss_pressure_Pa[k]) &&
+                     std::isfinite(adaptation.friction_factor[k]) &&
+                     adaptation.adapted_launches[k] <= 7U);
     }
     dct::plant::PlantInputs actuators;
     bridge.UpdateActuators(now_us, actuators);

@@ -84,6 +84,12 @@ if(TARGET dct-sil)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench_intrusion_test.py -v)
   set_tests_properties(sil_bench_intrusion_test PROPERTIES LABELS sil TIMEOUT 300
                        ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
+  # TCU_ADAPTATION in bus.log, decoded with canmatrix from docs/dct.dbc, equals the
+  # firmware's adaptation state over two launches of one vehicle (docs/controller.md).
+  add_test(NAME sil_adaptation_bus_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/adaptation_bus_test.py -v)
+  set_tests_properties(sil_adaptation_bus_test PROPERTIES LABELS sil TIMEOUT 120
+                       ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
 # SecOC against a python-can attacker (forged and replayed VEHICLE_STATUS) on the UDP bus of a
 # real-time run in a private network namespace, and the control run with the key
 # (docs/secoc.md, "The SIL attack test").

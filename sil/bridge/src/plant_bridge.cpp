@@ -171,6 +171,7 @@ TcuFrameResult PlantBridge::ApplyTcuFrame(const hal::CanFrame& frame, std::uint6
     const TcuFrameResult a = Authenticate(status_auth_, can::kTcuStatus, opened);
     return Count(a == TcuFrameResult::kApplied ? ApplyStatus(opened) : a);
   }
+  if (frame.id == can::kTcuAdaptation.id) return Count(ApplyAdaptation(frame));
   return Count(TcuFrameResult::kUnknownId);
 }
 
@@ -223,6 +224,26 @@ TcuFrameResult PlantBridge::ApplyStatus(const hal::CanFrame& frame) {
       can::DecodePhysical<double>(frame.data, m::kClutch1TorqueTarget);
   status_.clutch2_torque_target_Nm =
       can::DecodePhysical<double>(frame.data, m::kClutch2TorqueTarget);
+  return r;
+}
+
+TcuFrameResult PlantBridge::ApplyAdaptation(const hal::CanFrame& frame) {
+  const TcuFrameResult r = CheckFrame(can::kTcuAdaptation, frame, adaptation_receiver_);
+  if (r != TcuFrameResult::kApplied) return r;
+  namespace m = can::tcu_adaptation;
+  adaptation_.received = true;
+  adaptation_.kiss_pressure_Pa[0] =
+      can::DecodePhysical<double>(frame.data, m::kClutch1KissPressure);
+  adaptation_.kiss_pressure_Pa[1] =
+      can::DecodePhysical<double>(frame.data, m::kClutch2KissPressure);
+  adaptation_.friction_factor[0] =
+      can::DecodePhysical<double>(frame.data, m::kClutch1FrictionFactor);
+  adaptation_.friction_factor[1] =
+      can::DecodePhysical<double>(frame.data, m::kClutch2FrictionFactor);
+  adaptation_.adapted_launches[0] =
+      static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kClutch1AdaptedLaunches));
+  adaptation_.adapted_launches[1] =
+      static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kClutch2AdaptedLaunches));
   return r;
 }
 

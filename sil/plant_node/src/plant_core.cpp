@@ -1,6 +1,7 @@
 #include "dct/sil/plant_node/plant_core.hpp"
 
 #include <algorithm>
+#include <string>
 
 #include "dct/can/messages.hpp"
 #include "dct/sil/launch_metrics.hpp"
@@ -131,25 +132,36 @@ nlohmann::json PlantCore::Summary() const {
   const plant::EnergyAccounts e = plant_.energy();
   nlohmann::json faults = nlohmann::json::array();
   for (const FaultSpec& f : faults_.faults()) faults.push_back(f.text);
-  return {{"scenario",
-           {{"name", scenario_.name},
-            {"source", scenario_.source},
-            {"launch_mode", ToString(scenario_.launch_mode)},
-            {"grade_percent", scenario_.road_grade * 100.0},  // the scenario's road.grade_percent
-            {"duration_s", scenario_.duration_s},
-            {"calibration", scenario_.calibration}}},
-          {"bridge", BridgeJson(bridge_.counters())},
-          {"faults",
-           {{"specs", faults},
-            {"dropped_frames", faults_.dropped()},
-            {"corrupted_frames", faults_.corrupted()}}},
-          {"plant",
-           {{"engine_work_J", e.engine_work_J},
-            {"clutch1_friction_J", e.clutch1_friction_J},
-            {"clutch2_friction_J", e.clutch2_friction_J},
-            {"clutch1_cooling_J", e.clutch1_cooling_J},
-            {"clutch2_cooling_J", e.clutch2_cooling_J},
-            {"energy_residual_J", e.Residual_J()}}}};
+  nlohmann::json summary = {
+      {"scenario",
+       {{"name", scenario_.name},
+        {"source", scenario_.source},
+        {"launch_mode", ToString(scenario_.launch_mode)},
+        {"grade_percent", scenario_.road_grade * 100.0},  // the scenario's road.grade_percent
+        {"duration_s", scenario_.duration_s},
+        {"calibration", scenario_.calibration}}},
+      {"bridge", BridgeJson(bridge_.counters())},
+      {"faults",
+       {{"specs", faults},
+        {"dropped_frames", faults_.dropped()},
+        {"corrupted_frames", faults_.corrupted()}}},
+      {"plant",
+       {{"engine_work_J", e.engine_work_J},
+        {"clutch1_friction_J", e.clutch1_friction_J},
+        {"clutch2_friction_J", e.clutch2_friction_J},
+        {"clutch1_cooling_J", e.clutch1_cooling_J},
+        {"clutch2_cooling_J", e.clutch2_cooling_J},
+        {"energy_residual_J", e.Residual_J()}}}};
+  const TcuAdaptationView& a = bridge_.tcu_adaptation();
+  if (a.received) {  // the last TCU_ADAPTATION the plant received, as the bus carries it
+    for (int k = 0; k < 2; ++k) {
+      summary["tcu_adaptation"]["clutch" + std::to_string(k + 1)] = {
+          {"kiss_pressure_Pa", a.kiss_pressure_Pa[k]},
+          {"friction_factor", a.friction_factor[k]},
+          {"launches", a.adapted_launches[k]}};
+    }
+  }
+  return summary;
 }
 
 nlohmann::json TcuLastStateJson(const std::vector<TraceRow>& rows) {

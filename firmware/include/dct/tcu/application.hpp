@@ -25,7 +25,8 @@
 //
 // Order inside a 1 ms run: drain received frames (the secured ones wait for their MAC check) ->
 // MAC checks (none in a strategy run) -> timeouts -> (10 ms) strategy -> clutch task -> solenoid
-// currents -> (1st / 2nd run after the strategy) TCU_ENGINE_REQUEST / TCU_STATUS -> diagnostics
+// currents -> (1st / 2nd run after the strategy) TCU_ENGINE_REQUEST / TCU_STATUS -> adaptation
+// (adaptation.hpp; TCU_ADAPTATION every 100 ms, adaptation_frame.hpp) -> diagnostics
 // (dct/tcu/diagnostic_port.hpp: UDS on 0x7E1 / 0x7E9 and 0x7DF, at most one frame a run) ->
 // task check-in -> watchdog kick. The kick is withheld when a task did not check in
 // (dct/tcu/task_supervisor.hpp): that latches TASK_SUPERVISION, and on a target the watchdog
@@ -62,6 +63,7 @@
 #include "dct/secoc/secured_frame.hpp"
 #include "dct/secoc/secured_pdu.hpp"
 #include "dct/tcu/adaptation.hpp"
+#include "dct/tcu/adaptation_frame.hpp"
 #include "dct/tcu/adaptation_nv.hpp"
 #include "dct/tcu/arithmetic.hpp"
 #include "dct/tcu/calibration.hpp"
@@ -206,6 +208,7 @@ class Application {
   bool adapt_write_pending_ = false;  // ... and write them to NV (on a run without frames)
   can::E2eSender engine_request_tx_{};
   can::E2eSender status_tx_{};
+  can::E2eSender adaptation_tx_{};
   // SecOC: the keys (TCU's own to send, ECM's and ESP's to check), one receiver per secured
   // message received and one transmitter per secured message sent. Their freshness values
   // survive an ECUReset; a power-on starts them at 0 (docs/secoc.md, "Synchronisation").
@@ -442,6 +445,7 @@ void Application<Board, Arith>::Restart() {
   current_uA_[0] = current_uA_[1] = 0;
   engine_request_tx_ = can::E2eSender{};
   status_tx_ = can::E2eSender{};
+  adaptation_tx_ = can::E2eSender{};
   request_due_ = status_due_ = false;
   for (std::uint8_t i = 0; i < kSecuredRxCount; ++i) {
     pending_rx_valid_[i] = false;
@@ -512,6 +516,14 @@ void Application<Board, Arith>::Poll() {
     ++macs;
   }
   Adapt(in, strategy_due, window_slot);
+  // TCU_ADAPTATION every 100 ms, on the run with period % 100 == 57 (adaptation_frame.hpp);
+  // the slot compare first keeps the modulo off nine runs in ten. A missed period 57 (an
+  // overrun) skips that frame: the next one follows 100 ms later.
+  if (window_slot == kAdaptationFramePhase % kStrategyDivider &&
+      period % kAdaptationFrameDivider == kAdaptationFramePhase) {
+    hal::CanFrame f = PackAdaptation<A>(adapt_, adaptation_tx_);
+    if (!hal::IsOk(board_.can.Send(f))) ++send_failures_;
+  }
   if (ctl_.state().phase == Phase::kFill && last_phase_ != Phase::kFill) ++launches_;
   last_phase_ = ctl_.state().phase;
   if (window_slot == kDtcRecordPhase) {

@@ -216,10 +216,39 @@ inline constexpr MessageSpec kTcuStatus{
     tcu_status::kSignals, sizeof(tcu_status::kSignals) / sizeof(void*),
     "Launch phase, launch mode, latched diagnostic, task overruns, clutch torque targets", true};
 
+// 0x3B0 TCU_ADAPTATION, 100 ms: the adaptation's estimates per clutch (docs/controller.md,
+// "Adaptation"): kiss point, friction factor (true / model torque per pressure; the
+// torque-to-pressure slope in force is the calibration's over it) and the launches adapted
+// (its confidence; saturating at 7 on the bus, the update gain is settled after 4). For the
+// bench and service tools: no ECU acts on it, so it is classic and E2E-protected but not
+// SecOC-secured (a MAC costs the firmware about 700 instructions, docs/porting.md).
+namespace tcu_adaptation {
+inline constexpr SignalSpec kCrc = detail::Crc();
+inline constexpr SignalSpec kCounter = detail::Counter();
+inline constexpr SignalSpec kClutch1KissPressure = detail::Pressure("Clutch1KissPressure", 12);
+inline constexpr SignalSpec kClutch1FrictionFactor{"Clutch1FrictionFactor", 24, 11, false, 0.001,
+                                                   0, 0, 2.047, ""};
+inline constexpr SignalSpec kClutch1AdaptedLaunches{"Clutch1AdaptedLaunches", 35, 3, false, 1, 0,
+                                                    0, 7, ""};
+inline constexpr SignalSpec kClutch2KissPressure = detail::Pressure("Clutch2KissPressure", 38);
+inline constexpr SignalSpec kClutch2FrictionFactor{"Clutch2FrictionFactor", 50, 11, false, 0.001,
+                                                   0, 0, 2.047, ""};
+inline constexpr SignalSpec kClutch2AdaptedLaunches{"Clutch2AdaptedLaunches", 61, 3, false, 1, 0,
+                                                    0, 7, ""};
+inline constexpr const SignalSpec* kSignals[] = {
+    &kCrc,           &kCounter,
+    &kClutch1KissPressure, &kClutch1FrictionFactor, &kClutch1AdaptedLaunches,
+    &kClutch2KissPressure, &kClutch2FrictionFactor, &kClutch2AdaptedLaunches};
+}  // namespace tcu_adaptation
+inline constexpr MessageSpec kTcuAdaptation{
+    "TCU_ADAPTATION", 0x3B0, 8, 100, 500, Node::kTcu, Node::kTester, true, 0x03B0,
+    tcu_adaptation::kSignals, sizeof(tcu_adaptation::kSignals) / sizeof(void*),
+    "Adapted kiss point, friction factor and launches adapted (confidence) per clutch"};
+
 // Every message, for iteration (DBC generation, bus-load computation, id lookup).
 inline constexpr const MessageSpec* kAllMessages[] = {
     &kPtClutchFast,   &kEngineStatus,     &kVehicleStatus,   &kPtClutchThermal,
-    &kTcuSolenoidCmd, &kTcuEngineRequest, &kTcuStatus};
+    &kTcuSolenoidCmd, &kTcuEngineRequest, &kTcuStatus,     &kTcuAdaptation};
 inline constexpr std::size_t kMessageCount = sizeof(kAllMessages) / sizeof(kAllMessages[0]);
 
 // Null when the id is not in the catalogue.

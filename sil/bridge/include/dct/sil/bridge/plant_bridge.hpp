@@ -37,8 +37,16 @@ struct TcuStatusView {
   double clutch2_torque_target_Nm = 0.0;
 };
 
+// What the TCU last reported in TCU_ADAPTATION (metrics.json tcu_adaptation), per clutch.
+struct TcuAdaptationView {
+  bool received = false;
+  double kiss_pressure_Pa[2] = {0.0, 0.0};
+  double friction_factor[2] = {0.0, 0.0};
+  std::uint8_t adapted_launches[2] = {0, 0};
+};
+
 enum class TcuFrameResult : std::uint8_t {
-  kApplied,       // a TCU command or status frame, accepted
+  kApplied,       // a TCU command, status or report frame, accepted
   kUnknownId,     // not a TCU frame of the catalogue (ignored)
   kWrongLength,   // dlc differs from the catalogue
   kE2eRejected,   // CRC, counter or sequence check failed (ignored)
@@ -107,6 +115,7 @@ class PlantBridge {
   void UpdateActuators(std::uint64_t now_us, plant::PlantInputs& inputs);
 
   [[nodiscard]] const TcuStatusView& tcu_status() const { return status_; }
+  [[nodiscard]] const TcuAdaptationView& tcu_adaptation() const { return adaptation_; }
   // The torque intervention in force at the last UpdateActuators (none once the request
   // timed out).
   [[nodiscard]] const EngineTorqueRequestView& engine_torque_request() const {
@@ -124,6 +133,7 @@ class PlantBridge {
   TcuFrameResult ApplySolenoidCmd(const hal::CanFrame& frame, std::uint64_t now_us);
   TcuFrameResult ApplyEngineRequest(const hal::CanFrame& frame, std::uint64_t now_us);
   TcuFrameResult ApplyStatus(const hal::CanFrame& frame);
+  TcuFrameResult ApplyAdaptation(const hal::CanFrame& frame);
   TcuFrameResult Count(TcuFrameResult r);
 
   crypto::Cmac tcu_key_;
@@ -140,6 +150,7 @@ class PlantBridge {
   can::E2eReceiver solenoid_receiver_;
   can::E2eReceiver engine_request_receiver_;
   can::E2eReceiver status_receiver_;
+  can::E2eReceiver adaptation_receiver_;
 
   Command solenoid_;
   double solenoid1_current_A_ = 0.0;
@@ -150,6 +161,7 @@ class PlantBridge {
   EngineTorqueRequestView torque_request_;
   EngineTorqueRequestView torque_request_in_force_;
   TcuStatusView status_;
+  TcuAdaptationView adaptation_;
   BridgeCounters counters_;
 };
 

@@ -111,6 +111,24 @@ TEST(Calibration, SlipTorqueCapOutsideItsRangeIsRejected) {
   }
 }
 
+// The comfort two-clutch share's road-load rule (docs/controller.md, strategy item 8): the load
+// ratio at which the share reaches 0, 0 (off) .. 2.
+TEST(Calibration, ShareZeroLoadOutsideItsRangeIsRejected) {
+  for (const float v : {0.0F, 0.289F, 2.0F}) {
+    CalibrationBlock block = DefaultCalibration();
+    block.Set(Param::kComfortShareZeroLoad, v);
+    EXPECT_EQ(ValidateCalibration(block), Diagnostic::kNone) << v;
+  }
+  for (const float v : {-0.01F, -1.0F, 2.01F, std::numeric_limits<float>::quiet_NaN(),
+                        std::numeric_limits<float>::infinity()}) {
+    CalibrationBlock block = DefaultCalibration();
+    block.Set(Param::kComfortShareZeroLoad, v);
+    const Bytes b = Serialised(block);
+    CalibrationBlock out;
+    EXPECT_EQ(ParseCalibration(b.b, sizeof(b.b), out), Diagnostic::kCalibrationRange) << v;
+  }
+}
+
 // The comfort micro-slip close (docs/controller.md, strategy item 7): slip 0 .. 10 rad/s,
 // hold 0 .. 1 s, close 0.05 .. 1 s (its inverse is a Q26 of at most 32 /s in the fixed build).
 TEST(Calibration, MicroSlipParametersOutsideTheirRangesAreRejected) {

@@ -24,7 +24,11 @@ struct Case {
   // reached by the comfort strategy (launch_table 1), bound = target or 1.1 x this; where
   // an earlier measurement reached less (peak jerk on the grade before the roll-back arrest,
   // some p2p before the pre-fill) and today's value is still under its bound, the earlier one
-  // is kept, so no bound is loosened
+  // is kept, so no bound is loosened; except (strategy item 8, the road-load share) the RMS
+  // jerk and damping ratio of 50_grade10_two and 100_grade10_two, which the share rule traded
+  // for the friction work (RMS 6.02 / 6.11 -> 6.97 / 7.07, zeta 0.317 / 0.310 -> 0.274 /
+  // 0.302: the launch locks 0.5 s sooner, so the RMS window holds less than the brake release's
+  // ringing; docs/controller.md, "Two clutches and the grade")
   double peak_jerk, rms_jerk, p2p, delay_s, work_per_ke;
   double baseline_lock_s;  // paper baseline's time to lock-up (launch_table 0)
   // first-mode damping ratio after lock-up as reached (bound: the 0.3 target where met, else
@@ -40,15 +44,15 @@ const Case kCases[] = {
     {"30_flat_one", 0.3, 0.0, kOne, 9.4, 3.84, 0.020, 0.072, 0.80, 1.595},
     {"30_flat_two", 0.3, 0.0, kTwo, 8.0, 2.98, 0.024, 0.077, 1.04, 1.666},
     {"30_grade10_one", 0.3, 0.1, kOne, 32.2, 6.42, 0.034, 0.129, 1.15, 2.040},
-    {"30_grade10_two", 0.3, 0.1, kTwo, 32.2, 5.89, 0.031, 0.134, 1.72, 2.452},
+    {"30_grade10_two", 0.3, 0.1, kTwo, 32.2, 5.89, 0.031, 0.134, 1.20, 2.452},
     {"50_flat_one", 0.5, 0.0, kOne, 9.5, 4.50, 0.030, 0.069, 0.69, 1.615, 0.311},
     {"50_flat_two", 0.5, 0.0, kTwo, 8.1, 3.58, 0.035, 0.074, 0.85, 1.686, 0.308},
     {"50_grade10_one", 0.5, 0.1, kOne, 32.2, 7.02, 0.027, 0.135, 0.99, 1.791},
-    {"50_grade10_two", 0.5, 0.1, kTwo, 32.2, 6.02, 0.031, 0.140, 1.20, 2.331, 0.317},
+    {"50_grade10_two", 0.5, 0.1, kTwo, 32.2, 6.97, 0.031, 0.140, 1.06, 2.331, 0.274},
     {"100_flat_one", 1.0, 0.0, kOne, 9.6, 4.53, 0.097, 0.063, 0.69, 2.424, 0.293},
     {"100_flat_two", 1.0, 0.0, kTwo, 8.1, 3.58, 0.097, 0.068, 0.85, 2.528, 0.2995},
     {"100_grade10_one", 1.0, 0.1, kOne, 32.2, 7.10, 0.136, 0.139, 1.00, 2.699, 0.302},
-    {"100_grade10_two", 1.0, 0.1, kTwo, 32.2, 6.11, 0.083, 0.143, 1.24, 2.822, 0.310},
+    {"100_grade10_two", 1.0, 0.1, kTwo, 32.2, 7.07, 0.083, 0.143, 1.07, 2.822, 0.302},
 };
 
 double PeakJerkTarget(const Case& c) {
@@ -104,7 +108,8 @@ TEST_P(LaunchTarget, ComfortStrategyMeetsItsBounds) {
 // The paper's strategy fails the bounds: the response delay on every launch, the peak jerk on
 // every flat launch (on the grade the peak is set by the roll-back at the brake release:
 // 32.2..35.8 in the baseline, 32.2..32.9 with the arrest), the RMS jerk on every launch but
-// 100_grade10_one (7.58 against a bound of 1.1 x 7.10 = 7.81), the post-lock-up p2p on every
+// 100_grade10_one (7.58 against a bound of 1.1 x 7.10 = 7.81) and 100_grade10_two (7.49 against
+// 1.1 x 7.07 = 7.78 since the road-load share, strategy item 8), the post-lock-up p2p on every
 // launch (0.181..0.716 against 0.15). The friction-work, lock-time, stall and pressure bounds are
 // met by the baseline in some or all cases: they guard regressions only (docs/controller.md).
 TEST_P(LaunchTarget, PaperBaselineFailsTheBounds) {
@@ -117,7 +122,7 @@ TEST_P(LaunchTarget, PaperBaselineFailsTheBounds) {
   if (c.grade == 0.0) {
     EXPECT_GT(f.comfort.peak_jerk_filtered_m_s3, Bound(PeakJerkTarget(c), c.peak_jerk));
   }
-  if (std::string(c.name) != "100_grade10_one") {
+  if (std::string(c.name) != "100_grade10_one" && std::string(c.name) != "100_grade10_two") {
     EXPECT_GT(f.comfort.rms_jerk_filtered_m_s3, Bound(4.0, c.rms_jerk));
   }
 }
@@ -142,29 +147,51 @@ TEST(TorqueHold, WithoutItPartLoadFailsTheP2pBound) {
 }
 
 // The micro-slip close (strategy item 7) is what meets the damping bounds: without it
-// (ComfortMicroSlip_rad_s 0, the controller before it) 6 of the 7 bounded launches fail them,
-// 0.219..0.282 (50_flat_two, 0.309, meets its bound either way: a regression guard only there);
-// the paper baseline fails them on 50_grade10_two (0.240).
+// (ComfortMicroSlip_rad_s 0, the controller before it) 5 of the 7 bounded launches fail them,
+// 0.219..0.283 (50_flat_two, 0.309, and since the road-load share 50_grade10_two, 0.302, meet
+// their bounds either way: regression guards only there); the paper baseline fails them on
+// 50_grade10_two (0.240).
 TEST(MicroSlip, WithoutItTheDampingBoundFails) {
   CalibrationBlock calibration = WithStrategy(Strategy::kComfort);
   calibration.Set(Param::kComfortMicroSlip_rad_s, 0.0F);
   int failed = 0;
   for (const Case& c : kCases) {
-    if (c.zeta <= 0.0 || std::string(c.name) == "50_flat_two") continue;
+    if (c.zeta <= 0.0 || std::string(c.name) == "50_flat_two" ||
+        std::string(c.name) == "50_grade10_two") {
+      continue;
+    }
     const LaunchFigures f =
         MeasureLaunch(StandardLaunch(std::string("launch_") + c.name, calibration));
     ASSERT_TRUE(f.comfort.shuffle.has_value()) << c.name;
     EXPECT_LT(f.comfort.shuffle->damping_ratio, DampingBound(c.zeta)) << c.name;
     ++failed;
   }
-  EXPECT_EQ(failed, 6);
+  EXPECT_EQ(failed, 5);
 }
 
 TEST(MicroSlip, PaperBaselineFailsTheDampingBoundOnTheGrade) {
   const LaunchFigures f = MeasureLaunch(
       StandardLaunch("launch_50_grade10_two", WithStrategy(Strategy::kPaperBaseline)));
   ASSERT_TRUE(f.comfort.shuffle.has_value());
-  EXPECT_LT(f.comfort.shuffle->damping_ratio, DampingBound(0.317));
+  EXPECT_LT(f.comfort.shuffle->damping_ratio, DampingBound(0.274));
+}
+
+// The road-load share (strategy item 8) is what meets the friction-work target on
+// 30_grade10_two: with the share constant (ComfortShareZeroLoad 0, the controller before it)
+// W/KE is 1.76 against 1.3; on the flat the rule changes nothing (H = 0).
+TEST(LoadShare, WithoutItTheGradeFailsTheWorkBound) {
+  CalibrationBlock calibration = WithStrategy(Strategy::kComfort);
+  calibration.Set(Param::kComfortShareZeroLoad, 0.0F);
+  const LaunchFigures off = MeasureLaunch(StandardLaunch("launch_30_grade10_two", calibration));
+  ASSERT_TRUE(off.comfort.friction_work_per_kinetic_energy.has_value());
+  EXPECT_GT(*off.comfort.friction_work_per_kinetic_energy, 1.3);
+  const LaunchFigures flat_off = MeasureLaunch(StandardLaunch("launch_50_flat_two", calibration));
+  const LaunchFigures flat_on =
+      MeasureLaunch(StandardLaunch("launch_50_flat_two", WithStrategy(Strategy::kComfort)));
+  ASSERT_TRUE(flat_on.comfort.time_to_lockup_s.has_value());
+  ASSERT_TRUE(flat_off.comfort.time_to_lockup_s.has_value());
+  EXPECT_EQ(*flat_on.comfort.time_to_lockup_s, *flat_off.comfort.time_to_lockup_s);
+  EXPECT_EQ(flat_on.comfort.rms_jerk_filtered_m_s3, flat_off.comfort.rms_jerk_filtered_m_s3);
 }
 
 std::string Name(const ::testing::TestParamInfo<Case>& info) {

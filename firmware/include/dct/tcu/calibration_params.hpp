@@ -167,4 +167,8 @@
     "made 30_flat_two lock 1.11..1.2 x the baseline's time]")                                      \
   X(kComfortMicroCloseTime_s, "s", 0.05, 1, 0.08,                                                  \
     "comfort: slip-to-zero time of the micro-slip's close (slip and slip rate to zero "            \
-    "together) [tuned, launch_table]")
+    "together) [tuned, launch_table]")                                                             \
+  X(kComfortShareZeroLoad, "1", 0, 2, 0.289,                                                       \
+    "comfort: in TWO_CLUTCH slip, clutch 2's share is TwoClutchShare x max(0, 1 - H / (this x "    \
+    "T_e)), H the hill-hold's learned holding torque, T_e the ECU estimate: 0 at this road load "  \
+    "ratio; 0 = off [derived: keeps the slip phase's modelled W/KE at its flat value]")

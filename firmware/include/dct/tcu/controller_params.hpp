@@ -94,6 +94,7 @@ struct ControllerParams {
   std::uint32_t micro_hold_ticks = 0;         // 1 ms ticks the micro-slip is held
   typename A::Time micro_close_time{};        // s, then slip to zero over this
   typename A::InverseTime micro_close_inv{};  // 1/s
+  typename A::Ratio share_zero_load{};        // road load / T_e at which clutch 2's share is 0
 };
 
 namespace params_detail {
@@ -133,6 +134,7 @@ void DeriveComfortParams(const CalibrationBlock& c, ControllerParams<A>& r) {
   r.micro_close_time = FromFloat<typename A::Time>(c.Get(Param::kComfortMicroCloseTime_s));
   r.micro_close_inv =
       FromFloat<typename A::InverseTime>(1.0F / c.Get(Param::kComfortMicroCloseTime_s));
+  r.share_zero_load = FromFloat<typename A::Ratio>(c.Get(Param::kComfortShareZeroLoad));
 }
 
 // Builds the parameters from a block that passed ValidateCalibration.

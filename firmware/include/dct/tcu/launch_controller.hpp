@@ -47,7 +47,8 @@ struct ControllerState {
   Torque rise_step{};               // Nm per tick, present rise-rate limit (S-shaped rise)
   Torque clutch_torque[2]{};        // Nm, targets
   bool engaged[2] = {false, false};
-  typename A::Ratio share{};  // clutch 2 fraction of the total
+  typename A::Ratio share{};         // clutch 2 fraction of the total
+  typename A::Ratio share_target{};  // comfort: what the share moves to in slip (road load)
   typename ControllerParams<A>::SpeedPi speed_pi{};
   // synchronisation
   Speed sync_slip0{};
@@ -133,6 +134,7 @@ class LaunchController {
     return p.strategy == Strategy::kComfort;
   }
   void Throttle(const SensorInputs<A>& in, const ControllerParams<A>& p);
+  void LoadShare(const ControllerParams<A>& p);
 
   ControllerState<A> s_{};
 };

@@ -160,7 +160,31 @@ void LaunchController<A>::StrategyStep(const SensorInputs<A>& in, const Controll
     case Phase::kSafe:
       break;
   }
+  if (s_.phase == Phase::kSlip && comfort(p)) LoadShare(p);
   Throttle(in, p);
+}
+
+// Comfort, two clutches, slip: clutch 2's share falls with the road load the hill-hold learned
+// (H, the drum torque that held the car on the grade) against the engine's torque T_e,
+//   sigma* = S max(0, 1 - H / (lambda_0 T_e)),
+// because each newton metre clutch 2 carries moves the car only i2/i1 as much and slips
+// faster: in the slip model (docs/controller.md, "Two clutches and the grade") the friction
+// work per kinetic energy is (1 + a) / (1 - a - H / T_e), a = sigma (1 - i2/i1), and lambda_0
+// keeps it at its flat-road value. On the flat (H = 0) the share is the calibration's.
+template <class A>
+void LaunchController<A>::LoadShare(const ControllerParams<A>& p) {
+  using Ratio = typename A::Ratio;
+  if (s_.mode != LaunchMode::kTwoClutch || p.share_zero_load == Ratio{} ||
+      s_.hold_torque == Torque{}) {
+    return;
+  }
+  const Torque zero_load = Cast<Torque>(p.share_zero_load * s_.engine_torque);
+  if (s_.hold_torque >= zero_load) {
+    s_.share_target = Ratio{};
+    return;
+  }
+  const Ratio load = Div<Ratio>(s_.hold_torque, zero_load);
+  s_.share_target = Cast<Ratio>(p.two_clutch_share * (Lit<Ratio>(1.0) - load));
 }
 
 template <class A>
@@ -358,6 +382,7 @@ void LaunchController<A>::StepFill(const SensorInputs<A>& in, const ControllerPa
   s_.speed_pi.Reset();
   s_.total_torque = preload;  // the slip torque builds on from the preload
   s_.share = s_.mode == LaunchMode::kTwoClutch ? p.two_clutch_share : typename A::Ratio{};
+  s_.share_target = s_.share;
 }
 
 // Launch model (docs/controller.md, "Synchronisation"): total clutch torque T at the drum,
@@ -481,6 +506,8 @@ void LaunchController<A>::StepSlip(const SensorInputs<A>& in, const ControllerPa
     s_.target_rate = Accel{};
   }
   const Torque feedforward = s_.engine_torque - Cast<Torque>(p.engine_inertia * s_.target_rate);
+  // Comfort: the share moves to the road load's (LoadShare) at the release rate.
+  s_.share += Clamp(s_.share_target - s_.share, -p.share_release_step, p.share_release_step);
   SpeedControl(in, p, in.drum_speed - s_.target, feedforward);
   if (s_.phase_ticks < lc_detail::kMinSlipTicks) return;
   // Enter synchronisation when the slip left is what the present slip rate removes in

@@ -126,7 +126,9 @@ void AddCorruptCalibrationFlag(CLI::App& cli, bool& flag) {
 
 void AddFaultOption(CLI::App& cli, std::vector<std::string>& faults) {
   cli.add_option("--fault", faults,
-                 "inject a fault: drop:ID@T, corrupt:ID@T, lose:ID@T (repeatable); T (s) must "
+                 "inject a fault (repeatable): drop|corrupt|lose|freeze|forge|replay:ID@T, "
+                 "delay:ID@T,SECONDS, range:ID.SIGNAL@T, offset:ID.SIGNAL@T,VALUE, "
+                 "silence:NODE@T, flood:ID@T, kill|stop:dct-plant@T (docs/sil.md); T (s) must "
                  "lie within the scenario's duration")
       ->check(NonEmpty());
 }

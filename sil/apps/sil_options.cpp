@@ -140,6 +140,15 @@ PlanOrExit MakePlan(SilOptions o, bool bus_given) {
   if (!scenario) return Fail(kExitUsage);
   auto faults = ParseFaultsOrReport(kProgram, o.faults);
   if (!faults || !CheckFaultTimesOrReport(kProgram, *faults, *scenario)) return Fail(kExitUsage);
+  for (const FaultSpec& f : *faults) {
+    if (o.inproc && IsProcessFault(f)) {
+      std::fprintf(stderr,
+                   "%s: --fault %s: kill and stop act on the dct-plant process; they need the "
+                   "two-process run over a bus (not --inproc)\n",
+                   kProgram, f.text.c_str());
+      return Fail(kExitUsage);
+    }
+  }
   std::string error;
   auto params = PlantParamsFor(*scenario, error);
   if (!params) {

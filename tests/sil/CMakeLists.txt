@@ -3,6 +3,7 @@
 # processes (label sil).
 dct_add_gtest(sil_core_test sil
   SOURCES scenario_test.cpp trace_metrics_test.cpp comfort_metrics_test.cpp lockstep_test.cpp sil_board_test.cpp
+          fault_injection_test.cpp
   LIBS dct_sil_core dct_sil_board)
 target_compile_definitions(sil_core_test PRIVATE
   DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios")

@@ -113,6 +113,12 @@ std::optional<Launch> LoadLaunch(const std::string& scenario_path, std::string& 
 
 LaunchResult RunLaunch(const Launch& launch, const Observers& observers) {
   LaunchResult result;
+  for (const FaultSpec& f : launch.faults) {
+    if (IsProcessFault(f)) {  // it would signal this process, not a dct-plant
+      result.error = "fault '" + f.text + "': kill and stop need the dct-plant process";
+      return result;
+    }
+  }
   auto core =
       PlantCore::Create(launch.scenario, launch.params, launch.faults, launch.keys, result.error);
   if (!core) return result;

@@ -26,6 +26,19 @@ nlohmann::json BridgeJson(const BridgeCounters& c) {
           {"engine_request_timeouts", c.engine_request_timeouts}};
 }
 
+nlohmann::json FaultsJson(const nlohmann::json& specs, const FaultCounters& c) {
+  return {{"specs", specs},
+          {"dropped_frames", c.dropped},
+          {"corrupted_frames", c.corrupted},
+          {"delayed_frames", c.delayed},
+          {"frozen_frames", c.frozen},
+          {"out_of_range_frames", c.out_of_range},
+          {"offset_frames", c.offset},
+          {"forged_frames", c.forged},
+          {"replayed_frames", c.replayed},
+          {"flooded_frames", c.flooded}};
+}
+
 }  // namespace
 
 std::unique_ptr<PlantCore> PlantCore::Create(Scenario scenario, const plant::PlantParams& params,
@@ -78,6 +91,7 @@ void PlantCore::BeginTick(std::uint64_t tick, std::vector<hal::CanFrame>& out,
                              }),
               out.end());
   }
+  faults_.ApplyOnBus(tick, out);  // a foreign node's frames: forged, replayed
 }
 
 void PlantCore::OnTcuFrame(const hal::CanFrame& frame, std::uint64_t tick) {
@@ -141,10 +155,7 @@ nlohmann::json PlantCore::Summary() const {
         {"duration_s", scenario_.duration_s},
         {"calibration", scenario_.calibration}}},
       {"bridge", BridgeJson(bridge_.counters())},
-      {"faults",
-       {{"specs", faults},
-        {"dropped_frames", faults_.dropped()},
-        {"corrupted_frames", faults_.corrupted()}}},
+      {"faults", FaultsJson(faults, faults_.counters())},
       {"plant",
        {{"engine_work_J", e.engine_work_J},
         {"clutch1_friction_J", e.clutch1_friction_J},

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <ctime>
 
 #include "dct/sil/bus_log.hpp"
@@ -79,6 +80,12 @@ bool Stopped(const std::atomic<bool>* stop, std::uint64_t tick, PlantRunResult& 
   return true;
 }
 
+// --fault kill:dct-plant@T / stop:dct-plant@T: this process ends or stops itself at the start
+// of tick T, before it sends the tick's frames (in-process runs refuse these faults).
+void RaiseProcessFault(PlantCore& core, std::uint64_t tick) {
+  if (const int sig = core.ProcessSignalDue(tick); sig != 0) (void)std::raise(sig);
+}
+
 void Finalise(PlantRunResult& result) {
   if (!result.ok) result.run["error"] = result.error;
   if (result.stopped) result.run["stopped"] = true;
@@ -110,6 +117,7 @@ PlantRunResult RunTicks(PlantCore& core, double max_speed, const Observers& obse
     fan.Progress(tick, ticks);
     if (paced_tick_ns > 0) SleepUntilNs(start_ns + tick * paced_tick_ns);
     const std::uint64_t stamp_us = kLockstepLogEpoch_us + tick * kTickPeriod_us;  // bus.log
+    RaiseProcessFault(core, tick);
     core.BeginTick(tick, out, lose);
     in.clear();
     const LinkResult link = exchange(tick, out, lose, in, result.error);
@@ -214,6 +222,7 @@ PlantRunResult RunPlantRealtime(PlantCore& core, hal_host::CanTransport& bus,
       fan.Frame(f, WallClockUs());  // one clock for both directions
       core.OnTcuFrame(f, tick);
     }
+    RaiseProcessFault(core, tick);
     core.BeginTick(tick, out, lose);  // lose-once is a lockstep fault only
     for (const hal::CanFrame& frame : out) {
       if (bus.Send(frame) != hal::Status::kOk) ++send_errors;

@@ -78,6 +78,7 @@ class FirmwareStepper final : public TcuStepper {
     if constexpr (kRecord) rec_.BeginStep(now_us);
     app_.Poll();
     if constexpr (kRecord) rec_.EndStep();
+    if (app_.fault_latched() && latched_at_us_ < 0) latched_at_us_ = static_cast<double>(now_us);
     hal::CanFrame solenoid;
     if (board_.solenoids.PackFrame(solenoid)) {
       solenoid.timestamp_us = now_us;
@@ -116,6 +117,10 @@ class FirmwareStepper final : public TcuStepper {
             {"final_phase", static_cast<int>(app_.phase())},
             {"fault_latched", app_.fault_latched()},
             {"diagnostic_code", app_.diagnostic()},
+            // The board's time of the first Poll() that ended with the fault latched (the
+            // fault campaign's detection time; null without a fault).
+            {"fault_latched_at_s",
+             latched_at_us_ < 0 ? nlohmann::json(nullptr) : nlohmann::json(latched_at_us_ * 1e-6)},
             {"recorded_steps", kRecord ? rec_.step_count() : 0U},
             {"secoc", SecOc()},
             {"adaptation", Adaptation()}};
@@ -172,6 +177,7 @@ class FirmwareStepper final : public TcuStepper {
   }
 
   std::string record_path_;
+  double latched_at_us_ = -1.0;  // board time of the first step ending with a latched fault
   SilBoard board_;
   replay::Recorder rec_;
   Wrapper wrapper_{board_, rec_};

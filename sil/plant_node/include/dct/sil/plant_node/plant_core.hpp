@@ -34,6 +34,9 @@ class PlantCore {
   // injection. lose_once: ids the fault injection wants kept off the wire once (lockstep).
   void BeginTick(std::uint64_t tick, std::vector<hal::CanFrame>& out,
                  std::vector<std::uint32_t>& lose_once);
+  // SIGKILL or SIGSTOP when a process fault (kill, stop) is due at `tick`, else 0. The
+  // dct-plant process loops raise it; in-process runs refuse such faults.
+  [[nodiscard]] int ProcessSignalDue(std::uint64_t tick) { return faults_.ProcessSignalDue(tick); }
   // A TCU frame received during the tick.
   void OnTcuFrame(const hal::CanFrame& frame, std::uint64_t tick);
   // Applies the commands, returns the trace row for the tick and integrates 1 ms.

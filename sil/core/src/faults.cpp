@@ -99,7 +99,8 @@ void CopySignals(const can::MessageSpec& m, const hal::CanFrame& from, hal::CanF
 // A forgery of a genuine secured frame by a node without the key: what the attacker
 // sent (VEHICLE_STATUS: pedal 100 %, brake released; other messages their genuine signals),
 // the next E2E counter with a correct CRC, the next freshness value's low byte, and the
-// genuine frame's MAC bits inverted (never the right MAC for this payload and freshness).
+// genuine frame's MAC bits inverted: a guess without the key, right by chance 1 in 2^24 per
+// frame, as any forger's (the campaign's forge cells would then show the forgery accepted).
 hal::CanFrame Forge(const can::MessageSpec& m, const hal::CanFrame& genuine) {
   hal::CanFrame f = genuine;
   if (m.id == can::kVehicleStatus.id) {

@@ -43,40 +43,44 @@ const Curve kMuPositive{{0.0, 10.0, 50.0, 200.0}, {0.120, 0.124, 0.130, 0.140}, 
 #define POS true    // value must be > min
 #define NNEG false  // value must be >= min
 
-#define CLUTCH(n, radius, src_radius)                                                          \
-  INT(clutch##n.friction_surfaces, 8, "-", 1, 32, "[typical] 8-12 surfaces in a wet DCT"),     \
-      REAL(clutch##n.mean_radius_m, radius, "m", 0, POS, 0.5, src_radius),                     \
-      REAL(clutch##n.mu_static, 0.130, "-", 0, POS, 1,                                         \
-           "assumed, because stiction just above mu(0) keeps lock-up chatter-free"),           \
-      CURVE(clutch##n.mu, kMuPositive, "- vs rad/s", 0, POS, 1,                                \
-            "[typical] wet mu 0.10-0.15, positive slope [src: ASME IMECE 2015]"),              \
-      REAL(clutch##n.piston_area_m2, 3.0e-3, "m^2", 0, POS, 0.1,                               \
-           "assumed, because 5.4 kN clamp at 2 MPa gives about 2.5x engine torque"),           \
-      REAL(clutch##n.return_spring_preload_N, 450.0, "N", 0, NNEG, 1e5,                        \
-           "[typical] return spring about 1.5 bar equivalent"),                                \
-      REAL(clutch##n.return_spring_rate_N_m, 1.0e5, "N/m", 0, NNEG, 1e9,                       \
-           "assumed, because 150 N over the clearance (0.5 bar) is a typical wave spring"),    \
-      REAL(clutch##n.clearance_m, 1.5e-3, "m", 0, NNEG, 0.01, "[typical] 1-2 mm clearance"),   \
-      REAL(clutch##n.pack_stiffness_N_m, 5.0e6, "N/m", 0, POS, 1e10,                           \
-           "assumed, because a wet pack compresses about 1 mm at full clamp"),                 \
-      REAL(clutch##n.friction_scale, 1.0, "-", 0, POS, 2,                                      \
-           "variation, nominal 1; assumed range, because lining ageing and temperature move "  \
-           "wet mu by tens of percent"),                                                       \
-      REAL(clutch##n.mu_slope_delta_s_rad, 0.0, "s/rad", -1e-3, NNEG, 1e-3,                    \
-           "variation, nominal 0; the default slope is 1e-4 s/rad, -2e-4 makes it negative "   \
-           "(judder-prone)"),                                                                  \
-      REAL(clutch##n.vfs_gain, 1.0, "-", 0.5, NNEG, 1.5,                                       \
-           "variation, nominal 1: solenoid force per A relative to the table's"),              \
-      REAL(clutch##n.vfs_offset_A, 0.0, "A", -0.2, NNEG, 0.2,                                  \
-           "variation, nominal 0: solenoid current offset (0.01 A is about 22 kPa)"),          \
-      REAL(clutch##n.pressure_sensor_offset_Pa, 0.0, "Pa", -1e5, NNEG, 1e5,                    \
-           "variation, nominal 0: pressure sensor offset"),                                    \
-      REAL(clutch##n.thermal_capacity_J_K, 700.0, "J/K", 0, POS, 1e5,                          \
-           "assumed, because about 1.5 kg of steel plates (460 J/(kg K)) plus the oil in the " \
-           "pack"),                                                                            \
-      REAL(clutch##n.cooling_conductance_W_K, 100.0, "W/K", 0, NNEG, 1e4,                      \
-           "assumed, because about 3.5 L/min of cooling oil (850 kg/m^3, 2000 J/(kg K)) "      \
-           "leaves at the pack's temperature")
+#define CLUTCH(n, radius, src_radius)                                                           \
+  INT(clutch##n.friction_surfaces, 8, "-", 1, 32, "[typical] 8-12 surfaces in a wet DCT"),      \
+      REAL(clutch##n.mean_radius_m, radius, "m", 0, POS, 0.5, src_radius),                      \
+      REAL(clutch##n.mu_static, 0.130, "-", 0, POS, 1,                                          \
+           "assumed, because stiction just above mu(0) keeps lock-up chatter-free"),            \
+      CURVE(clutch##n.mu, kMuPositive, "- vs rad/s", 0, POS, 1,                                 \
+            "[typical] wet mu 0.10-0.15, positive slope [src: ASME IMECE 2015]"),               \
+      REAL(clutch##n.piston_area_m2, 3.0e-3, "m^2", 0, POS, 0.1,                                \
+           "assumed, because 5.4 kN clamp at 2 MPa gives about 2.5x engine torque"),            \
+      REAL(clutch##n.return_spring_preload_N, 450.0, "N", 0, NNEG, 1e5,                         \
+           "[typical] return spring about 1.5 bar equivalent"),                                 \
+      REAL(clutch##n.return_spring_rate_N_m, 1.0e5, "N/m", 0, NNEG, 1e9,                        \
+           "assumed, because 150 N over the clearance (0.5 bar) is a typical wave spring"),     \
+      REAL(clutch##n.clearance_m, 1.5e-3, "m", 0, NNEG, 0.01, "[typical] 1-2 mm clearance"),    \
+      REAL(clutch##n.pack_stiffness_N_m, 5.0e6, "N/m", 0, POS, 1e10,                            \
+           "assumed, because a wet pack compresses about 1 mm at full clamp"),                  \
+      REAL(clutch##n.friction_scale, 1.0, "-", 0, POS, 2,                                       \
+           "variation, nominal 1; assumed range, because lining ageing and temperature move "   \
+           "wet mu by tens of percent"),                                                        \
+      REAL(clutch##n.mu_slope_delta_s_rad, 0.0, "s/rad", -1e-3, NNEG, 1e-3,                     \
+           "variation, nominal 0; the default slope is 1e-4 s/rad, -2e-4 makes it negative "    \
+           "(judder-prone)"),                                                                   \
+      REAL(clutch##n.vfs_gain, 1.0, "-", 0.5, NNEG, 1.5,                                        \
+           "variation, nominal 1: solenoid force per A relative to the table's"),               \
+      REAL(clutch##n.vfs_offset_A, 0.0, "A", -0.2, NNEG, 0.2,                                   \
+           "variation, nominal 0: solenoid current offset (0.01 A is about 22 kPa)"),           \
+      REAL(clutch##n.pressure_sensor_offset_Pa, 0.0, "Pa", -1e5, NNEG, 1e5,                     \
+           "variation, nominal 0: pressure sensor offset"),                                     \
+      REAL(clutch##n.thermal_capacity_J_K, 700.0, "J/K", 0, POS, 1e5,                           \
+           "assumed, because about 1.5 kg of steel plates (460 J/(kg K)) plus the oil in the "  \
+           "pack"),                                                                             \
+      REAL(clutch##n.cooling_conductance_W_K, 100.0, "W/K", 0, NNEG, 1e4,                       \
+           "assumed, because about 3.5 L/min of cooling oil (850 kg/m^3, 2000 J/(kg K)) "       \
+           "leaves at the pack's temperature"),                                                 \
+      REAL(clutch##n.initial_temperature_rise_K, 0.0, "K", 0, NNEG, 200,                        \
+           "variation, nominal 0: the pack above the oil at the start (still hot from earlier " \
+           "launches); range assumed, because with the oil at most 150 C it stays inside "      \
+           "PT_CLUTCH_THERMAL's 369.5 C")
 
 const ParamInfo kTable[] = {
     // Engine

@@ -129,7 +129,9 @@ void Plant::Reset() {
   s_.throttle_position = engine::IdleThrottle(p_.engine);
   s_.governor_integral = s_.throttle_position;  // the governor holds idle air at rest
   s_.rng_state = static_cast<std::uint64_t>(p_.sensors.noise_seed);
-  s_.clutch_temperature_C.fill(p_.hydraulics.oil_temperature_C);
+  s_.clutch_temperature_C = {
+      p_.hydraulics.oil_temperature_C + p_.clutch1.initial_temperature_rise_K,
+      p_.hydraulics.oil_temperature_C + p_.clutch2.initial_temperature_rise_K};
   s_.kinetic0_J = KineticEnergy();
   s_.spring0_J = SpringEnergy();
   const PlantInputs idle_inputs{};

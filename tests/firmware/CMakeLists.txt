@@ -8,6 +8,9 @@ dct_add_gtest(firmware_plausibility_test firmware
 dct_add_gtest(firmware_adaptation_test firmware
   SOURCES adaptation_test.cpp
   LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
+dct_add_gtest(firmware_thermal_test firmware
+  SOURCES thermal_test.cpp
+  LIBS dct_firmware_float dct_firmware_fixed dct_hal_memory)
 
 # Closed-loop launches, the development probe, issue 11's launch targets and the step
 # benchmarks run on the bench (sil/bench: the firmware on the SIL board against the plant,

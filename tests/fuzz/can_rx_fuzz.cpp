@@ -107,8 +107,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       {kTcuKey, 0},
       {kTcuKey, dct::can::kTcuEngineRequest.e2e_data_id},
       {kTcuKey, dct::can::kTcuStatus.e2e_data_id},
-      {kTcuKey, 0}};  // TCU_ADAPTATION: not secured
-  static_assert(dct::can::kMessageCount == 8,
+      {kTcuKey, 0},   // TCU_ADAPTATION: not secured
+      {kTcuKey, 0}};  // TCU_CLUTCH_THERMAL: not secured
+  static_assert(dct::can::kMessageCount == 9,
                 "one authenticator per message, in kAllMessages order");
   std::uint64_t now_us = 0;
   float_rx.Reset(now_us);
@@ -120,7 +121,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t length = in.Byte();
     now_us += std::uint64_t{in.Byte()} * 250U;
     dct::hal::CanFrame frame;
-    const std::size_t index = selector % (dct::can::kMessageCount + 2U);  // 2 of 10: any id
+    const std::size_t index = selector % (dct::can::kMessageCount + 2U);  // 2 of 11: any id
     const dct::can::MessageSpec* spec =
         index < dct::can::kMessageCount ? dct::can::kAllMessages[index] : nullptr;
     frame.id = spec != nullptr ? spec->id : (in.U16() & dct::hal::kCanStandardIdMax);
@@ -159,7 +160,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       DCT_FUZZ_CHECK(std::isfinite(adaptation.kiss_pressure_Pa[k]) &&
                      std::isfinite(adaptation.friction_factor[k]) &&
                      adaptation.adapted_launches[k] <= 7U);
+      DCT_FUZZ_CHECK(std::isfinite(bridge.tcu_thermal().temperature_C[k]));
     }
+    DCT_FUZZ_CHECK(std::isfinite(bridge.tcu_thermal().launch_derating));
     dct::plant::PlantInputs actuators;
     bridge.UpdateActuators(now_us, actuators);
     DCT_FUZZ_CHECK(std::isfinite(actuators.solenoid1_current_A) &&

@@ -27,6 +27,24 @@ TEST(Thermal, StartsAtTheOilTemperature) {
   EXPECT_EQ(plant.outputs().clutch2_temperature_C, 90.0);
 }
 
+// A pack still hot from earlier launches (clutchN.initial_temperature_rise_K): it starts that
+// far above the oil and, with no friction work (clutches open at idle), cools towards the oil
+// with C / G = 7 s; the heat the oil carries away is the stored heat it lost.
+TEST(Thermal, AHotPackStartsAboveTheOilAndCoolsWithTheTimeConstant) {
+  PlantParams p = DefaultParams();
+  p.clutch1.initial_temperature_rise_K = 130.0;
+  Plant plant(p);
+  EXPECT_EQ(plant.outputs().clutch1_temperature_C, 170.0);
+  EXPECT_EQ(plant.outputs().clutch2_temperature_C, 40.0);
+  for (int k = 0; k < 7000; ++k) plant.Advance(PlantInputs{});  // 7 s = C / G
+  const EnergyAccounts e = plant.energy();
+  ASSERT_EQ(e.clutch1_friction_J, 0.0);
+  const double rise_K = plant.outputs().clutch1_temperature_C - 40.0;
+  EXPECT_NEAR(rise_K, 130.0 * std::exp(-1.0), 1e-9 * 130.0);
+  EXPECT_NEAR(e.clutch1_cooling_J, 700.0 * (130.0 - rise_K), 1e-9 * 700.0 * 130.0);
+  EXPECT_EQ(plant.outputs().clutch2_temperature_C, 40.0);
+}
+
 TEST(Thermal, WithoutCoolingTheRiseIsTheFrictionWorkOverTheCapacity) {
   PlantParams p = DefaultParams();
   p.clutch1.cooling_conductance_W_K = 0.0;

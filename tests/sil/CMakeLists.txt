@@ -91,6 +91,12 @@ if(TARGET dct-sil)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/adaptation_bus_test.py -v)
   set_tests_properties(sil_adaptation_bus_test PROPERTIES LABELS sil TIMEOUT 120
                        ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
+  # The thermal derating in the hot-clutch scenario against the nominal launch, and
+  # TCU_CLUTCH_THERMAL in bus.log (docs/controller.md, "Thermal derating").
+  add_test(NAME sil_thermal_derating_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thermal_derating_test.py -v)
+  set_tests_properties(sil_thermal_derating_test PROPERTIES LABELS sil TIMEOUT 120
+                       ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
 # SecOC against a python-can attacker (forged and replayed VEHICLE_STATUS) on the UDP bus of a
 # real-time run in a private network namespace, and the control run with the key
 # (docs/secoc.md, "The SIL attack test").

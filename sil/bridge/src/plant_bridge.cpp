@@ -172,6 +172,7 @@ TcuFrameResult PlantBridge::ApplyTcuFrame(const hal::CanFrame& frame, std::uint6
     return Count(a == TcuFrameResult::kApplied ? ApplyStatus(opened) : a);
   }
   if (frame.id == can::kTcuAdaptation.id) return Count(ApplyAdaptation(frame));
+  if (frame.id == can::kTcuClutchThermal.id) return Count(ApplyThermal(frame));
   return Count(TcuFrameResult::kUnknownId);
 }
 
@@ -244,6 +245,20 @@ TcuFrameResult PlantBridge::ApplyAdaptation(const hal::CanFrame& frame) {
       static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kClutch1AdaptedLaunches));
   adaptation_.adapted_launches[1] =
       static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kClutch2AdaptedLaunches));
+  return r;
+}
+
+TcuFrameResult PlantBridge::ApplyThermal(const hal::CanFrame& frame) {
+  const TcuFrameResult r = CheckFrame(can::kTcuClutchThermal, frame, thermal_receiver_);
+  if (r != TcuFrameResult::kApplied) return r;
+  namespace m = can::tcu_clutch_thermal;
+  thermal_.received = true;
+  thermal_.temperature_C[0] = can::DecodePhysical<double>(frame.data, m::kClutch1Temperature);
+  thermal_.temperature_C[1] = can::DecodePhysical<double>(frame.data, m::kClutch2Temperature);
+  thermal_.derated[0] = can::ExtractRaw(frame.data, m::kClutch1Derated) != 0U;
+  thermal_.derated[1] = can::ExtractRaw(frame.data, m::kClutch2Derated) != 0U;
+  thermal_.launch_derating = can::DecodePhysical<double>(frame.data, m::kLaunchDerating);
+  thermal_.temperature_valid = can::ExtractRaw(frame.data, m::kTemperatureValid) != 0U;
   return r;
 }
 

@@ -172,6 +172,15 @@ nlohmann::json PlantCore::Summary() const {
           {"launches", a.adapted_launches[k]}};
     }
   }
+  const TcuThermalView& th = bridge_.tcu_thermal();
+  if (th.received) {  // the last TCU_CLUTCH_THERMAL the plant received
+    summary["tcu_thermal"] = {{"clutch1_temperature_C", th.temperature_C[0]},
+                              {"clutch2_temperature_C", th.temperature_C[1]},
+                              {"clutch1_derated", th.derated[0]},
+                              {"clutch2_derated", th.derated[1]},
+                              {"launch_derating", th.launch_derating},
+                              {"temperature_valid", th.temperature_valid}};
+  }
   return summary;
 }
 

@@ -26,7 +26,8 @@
 // Order inside a 1 ms run: drain received frames (the secured ones wait for their MAC check) ->
 // MAC checks (none in a strategy run) -> timeouts -> (10 ms) strategy -> clutch task -> solenoid
 // currents -> (1st / 2nd run after the strategy) TCU_ENGINE_REQUEST / TCU_STATUS -> adaptation
-// (adaptation.hpp; TCU_ADAPTATION every 100 ms, adaptation_frame.hpp) -> diagnostics
+// (adaptation.hpp; TCU_ADAPTATION every 100 ms, adaptation_frame.hpp) -> thermal derating and
+// TCU_CLUTCH_THERMAL (slot 7, thermal.hpp) -> diagnostics
 // (dct/tcu/diagnostic_port.hpp: UDS on 0x7E1 / 0x7E9 and 0x7DF, at most one frame a run) ->
 // task check-in -> watchdog kick. The kick is withheld when a task did not check in
 // (dct/tcu/task_supervisor.hpp): that latches TASK_SUPERVISION, and on a target the watchdog
@@ -79,6 +80,7 @@
 #include "dct/tcu/safe_ramp.hpp"
 #include "dct/tcu/signal_scale.hpp"
 #include "dct/tcu/task_supervisor.hpp"
+#include "dct/tcu/thermal.hpp"
 #include "dct/tcu/tx_frames.hpp"
 #include "dct/uds/live_data.hpp"
 
@@ -169,6 +171,7 @@ class Application {
   [[nodiscard]] const CalibrationBlock& calibration() const { return calibration_; }
   [[nodiscard]] const Adaptation<A>& adaptation() const { return adapt_; }
   [[nodiscard]] AdaptationSource adaptation_source() const { return adapt_source_; }
+  [[nodiscard]] const Thermal<A>& thermal() const { return thermal_; }
   [[nodiscard]] const DiagnosticPort& diagnostics() const { return diag_; }
   [[nodiscard]] std::uint32_t launches() const { return launches_; }
   [[nodiscard]] const Plausibility<A>& plausibility() const { return plaus_; }
@@ -209,6 +212,8 @@ class Application {
   can::E2eSender engine_request_tx_{};
   can::E2eSender status_tx_{};
   can::E2eSender adaptation_tx_{};
+  Thermal<A> thermal_{};
+  can::E2eSender thermal_tx_{};
   // SecOC: the keys (TCU's own to send, ECM's and ESP's to check), one receiver per secured
   // message received and one transmitter per secured message sent. Their freshness values
   // survive an ECUReset; a power-on starts them at 0 (docs/secoc.md, "Synchronisation").
@@ -282,6 +287,8 @@ hal::Status Application<Board, Arith>::Init() {
                                                   hal::kCanStandardIdMax));
   hal::IgnoreError(board_.can.SetAcceptanceFilter(
       kRxMessageCount + 1, can::diag::kFunctionalRequest.id, hal::kCanStandardIdMax));
+  hal::IgnoreError(board_.can.SetAcceptanceFilter(kRxMessageCount + 2, can::kPtClutchThermal.id,
+                                                  hal::kCanStandardIdMax));
   diag_.RecordInit(static_cast<std::uint8_t>(d));
   params_ = DeriveParams<A>(calibration_);  // the defaults when the block was bad
   plaus_.Reset(params_);
@@ -289,6 +296,7 @@ hal::Status Application<Board, Arith>::Init() {
   ramp_.Cut();
   adapt_.Reset(calibration_, params_);
   if (d == Diagnostic::kNone) LoadAdaptation();
+  thermal_.Reset(params_, board_.tick.NowUs());
   ctl_.Reset(params_);
   supervisor_.Reset();
   if (d != Diagnostic::kNone) {
@@ -446,6 +454,7 @@ void Application<Board, Arith>::Restart() {
   engine_request_tx_ = can::E2eSender{};
   status_tx_ = can::E2eSender{};
   adaptation_tx_ = can::E2eSender{};
+  thermal_tx_ = can::E2eSender{};
   request_due_ = status_due_ = false;
   for (std::uint8_t i = 0; i < kSecuredRxCount; ++i) {
     pending_rx_valid_[i] = false;
@@ -524,6 +533,16 @@ void Application<Board, Arith>::Poll() {
     hal::CanFrame f = PackAdaptation<A>(adapt_, adaptation_tx_);
     if (!hal::IsOk(board_.can.Send(f))) ++send_failures_;
   }
+  // Thermal derating (thermal.hpp) in ready, and TCU_CLUTCH_THERMAL every 100 ms, both on
+  // slot 7 only (PT_CLUTCH_THERMAL lands on it in the SIL).
+  if (window_slot == kThermalApplySlot) {
+    (void)thermal_.Step(params_, ctl_.state().phase == Phase::kReady && !fault_latched_,
+                        window_slot, now);
+    if (period % kThermalFrameDivider == kThermalFramePhase) {
+      hal::CanFrame f = PackThermal<A>(thermal_, thermal_tx_);
+      if (!hal::IsOk(board_.can.Send(f))) ++send_failures_;
+    }
+  }
   if (ctl_.state().phase == Phase::kFill && last_phase_ != Phase::kFill) ++launches_;
   last_phase_ = ctl_.state().phase;
   if (window_slot == kDtcRecordPhase) {
@@ -565,6 +584,10 @@ void Application<Board, Arith>::DrainReceived(std::uint64_t now_us) {
     if (!hal::IsOk(board_.can.Receive(frame))) break;
     if (DiagnosticPort::Handles(frame.id)) {
       diag_.OnFrame(frame, diag_ms_);
+      continue;
+    }
+    if (frame.id == can::kPtClutchThermal.id) {  // thermal.hpp: checked and kept there
+      thermal_.Accept(frame, now_us);
       continue;
     }
     const std::uint8_t secured = frame.id == can::kEngineStatus.id    ? 0U

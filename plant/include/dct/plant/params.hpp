@@ -82,8 +82,9 @@ struct ClutchParams {
   double vfs_offset_A;               //   (the solenoid differs from the firmware's table)
   double pressure_sensor_offset_Pa;  // added to this clutch's pressure sensor reading
   // Lumped thermal model (docs/plant-model.md section 16): plates + oil in the pack.
-  double thermal_capacity_J_K;     // heat capacity C
-  double cooling_conductance_W_K;  // G: cooling oil flow x c_p, towards the oil temperature
+  double thermal_capacity_J_K;        // heat capacity C
+  double cooling_conductance_W_K;     // G: cooling oil flow x c_p, towards the oil temperature
+  double initial_temperature_rise_K;  // the pack above the oil temperature at Reset
 };
 
 struct HydraulicParams {  // one circuit; the plant has two identical ones

@@ -245,10 +245,37 @@ inline constexpr MessageSpec kTcuAdaptation{
     tcu_adaptation::kSignals, sizeof(tcu_adaptation::kSignals) / sizeof(void*),
     "Adapted kiss point, friction factor and launches adapted (confidence) per clutch"};
 
+// 0x3B8 TCU_CLUTCH_THERMAL, 100 ms: the TCU's thermal view (docs/controller.md, "Thermal
+// derating"): the pack temperatures it last received, which clutches it derates, the launch's
+// derating factor in force (1 = none) and whether the temperatures are current (a good
+// PT_CLUTCH_THERMAL within its timeout). For the bench and service tools, as TCU_ADAPTATION:
+// classic and E2E-protected, not SecOC-secured.
+namespace tcu_clutch_thermal {
+inline constexpr SignalSpec kCrc = detail::Crc();
+inline constexpr SignalSpec kCounter = detail::Counter();
+inline constexpr SignalSpec kClutch1Temperature = detail::Temperature("Clutch1Temperature", 12);
+inline constexpr SignalSpec kClutch2Temperature = detail::Temperature("Clutch2Temperature", 24);
+inline constexpr SignalSpec kClutch1Derated =
+    Enumerated({"Clutch1Derated", 36, 1, false, 1, 0, 0, 1, ""}, kDeratedValues);
+inline constexpr SignalSpec kClutch2Derated =
+    Enumerated({"Clutch2Derated", 37, 1, false, 1, 0, 0, 1, ""}, kDeratedValues);
+inline constexpr SignalSpec kLaunchDerating{"LaunchDerating", 38, 10, false, 0.001, 0, 0, 1.023,
+                                            ""};
+inline constexpr SignalSpec kTemperatureValid =
+    Enumerated({"TemperatureValid", 48, 1, false, 1, 0, 0, 1, ""}, kValidValues);
+inline constexpr const SignalSpec* kSignals[] = {
+    &kCrc,           &kCounter,          &kClutch1Temperature, &kClutch2Temperature,
+    &kClutch1Derated, &kClutch2Derated, &kLaunchDerating,     &kTemperatureValid};
+}  // namespace tcu_clutch_thermal
+inline constexpr MessageSpec kTcuClutchThermal{
+    "TCU_CLUTCH_THERMAL", 0x3B8, 7, 100, 500, Node::kTcu, Node::kTester, true, 0x03B8,
+    tcu_clutch_thermal::kSignals, sizeof(tcu_clutch_thermal::kSignals) / sizeof(void*),
+    "Clutch temperatures as the TCU sees them, derated clutches, launch derating factor"};
+
 // Every message, for iteration (DBC generation, bus-load computation, id lookup).
 inline constexpr const MessageSpec* kAllMessages[] = {
     &kPtClutchFast,   &kEngineStatus,     &kVehicleStatus,   &kPtClutchThermal,
-    &kTcuSolenoidCmd, &kTcuEngineRequest, &kTcuStatus,     &kTcuAdaptation};
+    &kTcuSolenoidCmd, &kTcuEngineRequest, &kTcuStatus,     &kTcuAdaptation, &kTcuClutchThermal};
 inline constexpr std::size_t kMessageCount = sizeof(kAllMessages) / sizeof(kAllMessages[0]);
 
 // Null when the id is not in the catalogue.

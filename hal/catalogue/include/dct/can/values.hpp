@@ -176,6 +176,8 @@ inline constexpr ValueName kDiagnosticValues[] = {
 inline constexpr ValueName kBrakeValues[] = {{0, "RELEASED"}, {1, "PRESSED"}};
 inline constexpr ValueName kActiveValues[] = {{0, "INACTIVE"}, {1, "ACTIVE"}};
 inline constexpr ValueName kFaultLatchedValues[] = {{0, "NO_FAULT"}, {1, "FAULT_LATCHED"}};
+inline constexpr ValueName kDeratedValues[] = {{0, "NOT_DERATED"}, {1, "DERATED"}};
+inline constexpr ValueName kValidValues[] = {{0, "INVALID"}, {1, "VALID"}};
 
 // The name of a raw value in a signal's table, or null when it has none.
 [[nodiscard]] constexpr const char* ValueNameOf(const SignalSpec& s, std::uint32_t raw) {

@@ -45,6 +45,15 @@ struct TcuAdaptationView {
   std::uint8_t adapted_launches[2] = {0, 0};
 };
 
+// What the TCU last reported in TCU_CLUTCH_THERMAL (metrics.json tcu_thermal).
+struct TcuThermalView {
+  bool received = false;
+  double temperature_C[2] = {0.0, 0.0};  // the pack temperatures the TCU last received
+  bool derated[2] = {false, false};
+  double launch_derating = 1.0;  // the factor on the engine speed target's excess over idle
+  bool temperature_valid = false;
+};
+
 enum class TcuFrameResult : std::uint8_t {
   kApplied,       // a TCU command, status or report frame, accepted
   kUnknownId,     // not a TCU frame of the catalogue (ignored)
@@ -116,6 +125,7 @@ class PlantBridge {
 
   [[nodiscard]] const TcuStatusView& tcu_status() const { return status_; }
   [[nodiscard]] const TcuAdaptationView& tcu_adaptation() const { return adaptation_; }
+  [[nodiscard]] const TcuThermalView& tcu_thermal() const { return thermal_; }
   // The torque intervention in force at the last UpdateActuators (none once the request
   // timed out).
   [[nodiscard]] const EngineTorqueRequestView& engine_torque_request() const {
@@ -134,6 +144,7 @@ class PlantBridge {
   TcuFrameResult ApplyEngineRequest(const hal::CanFrame& frame, std::uint64_t now_us);
   TcuFrameResult ApplyStatus(const hal::CanFrame& frame);
   TcuFrameResult ApplyAdaptation(const hal::CanFrame& frame);
+  TcuFrameResult ApplyThermal(const hal::CanFrame& frame);
   TcuFrameResult Count(TcuFrameResult r);
 
   crypto::Cmac tcu_key_;
@@ -151,6 +162,7 @@ class PlantBridge {
   can::E2eReceiver engine_request_receiver_;
   can::E2eReceiver status_receiver_;
   can::E2eReceiver adaptation_receiver_;
+  can::E2eReceiver thermal_receiver_;
 
   Command solenoid_;
   double solenoid1_current_A_ = 0.0;
@@ -162,6 +174,7 @@ class PlantBridge {
   EngineTorqueRequestView torque_request_in_force_;
   TcuStatusView status_;
   TcuAdaptationView adaptation_;
+  TcuThermalView thermal_;
   BridgeCounters counters_;
 };
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dct/plant/exchange_period.hpp"
+
 namespace dct::plant {
 
 HydraulicCircuit::HydraulicCircuit(const HydraulicParams& h, const ClutchParams& c, double step_s)
@@ -162,7 +164,7 @@ void HydraulicCircuit::Step(HydraulicState& s, double current_cmd_A, double supp
 
 double SteadyStatePressure_Pa(const PlantParams& given, double current_A) {
   const PlantParams p = EffectiveParams(given);
-  const double h = 1e-3 / (p.numerics.mech_substeps * p.numerics.hyd_substeps);
+  const double h = kExchangePeriod_s / (p.numerics.mech_substeps * p.numerics.hyd_substeps);
   const HydraulicCircuit circuit(p.hydraulics, p.clutch1, h);
   constexpr double kSettle_s = 1.0;   // fill plus settling of the slowest case
   constexpr double kAverage_s = 0.1;  // averaging window at the end

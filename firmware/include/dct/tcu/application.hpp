@@ -79,6 +79,7 @@
 #include "dct/tcu/rx_monitor.hpp"
 #include "dct/tcu/safe_ramp.hpp"
 #include "dct/tcu/signal_scale.hpp"
+#include "dct/tcu/task_periods.hpp"
 #include "dct/tcu/task_supervisor.hpp"
 #include "dct/tcu/thermal.hpp"
 #include "dct/tcu/tx_frames.hpp"
@@ -92,16 +93,6 @@ using BuildArith = FixedArith;
 using BuildArith = FloatArith;
 #endif
 
-// Task periods are bus facts: the 1 ms clutch task runs on each PT_CLUTCH_FAST cycle and sends
-// TCU_SOLENOID_CMD; the 10 ms strategy task sends TCU_ENGINE_REQUEST and TCU_STATUS.
-inline constexpr std::uint64_t kClutchTaskPeriod_us =
-    std::uint64_t{can::kPtClutchFast.cycle_ms} * 1000U;
-inline constexpr std::uint32_t kStrategyDivider =  // 10 ms task every 10th 1 ms run
-    std::uint32_t{can::kTcuStatus.cycle_ms} / can::kPtClutchFast.cycle_ms;
-static_assert(can::kTcuSolenoidCmd.cycle_ms == can::kPtClutchFast.cycle_ms &&
-                  can::kTcuEngineRequest.cycle_ms == can::kTcuStatus.cycle_ms &&
-                  can::kTcuStatus.cycle_ms % can::kPtClutchFast.cycle_ms == 0,
-              "the two tasks' periods come from these messages' cycles");
 inline constexpr std::size_t kMaxRxFramesPerRun = 16;   // bounded drain per 1 ms run
 inline constexpr std::uint32_t kDtcRecordPhase = 5;     // fault memory on the 6th, 16th ... run
 inline constexpr std::uint32_t kPlausibilityPhase = 3;  // signal checks on the 4th, 14th ... run

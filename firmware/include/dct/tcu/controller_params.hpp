@@ -12,6 +12,7 @@
 #include "dct/tcu/arithmetic.hpp"
 #include "dct/tcu/calibration.hpp"
 #include "dct/tcu/pi_controller.hpp"
+#include "dct/tcu/task_periods.hpp"
 
 namespace dct::tcu {
 
@@ -20,8 +21,6 @@ using LaunchMode = can::LaunchMode;
 // Engine torque intervention of TCU_ENGINE_REQUEST, defined in the catalogue.
 using TorqueRequestType = can::TorqueRequestType;
 
-inline constexpr float kClutchTaskPeriod_s = 0.001F;    // 1 ms task
-inline constexpr float kStrategyTaskPeriod_s = 0.010F;  // 10 ms task
 inline constexpr int kTargetTablePoints = 4;
 
 template <class A>

@@ -5,12 +5,14 @@
 #include "dct/tcu/actuation.hpp"
 #include "dct/tcu/interpolation.hpp"
 #include "dct/tcu/launch_controller.hpp"
+#include "dct/tcu/task_periods.hpp"
 
 namespace dct::tcu {
 
 namespace lc_detail {
 inline constexpr std::uint32_t kMinSlipTicks = 50;  // slip phase lasts at least 50 ms
-inline constexpr double kClutchTaskPeriod_s = 0.001;
+// Double, for the compile-time fixed-point literals below (exactly 1e-3).
+inline constexpr double kClutchTaskPeriod_s = kClutchTaskPeriod_ms / 1000.0;
 inline constexpr double kMinSlipDecel_rad_s2 = 1.0;  // floor of the sync-duration estimate
 // Comfort pre-fill starts only with the car held and at rest (output shaft under 1 rad/s,
 // about 0.08 m/s in 1st): a clutch still stroked after an abort gets no second fill pulse
@@ -333,7 +335,8 @@ void LaunchController<A>::StepReady(const SensorInputs<A>& in, const ControllerP
     return;
   }
   // Pre-filled, brake released, pedal not (yet) pressed: the hill-hold holds a rolling car.
-  constexpr Torque kHoldStep = Lit<Torque>(lc_detail::kHillHoldRate_Nm_s * 1e-3);
+  constexpr Torque kHoldStep =
+      Lit<Torque>(lc_detail::kHillHoldRate_Nm_s * lc_detail::kClutchTaskPeriod_s);
   s_.total_torque += Clamp(HillHold(p) - s_.total_torque, -kHoldStep, kHoldStep);
   s_.clutch_torque[0] = s_.total_torque;
 }
@@ -359,7 +362,8 @@ void LaunchController<A>::StepFill(const SensorInputs<A>& in, const ControllerPa
   const std::uint32_t fill_time = p.fill_ticks + p.kiss_hold_ticks;
   if (s_.preload) {
     const Torque step = Lit<Torque>(lc_detail::kPreloadTorque_Nm / lc_detail::kPreloadTicks);
-    constexpr Torque kHoldStep = Lit<Torque>(lc_detail::kHillHoldRate_Nm_s * 1e-3);
+    constexpr Torque kHoldStep =
+        Lit<Torque>(lc_detail::kHillHoldRate_Nm_s * lc_detail::kClutchTaskPeriod_s);
     if (s_.phase_ticks <= lc_detail::kPreloadTicks) s_.preload_ramp += step;
     const Torque target = s_.preload_ramp + HillHold(p);
     const Torque previous = s_.total_torque;
@@ -721,8 +725,8 @@ typename A::Current LaunchController<A>::PrefillCurrent(int k, typename A::Press
   }
   s_.pressure_target[k] = hold;
   constexpr typename ControllerParams<A>::PressurePi::Gains kTrim = {
-      Ratio{}, Lit<Ratio>(lc_detail::kPrefillTrimKi_per_s * 1e-3), Pressure{},
-      Lit<Pressure>(1.0e6)};
+      Ratio{}, Lit<Ratio>(lc_detail::kPrefillTrimKi_per_s * lc_detail::kClutchTaskPeriod_s),
+      Pressure{}, Lit<Pressure>(1.0e6)};
   const Pressure command = s_.pressure_pi[k].Step(hold - measured, hold, kTrim);
   return Cast<typename A::Current>(s_.vfs_inverse_gain[k] * PressureToCurrent<A>(command, a));
 }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "dct/plant/exchange_period.hpp"
 #include "dct/plant/hydraulic_circuit.hpp"
 #include "dct/plant/params.hpp"
 #include "dct/plant/params_toml.hpp"
@@ -15,8 +16,6 @@
 #include "dct/plant/result.hpp"
 
 namespace dct::plant {
-
-inline constexpr double kExchangePeriod_s = 1e-3;
 
 // Independent rotational coordinates (docs/plant-model.md, "State vector"). Gear 1 and gear 2
 // mesh rigidly with the output shaft, so their angles are gear_ratio * angle[kOutput].

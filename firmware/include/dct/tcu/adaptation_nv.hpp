@@ -38,10 +38,8 @@ enum class AdaptationSource : std::uint8_t {
 constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
                                    std::uint8_t (&out)[kAdaptationBlockBytes]) {
   dct::bytes::PutU32(&out[0], kAdaptationMagic);
-  out[4] = static_cast<std::uint8_t>(kAdaptationVersion & 0xFFU);
-  out[5] = static_cast<std::uint8_t>(kAdaptationVersion >> 8);
-  out[6] = static_cast<std::uint8_t>(kAdaptationPayloadBytes & 0xFFU);
-  out[7] = static_cast<std::uint8_t>(kAdaptationPayloadBytes >> 8);
+  dct::bytes::PutU16(&out[4], kAdaptationVersion);
+  dct::bytes::PutU16(&out[6], static_cast<std::uint16_t>(kAdaptationPayloadBytes));
   for (std::size_t k = 0; k < 2; ++k) {
     const std::size_t at = 8 + 9 * k;
     dct::bytes::PutU32(&out[at], static_cast<std::uint32_t>(r[k].kiss_pressure_Pa));
@@ -62,8 +60,8 @@ constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
     blank = blank && (bytes[i] == 0x00U || bytes[i] == 0xFFU);
   }
   if (blank) return AdaptationSource::kCalibration;
-  const std::uint16_t version = static_cast<std::uint16_t>(bytes[4] | (bytes[5] << 8));
-  const std::uint16_t length = static_cast<std::uint16_t>(bytes[6] | (bytes[7] << 8));
+  const std::uint16_t version = dct::bytes::GetU16(&bytes[4]);
+  const std::uint16_t length = dct::bytes::GetU16(&bytes[6]);
   constexpr std::size_t kCrcAt = kAdaptationBlockBytes - 4;
   if (dct::bytes::GetU32(&bytes[0]) != kAdaptationMagic || version != kAdaptationVersion ||
       length != kAdaptationPayloadBytes ||

@@ -73,10 +73,8 @@ static_assert(kCalibrationBlockBytes == 16 + 4 * kParamCount, "layout above");
 constexpr void SerialiseCalibration(const CalibrationBlock& block,
                                     std::uint8_t (&out)[kCalibrationBlockBytes]) {
   dct::bytes::PutU32(&out[0], kCalibrationMagic);
-  out[4] = static_cast<std::uint8_t>(block.version & 0xFFU);
-  out[5] = static_cast<std::uint8_t>(block.version >> 8);
-  out[6] = static_cast<std::uint8_t>(kParamCount & 0xFFU);
-  out[7] = static_cast<std::uint8_t>(kParamCount >> 8);
+  dct::bytes::PutU16(&out[4], block.version);
+  dct::bytes::PutU16(&out[6], static_cast<std::uint16_t>(kParamCount));
   dct::bytes::PutU32(&out[8], static_cast<std::uint32_t>(4 * kParamCount));
   for (std::size_t i = 0; i < kParamCount; ++i) {
     dct::bytes::PutU32(&out[kCalibrationHeaderBytes + 4 * i],
@@ -128,8 +126,8 @@ enum class Strategy : std::uint8_t { kPaperBaseline = 0, kComfort = 1 };
                                                     CalibrationBlock& out) {
   out = DefaultCalibration();
   if (bytes == nullptr || length < kCalibrationBlockBytes) return Diagnostic::kCalibrationHeader;
-  const std::uint16_t version = static_cast<std::uint16_t>(bytes[4] | (bytes[5] << 8));
-  const std::uint16_t count = static_cast<std::uint16_t>(bytes[6] | (bytes[7] << 8));
+  const std::uint16_t version = dct::bytes::GetU16(&bytes[4]);
+  const std::uint16_t count = dct::bytes::GetU16(&bytes[6]);
   if (dct::bytes::GetU32(&bytes[0]) != kCalibrationMagic || count != kParamCount ||
       dct::bytes::GetU32(&bytes[8]) != 4 * kParamCount) {
     return Diagnostic::kCalibrationHeader;

@@ -250,6 +250,42 @@ TYPED_TEST(AdaptationTest, AdaptationFrameReportsTheEstimatesEvery100ms) {
   EXPECT_EQ(frames, 3);
 }
 
+// The image a flashing tool (and the SIL) writes in one piece: calibration, adaptation record
+// and key store, each where Init looks for it.
+TYPED_TEST(AdaptationTest, AComposedNvImageIsWhatInitReads) {
+  ClutchAdaptationRecord r[2];
+  r[0] = {160000, 11500, 3};
+  r[1] = {200000, 10000, 0};
+  std::uint8_t adaptation[kAdaptationBlockBytes] = {};
+  SerialiseAdaptation(r, adaptation);
+  std::uint8_t keys[secoc::kKeyStoreRecordBytes] = {};
+  ASSERT_TRUE(secoc::SerialiseKeyStore(test::TestKeys(), keys));
+  CalibrationBlock calibration = DefaultCalibration();
+  calibration.Set(Param::kPedalLaunchThreshold, 0.125F);
+  std::uint8_t image[kNvImageBytes];
+  for (std::uint8_t& b : image) b = 0xA5U;  // every byte is written
+  ComposeNvImage(calibration, adaptation, keys, image);
+  MemoryBoard board;
+  ASSERT_TRUE(hal::IsOk(board.nv.Write(0, image, sizeof image)));
+  Application<MemoryBoard, TypeParam> app{board};
+  ASSERT_TRUE(hal::IsOk(app.Init()));
+  EXPECT_TRUE(app.keys_ok());
+  EXPECT_EQ(app.adaptation_source(), AdaptationSource::kStored);
+  EXPECT_NEAR(ToDouble(app.adaptation().kiss_pressure(0)), 160e3, 1.0);
+  EXPECT_EQ(app.calibration().Get(Param::kPedalLaunchThreshold), 0.125F);
+
+  // Without the optional records: blank adaptation (the calibration's values), no keys.
+  ComposeNvImage(calibration, nullptr, nullptr, image);
+  EXPECT_EQ(std::count(image + kCalibrationBlockBytes, image + kNvImageBytes, 0),
+            static_cast<long>(kNvImageBytes - kCalibrationBlockBytes));
+  MemoryBoard blank;
+  ASSERT_TRUE(hal::IsOk(blank.nv.Write(0, image, sizeof image)));
+  Application<MemoryBoard, TypeParam> bare{blank};
+  EXPECT_FALSE(hal::IsOk(bare.Init()));  // a TCU without keys does not run (docs/secoc.md)
+  EXPECT_FALSE(bare.keys_ok());
+  EXPECT_EQ(bare.adaptation_source(), AdaptationSource::kCalibration);
+}
+
 TYPED_TEST(AdaptationTest, BlankNvIsTheCalibration) {
   MemoryBoard board;
   StoreCalibration(board);

@@ -1,7 +1,6 @@
 #include "dct/sil/tcu/firmware_stepper.hpp"
 
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -28,21 +27,16 @@ class FirmwareStepper final : public TcuStepper {
 
   bool Init(const tcu::CalibrationBlock& calibration, const secoc::KeyFile* keys, bool corrupt_nv,
             const std::vector<std::uint8_t>& adaptation) {
-    // The NV image (tcu/key_store_nv.hpp): the calibration block at 0, the adaptation's record
-    // behind it, the SecOC key store in its fixed region at the end of the layout.
+    // The NV image (tcu/key_store_nv.hpp): calibration, the adaptation's record if one was
+    // learnt before, the SecOC keys; a corrupt image has one calibration value bit flipped.
     static_assert(tcu::kNvImageBytes <= SilNv::kSize, "the SIL's NV holds the TCU's layout");
-    std::uint8_t bytes[tcu::kNvImageBytes] = {};
-    std::uint8_t calibration_bytes[tcu::kCalibrationBlockBytes] = {};
-    tcu::SerialiseCalibration(calibration, calibration_bytes);
-    if (corrupt_nv) calibration_bytes[tcu::kCalibrationHeaderBytes] ^= 0x01U;
-    std::memcpy(bytes, calibration_bytes, sizeof calibration_bytes);
-    if (adaptation.size() == tcu::kAdaptationBlockBytes) {
-      std::memcpy(bytes + tcu::kAdaptationNvOffset, adaptation.data(), adaptation.size());
-    }
     std::uint8_t key_store[secoc::kKeyStoreRecordBytes] = {};
-    if (keys != nullptr && secoc::SerialiseKeyStore(*keys, key_store)) {
-      std::memcpy(bytes + tcu::kKeyStoreNvOffset, key_store, sizeof key_store);
-    }
+    const bool have_keys = keys != nullptr && secoc::SerialiseKeyStore(*keys, key_store);
+    std::uint8_t bytes[tcu::kNvImageBytes] = {};
+    tcu::ComposeNvImage(
+        calibration, adaptation.size() == tcu::kAdaptationBlockBytes ? adaptation.data() : nullptr,
+        have_keys ? key_store : nullptr, bytes);
+    if (corrupt_nv) bytes[tcu::kCalibrationHeaderBytes] ^= 0x01U;
     hal::IgnoreError(board_.nv.Write(0, bytes, sizeof bytes));
     if constexpr (kRecord) {
       rec_.Open(std::is_same_v<Arith, tcu::FixedArith> ? replay::Arithmetic::kFixed

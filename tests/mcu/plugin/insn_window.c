@@ -11,7 +11,8 @@
  * With profile=PFILE, every instruction executed inside a window is also counted by address,
  * and PFILE gets "0xADDR COUNT" lines at exit (tests/mcu/tools/profile.py maps them to
  * functions); profile_mod=N,profile_rem=R restricts it to windows whose index % N == R
- * (window 0 is the empty one, so mod=10,rem=1 is the replay's 10 ms runs). Single vCPU machines only (the Cortex-M boards). Exit status of QEMU is untouched. */
+ * (window 0 is the empty one, so mod=10,rem=1 is the replay's 10 ms runs). Single vCPU machines
+ * only (the Cortex-M boards). Exit status of QEMU is untouched. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -28,14 +28,13 @@ template <typename T>
 struct IsCanControllerImpl<
     T, std::void_t<decltype(std::declval<T&>().Send(std::declval<const CanFrame&>())),
                    decltype(std::declval<T&>().Receive(std::declval<CanFrame&>())),
-                   decltype(std::declval<T&>().SetAcceptanceFilter(std::uint8_t{},
-                                                                   std::uint32_t{},
+                   decltype(std::declval<T&>().SetAcceptanceFilter(std::uint8_t{}, std::uint32_t{},
                                                                    std::uint32_t{}))>>
     : std::bool_constant<
           std::is_same_v<decltype(std::declval<T&>().Send(std::declval<const CanFrame&>())),
                          Status> &&
-          std::is_same_v<decltype(std::declval<T&>().Receive(std::declval<CanFrame&>())),
-                         Status>> {};
+          std::is_same_v<decltype(std::declval<T&>().Receive(std::declval<CanFrame&>())), Status>> {
+};
 template <typename T>
 inline constexpr bool IsCanController = IsCanControllerImpl<T>::value;
 

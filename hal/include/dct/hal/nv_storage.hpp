@@ -19,10 +19,8 @@ namespace dct::hal {
 template <typename T, typename = void>
 struct IsNvStorageImpl : std::false_type {};
 template <typename T>
-struct IsNvStorageImpl<
-    T, std::void_t<decltype(std::declval<const T&>().Read(std::size_t{},
-                                                          std::declval<std::uint8_t*>(),
-                                                          std::size_t{}))>>
+struct IsNvStorageImpl<T, std::void_t<decltype(std::declval<const T&>().Read(
+                              std::size_t{}, std::declval<std::uint8_t*>(), std::size_t{}))>>
     : std::true_type {};
 template <typename T>
 inline constexpr bool IsNvStorage = IsNvStorageImpl<T>::value;

@@ -6,6 +6,8 @@
 
 namespace dct::hal {
 
+// clang-format 14 mistakes the attribute for an initialiser ("std::uint8_t{"), so not here:
+// clang-format off
 enum class [[nodiscard]] Status : std::uint8_t {
   kOk = 0,
   kInvalidArgument,    // caller passed something out of range
@@ -16,8 +18,11 @@ enum class [[nodiscard]] Status : std::uint8_t {
   kNotFound,           // nothing to return (empty queue, unknown id)
   kFailedPrecondition, // called in a state that does not allow it
 };
+// clang-format on
 
-[[nodiscard]] constexpr bool IsOk(Status s) { return s == Status::kOk; }
+[[nodiscard]] constexpr bool IsOk(Status s) {
+  return s == Status::kOk;
+}
 
 // Explicitly discards a status where ignoring it is the intended behaviour.
 constexpr void IgnoreError(Status) {}

@@ -27,6 +27,7 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from can_values import PHASE  # noqa: E402
+from e2e_profile01 import e2e_crc  # noqa: E402
 
 import can  # noqa: E402
 import canmatrix.formats  # noqa: E402
@@ -38,20 +39,6 @@ ADAPTATION_ID = 0x3B0
 LOG_EPOCH_S = 946684800  # bus.log timestamps in lockstep: 2000-01-01 plus simulated time
 DB = canmatrix.formats.loadp_flat(DBC)
 FRAME = DB.frame_by_id(canmatrix.ArbitrationId(ADAPTATION_ID))
-
-
-def crc8_j1850(data, crc):
-    for b in data:
-        crc ^= b
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc
-
-
-def e2e_crc(data_id, payload):
-    """AUTOSAR E2E profile 01, data ID mode both, as docs/can-bus.md states it."""
-    crc = crc8_j1850(bytes([data_id & 0xFF, data_id >> 8]), 0x00)
-    return crc8_j1850(bytes(payload[1:]), crc)
 
 
 def adaptation_frames(bus_log):

@@ -34,6 +34,7 @@ import tempfile
 import threading
 
 from can_values import DIAGNOSTIC, LAUNCH_PHASES
+from e2e_profile01 import e2e_protect
 
 GROUP = "239.74.163.2"
 PORT = 43131
@@ -72,23 +73,6 @@ grade_percent = 0
 [tcu]
 calibration = "default"
 """
-
-
-def crc8_j1850(data, crc):
-    for b in data:
-        crc ^= b
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc
-
-
-def e2e_protect(payload, counter):
-    """AUTOSAR E2E profile 01 as the catalogue uses it (dct/can/e2e.hpp)."""
-    p = bytearray(payload)
-    p[1] = (p[1] & 0xF0) | counter
-    crc = crc8_j1850(bytes([DATA_ID & 0xFF, DATA_ID >> 8]), 0x00)
-    p[0] = crc8_j1850(bytes(p[1:8]), crc)
-    return bytes(p)
 
 
 def forge_payload(genuine):
@@ -162,7 +146,7 @@ class Attacker(threading.Thread):
         else:
             fv = max(self.own_fv + 1, self.latest_fv + 1)
         self.own_fv = fv
-        payload = e2e_protect(forge_payload(data), counter)
+        payload = e2e_protect(DATA_ID, forge_payload(data), counter)
         mac = self.cmac24(payload, fv) if self.key else random.randbytes(3)
         self.send(payload + bytes([fv & 0xFF]) + mac)
         self.forged += 1

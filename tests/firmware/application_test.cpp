@@ -361,6 +361,33 @@ TYPED_TEST(ApplicationTest, ForgedVehicleStatusIsDroppedAndLatchesWrongMacAfterT
   EXPECT_GE(this->app.secoc_counts(SecuredRx::kVehicleStatus).accepted, 5U);
 }
 
+// Three VEHICLE_STATUS frames waiting in one run (a burst on the bus, or the SIL host's stall
+// that halts the TCU as a debugger would): only the newest is authenticated, and the two set
+// aside are not a lost sequence. Before, the counter jump of 3 latched WRONG_SEQUENCE (0x33).
+TYPED_TEST(ApplicationTest, ABurstOfSecuredFramesIsNotAWrongSequence) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  for (std::uint64_t k = 0; k < 50; ++k) this->Tick(k);
+  ASSERT_FALSE(this->app.fault_latched());
+  for (int n = 0; n < 3; ++n) this->Deliver(this->make.Vehicle(this->v));
+  for (std::uint64_t k = 50; k < 100; ++k) this->Tick(k);
+  EXPECT_FALSE(this->app.fault_latched()) << static_cast<int>(this->app.diagnostic());
+  EXPECT_EQ(this->app.secoc_counts(SecuredRx::kVehicleStatus).superseded, 2U);
+}
+
+// ... while frames the bus really lost still count: two lost between authentic frames is one
+// more than E2E's MaxDeltaCounter allows.
+TYPED_TEST(ApplicationTest, SecuredFramesLostOnTheBusAreAWrongSequence) {
+  ASSERT_EQ(this->app.Init(), hal::Status::kOk);
+  for (std::uint64_t k = 0; k < 50; ++k) this->Tick(k);
+  ASSERT_FALSE(this->app.fault_latched());
+  for (int n = 0; n < 2; ++n) (void)this->make.Vehicle(this->v);  // never delivered
+  this->Deliver(this->make.Vehicle(this->v));
+  for (std::uint64_t k = 50; k < 60; ++k) this->Tick(k);  // checked, then latched by Poll
+  EXPECT_TRUE(this->app.fault_latched());
+  EXPECT_EQ(this->app.diagnostic(),
+            FrameDiagnostic(kDiagnosticVehicleStatusBase, FrameFault::kWrongSequence));
+}
+
 TYPED_TEST(ApplicationTest, ReplayedEngineStatusIsStaleAndNotUsed) {
   ASSERT_EQ(this->app.Init(), hal::Status::kOk);
   this->v.engine_rad_s = 84;

@@ -177,7 +177,8 @@ class Application {
   void FillLiveData(uds::LiveData& v) const;
   void DrainReceived(std::uint64_t now_us);
   // rx_.Accept, and the frozen-signal check fed with every frame it accepted.
-  void AcceptFrame(const hal::CanFrame& frame, std::uint64_t now_us);
+  void AcceptFrame(const hal::CanFrame& frame, std::uint64_t now_us,
+                   std::uint8_t skipped_by_receiver = 0);
   [[nodiscard]] Diagnostic LoadKeys();
   bool AuthenticateOne(std::uint64_t now_us);
   void SendSecured(hal::CanFrame& frame, secoc::Transmitter& tx, const can::MessageSpec& spec);
@@ -220,6 +221,8 @@ class Application {
   hal::CanFrame pending_rx_[kSecuredRxCount]{};  // drained, MAC not yet checked
   bool pending_rx_valid_[kSecuredRxCount] = {false, false};
   std::uint32_t superseded_[kSecuredRxCount] = {0, 0};
+  // Superseded since the last authentic frame: the E2E check must not count them as lost.
+  std::uint8_t unchecked_since_accept_[kSecuredRxCount] = {0, 0};
   std::uint32_t mac_strikes_[kSecuredRxCount] = {0, 0};
   std::uint32_t accepted_since_strike_[kSecuredRxCount] = {0, 0};
   hal::CanFrame pending_request_{};  // packed by the strategy run, sent secured after it
@@ -449,6 +452,7 @@ void Application<Board, Arith>::Restart() {
   request_due_ = status_due_ = false;
   for (std::uint8_t i = 0; i < kSecuredRxCount; ++i) {
     pending_rx_valid_[i] = false;
+    unchecked_since_accept_[i] = 0;
     mac_strikes_[i] = accepted_since_strike_[i] = 0;
   }
   launches_ = 0;
@@ -584,8 +588,11 @@ void Application<Board, Arith>::DrainReceived(std::uint64_t now_us) {
     const std::uint8_t secured = frame.id == can::kEngineStatus.id    ? 0U
                                  : frame.id == can::kVehicleStatus.id ? 1U
                                                                       : kSecuredRxCount;
-    if (secured < kSecuredRxCount) {  // checked by AuthenticateOne, newest first
-      if (pending_rx_valid_[secured]) ++superseded_[secured];
+    if (secured < kSecuredRxCount) {     // checked by AuthenticateOne, newest first
+      if (pending_rx_valid_[secured]) {  // a burst (e.g. after a stall): only the newest is checked
+        ++superseded_[secured];
+        if (unchecked_since_accept_[secured] < 0xFFU) ++unchecked_since_accept_[secured];
+      }
       pending_rx_[secured] = frame;
       pending_rx_valid_[secured] = true;
       continue;
@@ -595,9 +602,10 @@ void Application<Board, Arith>::DrainReceived(std::uint64_t now_us) {
 }
 
 template <class Board, class Arith>
-void Application<Board, Arith>::AcceptFrame(const hal::CanFrame& frame, std::uint64_t now_us) {
+void Application<Board, Arith>::AcceptFrame(const hal::CanFrame& frame, std::uint64_t now_us,
+                                            std::uint8_t skipped_by_receiver) {
   const std::uint32_t before = rx_.accepted_frames();
-  const FrameFault f = rx_.Accept(frame, now_us);
+  const FrameFault f = rx_.Accept(frame, now_us, skipped_by_receiver);
   (void)f;  // kept in rx_ (first fault) and latched by Poll
   if (rx_.accepted_frames() != before) {
     // The signals must move: the clutch slips and the car rolls (output shaft over
@@ -630,7 +638,8 @@ bool Application<Board, Arith>::AuthenticateOne(std::uint64_t now_us) {
     if (mac_strikes_[i] > 0 && ++accepted_since_strike_[i] >= kMacStrikeClearFrames) {
       mac_strikes_[i] = accepted_since_strike_[i] = 0;
     }
-    AcceptFrame(frame, now_us);  // the classic frame it carried (OpenFrame)
+    AcceptFrame(frame, now_us, unchecked_since_accept_[i]);  // the classic frame (OpenFrame)
+    unchecked_since_accept_[i] = 0;
     return true;
   }
   if (v == secoc::Verification::kStaleFreshness) return true;  // a replay: dropped, counted

@@ -38,8 +38,10 @@ class RxMonitor {
   void Reset(std::uint64_t now_us);
 
   // One received frame. Frames of other ids are counted and ignored. Returns the fault this
-  // frame caused, kNone when accepted or ignored.
-  FrameFault Accept(const hal::CanFrame& frame, std::uint64_t now_us);
+  // frame caused, kNone when accepted or ignored. skipped_by_receiver: frames of this message
+  // the caller dropped unchecked before this one (not lost on the bus; can::E2eReceiver).
+  FrameFault Accept(const hal::CanFrame& frame, std::uint64_t now_us,
+                    std::uint8_t skipped_by_receiver = 0);
 
   // Marks every message older than its timeout at now_us.
   void CheckTimeouts(std::uint64_t now_us);

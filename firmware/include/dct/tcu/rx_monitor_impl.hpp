@@ -50,7 +50,8 @@ FrameFault RxMonitor<A>::Fail(RxMessage m, FrameFault f) {
 }
 
 template <class A>
-FrameFault RxMonitor<A>::Accept(const hal::CanFrame& frame, std::uint64_t now_us) {
+FrameFault RxMonitor<A>::Accept(const hal::CanFrame& frame, std::uint64_t now_us,
+                                std::uint8_t skipped_by_receiver) {
   std::uint8_t index = kRxMessageCount;
   for (std::uint8_t i = 0; i < kRxMessageCount; ++i) {
     if (frame.id == rx_detail::kSpecs[i]->id) index = i;
@@ -62,7 +63,7 @@ FrameFault RxMonitor<A>::Accept(const hal::CanFrame& frame, std::uint64_t now_us
   const RxMessage m = static_cast<RxMessage>(index);
   const can::MessageSpec& spec = *rx_detail::kSpecs[index];
   if (frame.dlc != spec.dlc || frame.fd) return Fail(m, FrameFault::kWrongLength);
-  const can::E2eStatus e2e = e2e_[index].Check(spec, frame);
+  const can::E2eStatus e2e = e2e_[index].Check(spec, frame, skipped_by_receiver);
   if (e2e == can::E2eStatus::kWrongCrc) return Fail(m, FrameFault::kWrongCrc);
   if (e2e == can::E2eStatus::kWrongSequence) return Fail(m, FrameFault::kWrongSequence);
   RxHealth& h = health_[index];

@@ -114,7 +114,11 @@ class E2eReceiver {
   explicit constexpr E2eReceiver(std::uint8_t max_delta_counter = 2)
       : max_delta_(max_delta_counter) {}
 
-  [[nodiscard]] constexpr E2eStatus Check(const MessageSpec& spec, const hal::CanFrame& frame) {
+  // skipped_by_receiver: frames of this message the receiver itself set aside unchecked since
+  // the last one it checked (a newer one superseded them); they widen the allowed counter
+  // jump, since the bus did not lose them.
+  [[nodiscard]] constexpr E2eStatus Check(const MessageSpec& spec, const hal::CanFrame& frame,
+                                          std::uint8_t skipped_by_receiver = 0) {
     if (frame.dlc != spec.dlc || frame.data[0] != E2eCrc(frame.data, spec.dlc, spec.e2e_data_id)) {
       return status_ = E2eStatus::kWrongCrc;
     }
@@ -130,7 +134,7 @@ class E2eReceiver {
     if (delta == 0) return status_ = E2eStatus::kRepeated;
     last_counter_ = counter;
     if (delta == 1) return status_ = E2eStatus::kOk;
-    if (delta <= max_delta_) return status_ = E2eStatus::kOkSomeLost;
+    if (delta <= max_delta_ + skipped_by_receiver) return status_ = E2eStatus::kOkSomeLost;
     return status_ = E2eStatus::kWrongSequence;
   }
 

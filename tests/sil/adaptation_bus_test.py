@@ -28,6 +28,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from can_values import PHASE  # noqa: E402
 from e2e_profile01 import e2e_crc  # noqa: E402
+from sil_trace import first_phase_tick  # noqa: E402
 
 import can  # noqa: E402
 import canmatrix.formats  # noqa: E402
@@ -51,18 +52,6 @@ def adaptation_frames(bus_log):
         decoded = {name: s.raw_value for name, s in FRAME.decode(bytes(m.data)).items()}
         frames.append((tick, bytes(m.data), decoded, m.is_fd))
     return frames
-
-
-def locked_tick(trace_csv):
-    """The first tick at which the plant has TCU_STATUS.Phase LOCKED."""
-    with open(trace_csv, encoding="utf-8") as f:
-        header = f.readline().strip().split(",")
-        t, ph = header.index("time_s"), header.index("tcu_phase_enum")
-        for line in f:
-            cells = line.split(",")
-            if int(cells[ph]) == PHASE["LOCKED"]:
-                return round(float(cells[t]) * 1000)
-    return None
 
 
 def on_bus(clutch):
@@ -127,7 +116,8 @@ class AdaptationOnTheBus(unittest.TestCase):
                 calibration = {"kiss": 200, "friction": 1000, "launches": 0}
                 final1 = on_bus(a1)
                 self.assertNotEqual(final1, calibration)
-                locked = locked_tick(os.path.join(out1, "trace.csv"))
+                locked = first_phase_tick(os.path.join(out1, "trace.csv"),
+                                          lambda p: p == PHASE["LOCKED"])
                 self.assertIsNotNone(locked)
                 # The estimate moves when the firmware enters LOCKED, 2 ms before the plant
                 # sees it in TCU_STATUS (sent on the second run after the strategy run).

@@ -27,8 +27,10 @@ import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from adaptation_bus_test import BIN, DB, LOG_EPOCH_S, e2e_crc  # noqa: E402
+from adaptation_bus_test import BIN, DB, LOG_EPOCH_S  # noqa: E402
 from can_values import PHASE  # noqa: E402
+from e2e_profile01 import e2e_crc  # noqa: E402
+from sil_trace import first_phase_tick  # noqa: E402
 
 import can  # noqa: E402
 import canmatrix  # noqa: E402
@@ -56,18 +58,6 @@ def factor_raw(temperature_raw):
     x (1 - 0.6), in 1e-4, rounded to 0.001."""
     over_dC = min(max(temperature_raw - 400 - 1300, 0), 500)
     return (10000 - over_dC * 4000 // 500 + 5) // 10
-
-
-def launch_tick(trace_csv):
-    """The first tick at which the plant has TCU_STATUS.Phase other than READY."""
-    with open(trace_csv, encoding="utf-8") as f:
-        header = f.readline().strip().split(",")
-        t, ph = header.index("time_s"), header.index("tcu_phase_enum")
-        for line in f:
-            cells = line.split(",")
-            if int(cells[ph]) != PHASE["READY"]:
-                return round(float(cells[t]) * 1000)
-    return None
 
 
 class ThermalDerating(unittest.TestCase):
@@ -107,7 +97,8 @@ class ThermalDerating(unittest.TestCase):
                 sensed = {t: d for t, _, d in frames_of(os.path.join(out, "bus.log"), SENSOR_ID)}
                 self.assertEqual(sorted(sensed), list(range(7, 5000, 100)))
                 # The firmware leaves READY about 2 ms before the plant sees it in TCU_STATUS.
-                start = launch_tick(os.path.join(out, "trace.csv")) - 2
+                start = first_phase_tick(os.path.join(out, "trace.csv"),
+                                         lambda p: p != PHASE["READY"]) - 2
                 before = [t for t in sensed if t < start]
                 self.assertTrue(before)
                 in_force = factor_raw(sensed[max(before)]["Clutch1Temperature"].raw_value)

@@ -165,14 +165,23 @@ def read_did(sock, did):
     return raw[3:]
 
 
-def wait_until(sock, predicate, what, limit_s):
+def eventually(get, predicate, limit_s=5.0):
+    """get() until predicate(value) holds, for at most limit_s: a wait for something the TCU
+    or the sniffer does asynchronously, not a fixed sleep. Returns the last value either way
+    (the caller's check names what is wrong)."""
     end = time.time() + limit_s
-    while time.time() < end:
-        state = read_did(sock, 0x0100)
-        if predicate(state):
-            return state
-        time.sleep(0.05)
-    raise Failure("timed out waiting for " + what)
+    value = get()
+    while not predicate(value) and time.time() < end:
+        time.sleep(0.02)
+        value = get()
+    return value
+
+
+def wait_until(sock, predicate, what, limit_s):
+    state = eventually(lambda: read_did(sock, 0x0100), predicate, limit_s)
+    if not predicate(state):
+        raise Failure("timed out waiting for " + what)
+    return state
 
 
 def dtc_records(raw):
@@ -254,11 +263,14 @@ def run(group, port):
             check(len(records) == 40, "40 supported DTCs, got %d" % len(records))
             check(all(s in (0x50, 0x10, 0x40, 0x00) for _, s in records),
                   "no DTC failed before the fault: %s" % raw.hex())
-            time.sleep(0.2)
-            frames = [f for f in sniff.frames if f[0] >= t0]
+            want_cfs = (len(raw) - 6 + 6) // 7  # the FF carries 6 bytes, a CF 7
+
+            def sniffed():
+                return [f for f in sniff.frames if f[0] >= t0]
+            frames = eventually(sniffed, lambda fs: sum(
+                1 for t, i, d, _ in fs if i == RESPONSE and d[0] >> 4 == 2) >= want_cfs)
             cfs = [sent for t, i, d, sent in frames if i == RESPONSE and d[0] >> 4 == 2]
             fcs = [d for t, i, d, _ in frames if i == PHYSICAL and d[0] >> 4 == 3]
-            want_cfs = (len(raw) - 6 + 6) // 7  # the FF carries 6 bytes, a CF 7
             check(len(cfs) == want_cfs,
                   "%d bytes: FF + %d CFs, saw %d CFs" % (len(raw), want_cfs, len(cfs)))
             check(len(fcs) == 1 + (want_cfs - 1) // 2 and all(d[1] == 2 and d[2] == 5 for d in fcs),
@@ -281,7 +293,7 @@ def run(group, port):
             raw = positive(func, UDS() / UDS_RDBI(identifiers=[0xF1A0]))
             check(raw == b"\x62\xf1\xa0\x00\x01\x00\x00", "functional read %s" % raw.hex())
             func.send(UDS() / b"\x2e\xf1\x90\x00")  # serviceNotSupported: no NRC (functional)
-            time.sleep(0.3)
+            time.sleep(0.3)  # an absence (no answer) can only be seen over a window
             answers = [d for t, i, d, _ in sniff.frames if i == RESPONSE and t >= t0]
             check(len(answers) == 1, "one response (the read) to three functional requests: %s"
                   % answers)
@@ -291,8 +303,10 @@ def run(group, port):
         def reset_at_standstill():
             runs_before = int.from_bytes(read_did(phys, 0x0110)[0:4], "big")
             check(positive(phys, UDS() / UDS_ER(resetType=1)) == b"\x51\x01", "hardReset")
-            time.sleep(0.2)
-            runs_after = int.from_bytes(read_did(phys, 0x0110)[0:4], "big")
+            # The reset follows the positive response (ISO 14229-1): wait for the counter to
+            # restart rather than for a fixed time.
+            runs_after = eventually(lambda: int.from_bytes(read_did(phys, 0x0110)[0:4], "big"),
+                                    lambda runs: runs < runs_before)
             check(runs_after < runs_before, "1 ms runs restarted: %d -> %d" %
                   (runs_before, runs_after))
             negative(phys, UDS() / UDS_SA(securityAccessType=1), 0x7F)  # default session again
@@ -315,8 +329,10 @@ def run(group, port):
             check(state[2] == 1 and state[3] == DIAGNOSTIC["VEHICLE_STATUS_TIMEOUT"],
                   "VEHICLE_STATUS timeout latched: %s" %
                   state.hex())
-            time.sleep(0.05)
-            count = positive(phys, UDS() / UDS_RDTCI(reportType=0x01, DTCStatusMask=0x08))
+            # The fault memory records on its own slot of the 10 ms window, after the latch.
+            count = eventually(
+                lambda: positive(phys, UDS() / UDS_RDTCI(reportType=0x01, DTCStatusMask=0x08)),
+                lambda c: c == b"\x59\x01\x7f\x01\x00\x01", 2.0)
             check(count == b"\x59\x01\x7f\x01\x00\x01", "one confirmed DTC: %s" % count.hex())
             raw = positive(phys, UDS() / UDS_RDTCI(reportType=0x02, DTCStatusMask=0x08))
             check(dtc_records(raw) == [(U0121_87, 0x2F)], "U0121-87 status 2F: %s" % raw.hex())
@@ -325,8 +341,10 @@ def run(group, port):
                                                    groupOfDTCLowByte=0xFF)) == b"\x54", "clear")
             negative(phys, UDS() / UDS_CDTCI(groupOfDTCHighByte=0x12, groupOfDTCMiddleByte=0x34,
                                              groupOfDTCLowByte=0x56), 0x31)
-            time.sleep(0.1)  # the fault is still there: the monitor fails it again
-            raw = positive(phys, UDS() / UDS_RDTCI(reportType=0x02, DTCStatusMask=0x08))
+            # The fault is still there: the monitor fails it again on its next run.
+            raw = eventually(
+                lambda: positive(phys, UDS() / UDS_RDTCI(reportType=0x02, DTCStatusMask=0x08)),
+                lambda r: dtc_records(r) == [(U0121_87, 0x2F)], 2.0)
             check(dtc_records(raw) == [(U0121_87, 0x2F)], "failed again after clear: %s" %
                   raw.hex())
         sequence("dtcs-after-fault", dtcs_after_fault)

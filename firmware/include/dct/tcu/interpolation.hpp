@@ -46,6 +46,7 @@ template <class A, class X, class Y, std::size_t N>
 struct PreparedTable {
   static_assert(N >= 2 && N <= 16, "tables have 2..16 points");
   using Slope = std::conditional_t<std::is_same_v<Y, float>, float, FixedSlope>;
+  static constexpr std::size_t kPoints = N;
   X x[N]{};
   Y y[N]{};
   Slope slope[N - 1]{};

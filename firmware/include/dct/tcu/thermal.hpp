@@ -143,10 +143,11 @@ class Thermal {
       // y -> idle + d (y - idle) is affine, so every segment's slope scales by d too: no
       // division (the table's Prepare) in the firmware's step.
       const Ratio d = Factor(applied_launch_e4_);
-      for (std::size_t i = 0; i < sizeof p.target.y / sizeof p.target.y[0]; ++i) {
+      constexpr std::size_t kPoints = decltype(p.target)::kPoints;
+      for (std::size_t i = 0; i < kPoints; ++i) {
         p.target.y[i] = idle_speed_ + Cast<Speed>(d * (cal_target_.y[i] - idle_speed_));
       }
-      for (std::size_t i = 0; i < sizeof p.target.slope / sizeof p.target.slope[0]; ++i) {
+      for (std::size_t i = 0; i + 1 < kPoints; ++i) {
         p.target.slope[i] = ScaleSlope(cal_target_.slope[i], d);
       }
     }

@@ -7,7 +7,8 @@ dct_add_gtest(can_codec_test unit
 dct_add_gtest(can_transport_test unit
   SOURCES inproc_bus_test.cpp address_test.cpp udp_wire_test.cpp candump_log_test.cpp
   LIBS dct_hal_host)
-add_library(dct_can_test_support STATIC support/netns.cpp support/child_process.cpp)
+add_library(dct_can_test_support STATIC support/netns.cpp support/child_process.cpp
+  support/socket_watch.cpp)
 target_include_directories(dct_can_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 dct_set_warnings(dct_can_test_support)
 dct_add_gtest(can_udp_python_test sil

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "dct/hal_host/udp_wire.hpp"
 #include "support/child_process.hpp"
 #include "support/netns.hpp"
+#include "support/socket_watch.hpp"
 
 namespace dct::hal_host {
 
@@ -313,8 +315,10 @@ TEST_F(UdpPythonTest, PythonCanLoggerRecordsOurFrames) {
   const std::string log =
       testing::TempDir() + "/dct_can_logger_" + std::to_string(getpid()) + ".log";
   std::remove(log.c_str());
-  UdpTransport udp{UdpOptions{}};
-  ASSERT_EQ(udp.open_status(), Status::kOk) << udp.last_error();
+  // Sends through its own socket, closed before the drain check: port 43113 then has only
+  // the logger's socket.
+  auto udp = std::make_unique<UdpTransport>(UdpOptions{});
+  ASSERT_EQ(udp->open_status(), Status::kOk) << udp->last_error();
   ChildProcess logger;
   std::string why;
   ASSERT_TRUE(logger.Start(
@@ -328,10 +332,15 @@ TEST_F(UdpPythonTest, PythonCanLoggerRecordsOurFrames) {
   }
   ASSERT_TRUE(connected) << "can.logger did not start: " << line;
   for (int i = 0; i < 20; ++i) {
-    ASSERT_EQ(udp.Send(TestFrame(i)), Status::kOk);
+    ASSERT_EQ(udp->Send(TestFrame(i)), Status::kOk);
     std::this_thread::sleep_for(std::chrono::microseconds{500});
   }
-  std::this_thread::sleep_for(milliseconds{300});
+  udp.reset();
+  // A datagram sent on loopback is queued for every member when Send returns; the logger has
+  // logged them all once its queue is empty and it sleeps in recv (SIGINT drops what it has
+  // not read yet).
+  EXPECT_TRUE(test::WaitUntilDrained(logger.pid(), 43113, kPeerTimeout))
+      << "can.logger did not read its queue";
   logger.Signal(SIGINT);
   EXPECT_EQ(logger.Wait(kPeerTimeout), 0) << logger.ReadAll(milliseconds{1000});
   const CandumpFile file = ReadCandumpFile(log);

@@ -13,7 +13,7 @@ if(TARGET dct-sil)
   dct_add_gtest(sil_process_test sil
                 SOURCES sil_process_test.cpp sil_tools_test.cpp sil_exit_codes_test.cpp
                         node_options_test.cpp
-                LIBS dct_sil_core dct_sil_bridge dct_sil_app_common)
+                LIBS dct_sil_core dct_sil_bridge dct_sil_app_common dct_can_test_support)
   target_compile_definitions(sil_process_test PRIVATE
     DCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
@@ -28,7 +28,7 @@ endif()
 if(TARGET dct-sil)
   add_executable(bench_sil sil_benchmark.cpp)
   target_link_libraries(bench_sil PRIVATE dct_sil_bench benchmark::benchmark GTest::gtest
-                        nlohmann_json::nlohmann_json)
+                        nlohmann_json::nlohmann_json dct_can_test_support)
   target_compile_definitions(bench_sil PRIVATE
     DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
     DCT_SIL_BIN_DIR="${DCT_SIL_BIN_DIR}")
@@ -38,7 +38,7 @@ if(TARGET dct-sil)
   # Benchmark: the real-time SIL's wake-up lateness against a bare 1 kHz loop, same seconds.
   add_executable(bench_realtime realtime_pacing_benchmark.cpp)
   target_link_libraries(bench_realtime PRIVATE dct_sil_bench benchmark::benchmark GTest::gtest
-                        nlohmann_json::nlohmann_json Threads::Threads)
+                        nlohmann_json::nlohmann_json Threads::Threads dct_can_test_support)
   target_compile_definitions(bench_realtime PRIVATE
     DCT_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
     DCT_SIL_BIN_DIR="${DCT_SIL_BIN_DIR}")

@@ -1,7 +1,6 @@
 #pragma once
 // Helpers for the tests that run the SIL programs: paths, running a program with a timeout
 // and captured output, a private network namespace for UDP traffic.
-#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dct/sil/keys.hpp"
+#include "support/netns.hpp"
 
 namespace dct::sil::test {
 
@@ -119,11 +119,12 @@ inline nlohmann::json Metrics(const std::string& dir) {
   return nlohmann::json::parse(in);
 }
 
-// Moves this test process into a new network namespace with multicast routed on loopback,
-// so UDP tests never send anything outside. False when not permitted.
+// Moves this test process into the private network namespace of tests/can/support/netns.hpp
+// (multicast routed on loopback), so UDP tests never send anything outside. False when not
+// permitted.
 inline bool EnterPrivateNetworkNamespace() {
-  if (unshare(CLONE_NEWNET) != 0) return false;
-  return std::system("ip link set lo up && ip route add 224.0.0.0/4 dev lo") == 0;
+  std::string why;
+  return dct::test::EnterPrivateNetworkNamespace(why);
 }
 
 }  // namespace dct::sil::test

@@ -1,18 +1,14 @@
 // The SIL seen by the tools transmission engineers use: python-can's own udp_multicast
 // can.logger records a launch over the UDP bus (inside a private network namespace), and
 // the run's bus.log opens in python-can's CanutilsLogReader, can-utils log2asc and tshark.
-#include <arpa/inet.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
-#include <functional>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -21,6 +17,7 @@
 #include "dct/hal_host/candump_log.hpp"
 #include "dct/sil/bridge/plant_bridge.hpp"
 #include "sil_test_util.hpp"
+#include "support/socket_watch.hpp"
 
 namespace dct::sil {
 namespace {
@@ -38,63 +35,6 @@ std::vector<hal_host::CandumpRecord> ReadLog(const std::string& path) {
   hal_host::CandumpFile f = hal_host::ReadCandumpFile(path);
   EXPECT_TRUE(f.ok) << f.error;
   return f.records;
-}
-
-// Polls `ready` every 10 ms until it holds or `timeout` passes: a readiness wait, not a sleep.
-bool WaitFor(const std::function<bool()>& ready, std::chrono::seconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!ready()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
-
-// A socket of this network namespace has joined the group (/proc/net/igmp prints the group as
-// the hex of its network-order bytes read as a host integer).
-bool GroupJoined(const char* group) {
-  char hex[9];
-  std::snprintf(hex, sizeof(hex), "%08X", static_cast<unsigned>(inet_addr(group)));
-  std::ifstream igmp("/proc/net/igmp");
-  std::string word;
-  while (igmp >> word) {
-    if (word == hex) return true;
-  }
-  return false;
-}
-
-// The receive queues and kernel drop counts of the UDP sockets bound to `port` here.
-struct UdpQueues {
-  std::size_t sockets = 0, queued_bytes = 0, drops = 0;
-};
-UdpQueues QueuesOnPort(unsigned port) {
-  char want[8];
-  std::snprintf(want, sizeof(want), ":%04X", port);
-  UdpQueues q;
-  std::ifstream udp("/proc/net/udp");
-  std::string line;
-  std::getline(udp, line);  // header
-  while (std::getline(udp, line)) {
-    std::istringstream f(line);
-    std::string sl, local, remote, state, queues, field;
-    f >> sl >> local >> remote >> state >> queues;
-    if (local.size() < 5 || local.substr(local.size() - 5) != want) continue;
-    for (int i = 0; i < 7; ++i) f >> field;  // tr tm->when retrnsmt uid timeout inode ref
-    f >> field >> field;                     // pointer, drops
-    ++q.sockets;
-    q.queued_bytes += std::stoul(queues.substr(queues.find(':') + 1), nullptr, 16);
-    q.drops += std::stoul(field);
-  }
-  return q;
-}
-
-// The process is asleep (blocked in select/recv), not running.
-bool Sleeping(pid_t pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string all;
-  std::getline(stat, all);  // one line
-  const auto paren = all.rfind(')');
-  return paren != std::string::npos && all.size() > paren + 2 && all[paren + 2] == 'S';
 }
 
 std::string Key(const hal::CanFrame& f) {
@@ -118,7 +58,8 @@ TEST(SilTools, PythonCanLoggerRecordsALaunchOverUdp) {
   }
   // Ready once python-can has bound its socket and joined the group (it binds first): from
   // then on every datagram is queued for it, whenever it gets to read it.
-  const bool joined = WaitFor([] { return GroupJoined("239.74.163.2"); }, std::chrono::seconds(60));
+  const bool joined = dct::test::WaitFor([] { return dct::test::GroupJoined("239.74.163.2"); },
+                                         std::chrono::seconds(60));
   // Paced to real time (about 4500 frames/s) so python-can's receiver keeps up with the
   // socket's queue; lockstep results do not depend on the pace.
   const test::Result r =
@@ -126,14 +67,8 @@ TEST(SilTools, PythonCanLoggerRecordsALaunchOverUdp) {
                            "udp:239.74.163.2:43113", "--speed", "1", "--out", dir})
              : test::Result{-1, "python-can's can.logger never joined 239.74.163.2"};
   // Caught up: its queue is empty and it sleeps in select (twice in a row, 10 ms apart).
-  int idle = 0;
-  const bool drained = WaitFor(
-      [&] {
-        idle = QueuesOnPort(43113).queued_bytes == 0 && Sleeping(logger) ? idle + 1 : 0;
-        return idle >= 2;
-      },
-      std::chrono::seconds(60));
-  const UdpQueues queues = QueuesOnPort(43113);
+  const bool drained = dct::test::WaitUntilDrained(logger, 43113, std::chrono::seconds(60));
+  const dct::test::UdpQueues queues = dct::test::QueuesOnPort(43113);
   kill(logger, SIGINT);
   int status = 0;
   waitpid(logger, &status, 0);

@@ -31,6 +31,22 @@ TEST(CandumpLog, FormatMatchesCandump) {
             "(0000000000.000000) sil 7FF#00010203040506FF");
 }
 
+// The writers' path appends to a reused buffer: the same text as printf's "(%010llu.%06llu)",
+// also past ten digits of seconds, and nothing of the buffer's old content is lost.
+TEST(CandumpLog, AppendedLinesEqualFormattedOnes) {
+  std::string out = "kept|";
+  AppendCandumpLine(out, 99999999999000001ULL, "can0", Frame(0x001, {0x0F}));
+  EXPECT_EQ(out, "kept|(99999999999.000001) can0 001#0F");
+  for (const std::uint64_t us : {0ULL, 1ULL, 999999ULL, 1000000ULL, 1797157401625127ULL}) {
+    char want[64];
+    std::snprintf(want, sizeof want, "(%010llu.%06llu) x 123#", us / 1000000ULL, us % 1000000ULL);
+    std::string line;
+    AppendCandumpLine(line, us, "x", Frame(0x123, {}));
+    EXPECT_EQ(line, want);
+    EXPECT_EQ(FormatCandumpLine(us, "x", Frame(0x123, {})), want);
+  }
+}
+
 TEST(CandumpLog, ParseRoundTrip) {
   const hal::CanFrame f = Frame(0x3A0, {0x12, 0x34, 0x56});
   const std::string line = FormatCandumpLine(123456789, "vcan0", f);

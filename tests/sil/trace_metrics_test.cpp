@@ -88,6 +88,32 @@ TEST(Trace, TimesArePrintedExactly) {
   }
 }
 
+// The writer's cache copies a column's text when its value repeats: the lines must be the
+// uncached ones, through repeats, changes, -0 after 0, NaN and an int column's changes.
+TEST(Trace, CachedLinesEqualUncachedOnes) {
+  std::vector<TraceRow> rows(6);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    rows[i].time_s = 1e-3 * static_cast<double>(i);
+    rows[i].pedal = 0.5;                                          // repeats in every row
+    rows[i].clutch1_slip_rad_s = i < 3 ? 12.345678901234567 : 0;  // changes once
+    rows[i].tcu_phase = static_cast<int>(i % 2);                  // alternates
+  }
+  rows[4].clutch1_slip_rad_s = -0.0;  // same value as 0, other bits: its own text
+  rows[5].engine_torque_Nm = std::nan("");
+  rows[5].tcu_phase = -7;
+  TraceCellCache cache;
+  for (const TraceRow& row : rows) {
+    std::string cached;
+    std::string plain;
+    AppendTraceLine(row, cached, cache);
+    AppendTraceLine(row, plain);
+    EXPECT_EQ(cached, plain);
+  }
+  std::string line;
+  AppendTraceLine(rows[4], line, cache);
+  EXPECT_NE(line.find(",-0,"), std::string::npos) << line;
+}
+
 TEST(LaunchMetrics, SyntheticLaunchFigures) {
   const LaunchMetrics m = ComputeLaunchMetrics(SyntheticLaunch());
   ASSERT_TRUE(m.launch_start_s && m.engagement_start_s && m.lockup_s);

@@ -55,29 +55,59 @@ bool ParseTimestamp(std::string_view t, std::uint64_t& us) {
   return true;
 }
 
+// Writes `value` in decimal, zero-padded to at least `width` digits (printf's %0*llu), at p;
+// returns the end. At most max(20, width) characters.
+char* PutDecimal(char* p, std::uint64_t value, std::size_t width) {
+  char digits[20];  // 2^64 - 1 has 20 digits
+  std::size_t n = 0;
+  do {
+    digits[n++] = static_cast<char>('0' + value % 10);
+    value /= 10;
+  } while (value != 0);
+  for (std::size_t i = n; i < width; ++i) *p++ = '0';
+  while (n > 0) *p++ = digits[--n];
+  return p;
+}
+
 }  // namespace
 
-std::string FormatCandumpLine(std::uint64_t timestamp_us, std::string_view iface,
-                              const hal::CanFrame& frame) {
-  char stamp[40];
-  std::snprintf(stamp, sizeof stamp, "(%010llu.%06llu) ",
-                static_cast<unsigned long long>(timestamp_us / kMicrosPerSecond),
-                static_cast<unsigned long long>(timestamp_us % kMicrosPerSecond));
-  std::string line = stamp;
-  line += iface;
-  line += ' ';
-  line += kHex[(frame.id >> 8) & 0xFU];
-  line += kHex[(frame.id >> 4) & 0xFU];
-  line += kHex[frame.id & 0xFU];
-  line += '#';
+void AppendCandumpLine(std::string& out, std::uint64_t timestamp_us, std::string_view iface,
+                       const hal::CanFrame& frame) {
+  char stamp[2 + 20 + 1 + 6 + 2];  // "(" seconds "." micros ") "
+  char* p = stamp;
+  *p++ = '(';
+  p = PutDecimal(p, timestamp_us / kMicrosPerSecond, 10);
+  *p++ = '.';
+  p = PutDecimal(p, timestamp_us % kMicrosPerSecond, 6);
+  *p++ = ')';
+  *p++ = ' ';
+  out.append(stamp, p);
+  out += iface;
+  char body[1 + 3 + 1 + 2 + 2 * hal::kCanFdMaxLength];  // " ID#" "#1" data
+  char* q = body;
+  *q++ = ' ';
+  *q++ = kHex[(frame.id >> 8) & 0xFU];
+  *q++ = kHex[(frame.id >> 4) & 0xFU];
+  *q++ = kHex[frame.id & 0xFU];
+  *q++ = '#';
   // CAN FD: "ID##F" + data, F the flags nibble (can-utils lib.c; 1 = bit-rate switch).
-  if (frame.fd) line += "#1";
+  if (frame.fd) {
+    *q++ = '#';
+    *q++ = '1';
+  }
   const std::uint8_t limit = frame.fd ? hal::kCanFdMaxLength : hal::kCanMaxDlc;
   const std::uint8_t dlc = frame.dlc <= limit ? frame.dlc : limit;
   for (std::uint8_t i = 0; i < dlc; ++i) {
-    line += kHex[frame.data[i] >> 4];
-    line += kHex[frame.data[i] & 0xFU];
+    *q++ = kHex[frame.data[i] >> 4];
+    *q++ = kHex[frame.data[i] & 0xFU];
   }
+  out.append(body, q);
+}
+
+std::string FormatCandumpLine(std::uint64_t timestamp_us, std::string_view iface,
+                              const hal::CanFrame& frame) {
+  std::string line;
+  AppendCandumpLine(line, timestamp_us, iface, frame);
   return line;
 }
 
@@ -211,9 +241,10 @@ Status CandumpWriter::Write(const hal::CanFrame& frame, std::uint64_t timestamp_
              " is not a classic 11-bit CAN frame";
     return Status::kInvalidArgument;
   }
-  std::string line = FormatCandumpLine(timestamp_us, iface_, frame);
-  line += '\n';
-  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size()) {
+  line_.clear();
+  AppendCandumpLine(line_, timestamp_us, iface_, frame);
+  line_ += '\n';
+  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
     error_ = path_ + ": write failed: " + std::strerror(errno);
     return Status::kUnavailable;
   }

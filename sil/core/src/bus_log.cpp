@@ -23,7 +23,8 @@ void BusLog::Write(const hal::CanFrame& frame, std::uint64_t time_us) {
     if (error_.empty()) error_ = "bus log: frame id " + std::to_string(frame.id) + " is malformed";
     return;
   }
-  line_ = hal_host::FormatCandumpLine(time_us, channel_, frame);
+  line_.clear();
+  hal_host::AppendCandumpLine(line_, time_us, channel_, frame);
   line_ += '\n';
   file_.Append(line_);
   ++lines_;

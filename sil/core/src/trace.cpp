@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -99,17 +100,63 @@ const char* TraceHeader() {
   return header.c_str();
 }
 
+TraceCellCache::Cell& TraceCellCache::at(std::size_t column) {
+  if (column >= cells_.size()) cells_.resize(column + 1);
+  return cells_[column];
+}
+
+namespace {
+
+// One cell's text, as AppendTraceLine writes it.
+void AppendCell(const Column& c, const TraceRow& row, std::string& out) {
+  if (c.kind == Kind::kTime) {
+    AppendTime(row.*(c.d), out);
+  } else if (c.kind == Kind::kDouble) {
+    AppendDouble(row.*(c.d), out);
+  } else {
+    out += std::to_string(row.*(c.i));
+  }
+}
+
+std::uint64_t CellBits(const Column& c, const TraceRow& row) {
+  if (c.kind == Kind::kInt)
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(row.*(c.i)));
+  std::uint64_t bits = 0;
+  const double v = row.*(c.d);
+  std::memcpy(&bits, &v, sizeof bits);
+  return bits;
+}
+
+}  // namespace
+
 void AppendTraceLine(const TraceRow& row, std::string& out) {
   bool first = true;
   for (const Column& c : kColumns) {
     if (!first) out += ',';
     first = false;
-    if (c.kind == Kind::kTime) {
-      AppendTime(row.*(c.d), out);
-    } else if (c.kind == Kind::kDouble) {
-      AppendDouble(row.*(c.d), out);
+    AppendCell(c, row, out);
+  }
+  out += '\n';
+}
+
+void AppendTraceLine(const TraceRow& row, std::string& out, TraceCellCache& cache) {
+  std::size_t column = 0;
+  for (const Column& c : kColumns) {
+    if (column != 0) out += ',';
+    TraceCellCache::Cell& cell = cache.at(column++);
+    const std::uint64_t bits = CellBits(c, row);
+    if (!cell.valid || cell.bits != bits) {
+      const std::size_t start = out.size();
+      AppendCell(c, row, out);
+      const std::size_t size = out.size() - start;
+      cell.valid = size <= sizeof cell.text;  // longer never happens; then it is not cached
+      if (cell.valid) {
+        cell.bits = bits;
+        cell.size = static_cast<std::uint8_t>(size);
+        std::memcpy(cell.text, out.data() + start, size);
+      }
     } else {
-      out += std::to_string(row.*(c.i));
+      out.append(cell.text, cell.size);
     }
   }
   out += '\n';
@@ -133,7 +180,7 @@ bool TraceWriter::Open(const std::string& path) {
 void TraceWriter::Write(const TraceRow& row) {
   if (!file_.is_open()) return;
   line_.clear();
-  AppendTraceLine(row, line_);
+  AppendTraceLine(row, line_, cache_);
   file_.Append(line_);
 }
 

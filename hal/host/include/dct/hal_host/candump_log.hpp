@@ -26,6 +26,10 @@ namespace dct::hal_host {
 // dlc > 8) are clamped nowhere: the caller must pass a well-formed frame.
 [[nodiscard]] std::string FormatCandumpLine(std::uint64_t timestamp_us, std::string_view iface,
                                             const hal::CanFrame& frame);
+// The same line appended to `out`: the writers' path, one reused buffer and no printf (a SIL
+// run logs some 25 000 frames; snprintf was half the cost of logging them).
+void AppendCandumpLine(std::string& out, std::uint64_t timestamp_us, std::string_view iface,
+                       const hal::CanFrame& frame);
 
 struct CandumpRecord {
   std::uint64_t timestamp_us = 0;
@@ -77,6 +81,7 @@ class CandumpWriter {
   std::string path_;
   std::string iface_;
   std::string error_;
+  std::string line_;  // reused for every line
   std::uint64_t lines_ = 0;
 };
 

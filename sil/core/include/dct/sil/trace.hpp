@@ -51,8 +51,26 @@ struct TraceRow {
 // The CSV header: column names carry the unit ("_rad_s", "_Pa", ...; "_1" = dimensionless).
 [[nodiscard]] const char* TraceHeader();
 
+// The text of each column's last value, so a value repeated from the row before (pedal, brake,
+// a locked clutch's slip, the phase) is copied instead of formatted again: shortest round-trip
+// formatting of every double was most of the cost of writing a trace. The text is the same.
+class TraceCellCache {
+ public:
+  struct Cell {
+    std::uint64_t bits = 0;  // the double's bits, or the int's value
+    bool valid = false;
+    std::uint8_t size = 0;
+    char text[30] = {};  // a double's shortest text is at most 24 characters
+  };
+  [[nodiscard]] Cell& at(std::size_t column);
+
+ private:
+  std::vector<Cell> cells_;
+};
+
 // Appends one CSV line (with '\n') to out.
 void AppendTraceLine(const TraceRow& row, std::string& out);
+void AppendTraceLine(const TraceRow& row, std::string& out, TraceCellCache& cache);
 
 class TraceWriter {
  public:
@@ -70,6 +88,7 @@ class TraceWriter {
  private:
   LineFile file_;  // whole lines only, whatever ends the process
   std::string line_;
+  TraceCellCache cache_;
   std::string error_;
 };
 

@@ -33,6 +33,16 @@ TEST(Calibration, TableDeclaresEveryParameterOnceWithTheDefaultInRange) {
   EXPECT_EQ(kCalibrationBlockBytes, 16 + 4 * kParamCount);
 }
 
+// The firmware checks and defaults with kParamLimits (no text, so the target image holds no
+// descriptions); the host tools show kParamSpecs: both must say the same for every parameter.
+TEST(Calibration, FirmwareLimitsAreTheTableRangesAndDefaults) {
+  for (std::size_t i = 0; i < kParamCount; ++i) {
+    EXPECT_EQ(kParamLimits[i].minimum, kParamSpecs[i].minimum) << kParamSpecs[i].name;
+    EXPECT_EQ(kParamLimits[i].maximum, kParamSpecs[i].maximum) << kParamSpecs[i].name;
+    EXPECT_EQ(kParamLimits[i].default_value, kParamSpecs[i].default_value) << kParamSpecs[i].name;
+  }
+}
+
 TEST(Calibration, DefaultBlockRoundTripsThroughTheSerialisedForm) {
   const Bytes bytes = Serialised(DefaultCalibration());
   EXPECT_EQ(bytes.b[0], 'D');

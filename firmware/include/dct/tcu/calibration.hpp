@@ -47,6 +47,23 @@ inline constexpr ParamSpec kParamSpecs[kParamCount] = {
 #undef DCT_TCU_PARAM_SPEC
 };
 
+// What the firmware itself needs of the table: range and default, no text. The firmware reads
+// only this, so the names, units and descriptions (about 11 KiB) stay out of the target image
+// (docs/porting.md, "Where flash and RAM go"); host tools and tests read kParamSpecs. Both
+// come from the one list above.
+struct ParamLimits {
+  float minimum;
+  float maximum;
+  float default_value;
+};
+
+inline constexpr ParamLimits kParamLimits[kParamCount] = {
+#define DCT_TCU_PARAM_LIMITS(name, unit, lo, hi, def, text) \
+  {static_cast<float>(lo), static_cast<float>(hi), static_cast<float>(def)},
+    DCT_TCU_CALIBRATION_PARAMS(DCT_TCU_PARAM_LIMITS)
+#undef DCT_TCU_PARAM_LIMITS
+};
+
 inline constexpr std::uint32_t kCalibrationMagic = 0x43544344U;  // "DCTC" little-endian
 inline constexpr std::uint16_t kCalibrationVersion = 2;          // 2: LaunchStrategy and comfort
 inline constexpr std::size_t kCalibrationHeaderBytes = 12;
@@ -65,7 +82,7 @@ static_assert(kCalibrationBlockBytes == 16 + 4 * kParamCount, "layout above");
 
 [[nodiscard]] constexpr CalibrationBlock DefaultCalibration() {
   CalibrationBlock block;
-  for (std::size_t i = 0; i < kParamCount; ++i) block.values[i] = kParamSpecs[i].default_value;
+  for (std::size_t i = 0; i < kParamCount; ++i) block.values[i] = kParamLimits[i].default_value;
   return block;
 }
 
@@ -97,7 +114,7 @@ enum class Strategy : std::uint8_t { kPaperBaseline = 0, kComfort = 1 };
   if (!(strategy == 0.0F || strategy == 1.0F)) return Diagnostic::kCalibrationStrategy;
   for (std::size_t i = 0; i < kParamCount; ++i) {
     const float v = block.values[i];
-    if (!(v >= kParamSpecs[i].minimum && v <= kParamSpecs[i].maximum)) {
+    if (!(v >= kParamLimits[i].minimum && v <= kParamLimits[i].maximum)) {
       return Diagnostic::kCalibrationRange;  // also catches NaN
     }
   }

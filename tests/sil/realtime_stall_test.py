@@ -28,25 +28,42 @@ BIN = os.environ.get("DCT_SIL_BIN_DIR", "")
 PT_CLUTCH_FAST_TIMEOUT = 0x11
 SHORT_STALL_S = 0.02  # under the bench's 50 ms hold, over the firmware's 10 ms timeout
 LONG_STALL_S = 0.3
+STALL_AT_S = 1.5  # simulated time of the stall: in the slip phase (the launch starts at 0.3 s)
 
 
 class RealtimeStall(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix="dct-rt-stall-")
 
+    def wait_for_sim_time(self, proc, trace, time_s, timeout_s=60.0):
+        """Until the plant's trace.csv (whole lines only) has a row at or after time_s: the
+        stall then falls in the launch whatever the host's load, which a fixed sleep did not."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            self.assertIsNone(proc.poll(), "dct-sil ended before %g s of simulated time" % time_s)
+            try:
+                with open(trace, "rb") as f:
+                    f.seek(max(0, os.path.getsize(trace) - 4096))
+                    last = f.read().splitlines()[-1].split(b",", 1)[0]
+                if float(last) >= time_s:
+                    return
+            except (OSError, IndexError, ValueError):
+                pass  # not created yet, or only the header so far
+            time.sleep(0.005)
+        self.fail("the trace never reached %g s of simulated time" % time_s)
+
     def run_with_stall(self, process, stall_s):
         out = os.path.join(self.tmp, "%s-%d" % (process, int(stall_s * 1000)))
         proc = subprocess.Popen([os.path.join(BIN, "dct-sil"), "--scenario", SCENARIO, "--quiet",
                                  "--realtime", "--bus", "udp", "--out", out],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        # Stop it in the launch (the plant starts the launch at 0.3 s): 1.5 s in.
         deadline = time.monotonic() + 30.0
         pid = None
         while pid is None and time.monotonic() < deadline:
             pid = children_of(proc.pid).get(process)
             time.sleep(0.01)
         self.assertIsNotNone(pid, "no %s process" % process)
-        time.sleep(1.5)
+        self.wait_for_sim_time(proc, os.path.join(out, "trace.csv"), STALL_AT_S)
         os.kill(pid, signal.SIGSTOP)
         time.sleep(stall_s)
         os.kill(pid, signal.SIGCONT)

@@ -1,5 +1,6 @@
 """The campaign's outputs: launches.jsonl (one row per launch), summary.json and summary.md
-(pass rate per target, worst cases with the command that reruns each alone) and PNG plots.
+(pass rate per target, pass rate per target by each varied parameter's range, worst cases with
+the command that reruns each alone) and PNG plots.
 Everything written here depends only on the rows, so it is bit-identical between runs and
 worker counts; timings go to run.json (see dct-campaign).
 """
@@ -10,6 +11,7 @@ import os
 import shlex
 
 WORST_PER_TARGET = 3
+BINS_PER_PARAMETER = 4  # quartiles of the launches' values; fewer distinct values: one bin each
 
 
 def evaluate(rows, targets):
@@ -97,11 +99,61 @@ def summarise(campaign, rows, dct_sil):
                                    "description": t.get("description", ""),
                                    "passed": passed, "pass_rate": _rate(passed, n),
                                    "worst": worst})
+    summary["by_parameter"] = by_parameter(varied, [t["name"] for t in campaign.targets])
     for r in rows:
         if r["status"] != "ok":
             summary["failed"].append({"id": r["id"], "reason": r["reason"],
                                       "rerun": rerun_command(dct_sil, r)})
     return summary
+
+
+def _bins(values):
+    """Ranges that split the sorted values into BINS_PER_PARAMETER groups of (nearly) equal
+    size, never splitting equal values; one bin per value when there are few distinct ones."""
+    distinct = sorted(set(values))
+    if len(distinct) <= BINS_PER_PARAMETER:
+        return [(v, v) for v in distinct]
+    ordered = sorted(values)
+    bins, start = [], 0
+    for k in range(1, BINS_PER_PARAMETER + 1):
+        end = max(start + 1, round(k * len(ordered) / BINS_PER_PARAMETER))
+        while end < len(ordered) and ordered[end] == ordered[end - 1]:
+            end += 1  # equal values stay in one bin
+        if start < len(ordered):
+            bins.append((ordered[start], ordered[min(end, len(ordered)) - 1]))
+        start = end
+    return bins
+
+
+def by_parameter(varied, target_names):
+    """Which variation a target fails on: for each numeric parameter the launches varied, the
+    pass rate of every target in each range of that parameter (quartiles of its values), and
+    the spread (highest minus lowest rate) that ranks the parameters per target."""
+    names = sorted({k for r in varied for k, v in r["params"].items()
+                    if isinstance(v, (int, float)) and not isinstance(v, bool)})
+    out = []
+    for name in names:
+        rows = [r for r in varied if isinstance(r["params"].get(name), (int, float))]
+        ranges = []
+        for lo, hi in _bins([float(r["params"][name]) for r in rows]):
+            inside = [r for r in rows if lo <= float(r["params"][name]) <= hi]
+            rates = {t: _rate(sum(r["targets"][t]["pass"] for r in inside), len(inside))
+                     for t in target_names}
+            ranges.append({"min": lo, "max": hi, "launches": len(inside), "pass_rate": rates})
+        spread = {}
+        for t in target_names:
+            seen = [b["pass_rate"][t] for b in ranges if b["pass_rate"][t] is not None]
+            spread[t] = max(seen) - min(seen) if seen else None
+        out.append({"parameter": name, "ranges": ranges, "spread": spread})
+    return out
+
+
+def most_sensitive(s, target):
+    """The parameter whose ranges' pass rates of `target` differ most, or None."""
+    ranked = [p for p in s.get("by_parameter", []) if p["spread"].get(target) is not None]
+    if not ranked:
+        return None
+    return max(ranked, key=lambda p: p["spread"][target])  # ties: the first by name
 
 
 def _rate(k, n):
@@ -128,6 +180,7 @@ def summary_markdown(s):
     for t in s["targets"]:
         lines.append(f"| {t['name']} | `{t['metric']}` | {_bound(t)} | {t['passed']} / "
                      f"{s['launches']} | {_pct(t['pass_rate'])} |")
+    lines += _by_parameter_markdown(s)
     lines += ["", "## Worst cases", "",
               "Each with the command that reruns it alone, from this folder.", ""]
     for t in s["targets"]:
@@ -144,6 +197,31 @@ def summary_markdown(s):
             lines.append(f"- `{f['id']}`: {f['reason']}; rerun: `{f['rerun']}`")
         lines.append("")
     return "\n".join(lines)
+
+
+def _by_parameter_markdown(s):
+    params = s.get("by_parameter", [])
+    if not params:
+        return []
+    names = [t["name"] for t in s["targets"]]
+    lines = ["", "## Pass rate by parameter", "",
+             "Each varied parameter's launches in four ranges of equal count (quartiles of its "
+             "values); the rate of every target in each. A target's rate that changes much "
+             "across a parameter's ranges says which variation it fails on.", ""]
+    for t in names:
+        p = most_sensitive(s, t)
+        if p is not None and p["spread"][t] > 0:
+            rates = [b["pass_rate"][t] for b in p["ranges"] if b["pass_rate"][t] is not None]
+            lines.append(f"- {t}: most sensitive to `{p['parameter']}` "
+                         f"({_pct(max(rates))} .. {_pct(min(rates))} across its ranges)")
+    lines += ["", "| parameter | range | launches | " + " | ".join(names) + " |",
+              "|---|---|---|" + "---|" * len(names)]
+    for p in params:
+        for b in p["ranges"]:
+            span = _fmt(b["min"]) if b["min"] == b["max"] else f"{_fmt(b['min'])} .. {_fmt(b['max'])}"
+            cells = " | ".join(_pct(b["pass_rate"][t]) for t in names)
+            lines.append(f"| `{p['parameter']}` | {span} | {b['launches']} | {cells} |")
+    return lines
 
 
 def _pct(rate):

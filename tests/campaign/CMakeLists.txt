@@ -17,3 +17,8 @@ if(TARGET dct-sil)
   set_tests_properties(sil_fault_campaign_test PROPERTIES LABELS sil TIMEOUT 600
     ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR};TEST_TMPDIR=${DCT_TEST_TMPDIR}")
 endif()
+
+# The summary's pass rate by parameter on synthetic rows (no SIL run: seconds).
+add_test(NAME sil_campaign_outputs_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_outputs_test.py -v)
+set_tests_properties(sil_campaign_outputs_test PROPERTIES LABELS sil TIMEOUT 60)

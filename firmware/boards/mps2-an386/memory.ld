@@ -6,5 +6,8 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
-__dct_stack_bytes = DEFINED(__dct_stack_bytes) ? __dct_stack_bytes : 4096;
+/* Stack reserve: the worst static call depth of this board's images (check_budgets.py, from
+   -fcallgraph-info=su; 2232 B at 26e3703, the replay image's Init) plus at least 25 %, rounded
+   up to 512 B: 2790 -> 3072. The build fails when the worst depth exceeds it. */
+__dct_stack_bytes = DEFINED(__dct_stack_bytes) ? __dct_stack_bytes : 3072;
 INCLUDE sections.ld

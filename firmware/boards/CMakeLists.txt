@@ -16,8 +16,39 @@ else()
 endif()
 set(DCT_BOARD ${DCT_BOARD} PARENT_SCOPE)
 
-set(DCT_FLASH_BUDGET_BYTES 65536 CACHE STRING "Flash budget per image, bytes (issue 6)")
-set(DCT_RAM_BUDGET_BYTES 16384 CACHE STRING "RAM budget per image incl. stack, bytes (issue 6)")
+# Budgets (docs/porting.md, "Budgets in the build"). The rule: a bound is issue 15's target
+# (flash <= 32 KiB, RAM <= 8 KiB) where the figure meets it; where it does not, the figure at
+# the commit that set the bound plus at least 10 %, rounded up to a whole KiB (headroom for the
+# open parts of issue 15), never above the previous bound (issue 6: 64 KiB, 16 KiB).
+#   image     every image, harness included (flash = .text + .data + tables; RAM = .data +
+#             .bss + the stack reserve)
+#   firmware  the replay image without its replay harness (size_by_module.py)
+# Figures when set (after the kParamLimits and stack-reserve cuts):
+#   M4F image flash 42316 -> 46 KiB, RAM 11032 -> 12 KiB; firmware flash 38772 -> 42 KiB,
+#       firmware RAM 6880: target met, 8 KiB
+#   M3  image flash 52924 -> 57 KiB, RAM 11680 -> 13 KiB; firmware flash 49382 -> 54 KiB,
+#       firmware RAM 7528: target met, 8 KiB
+if(DCT_ARM_CPU STREQUAL "cortex-m4f")
+  set(_flash_budget 47104)
+  set(_ram_budget 12288)
+  set(DCT_FIRMWARE_FLASH_BUDGET_BYTES 43008)
+else()
+  set(_flash_budget 58368)
+  set(_ram_budget 13312)
+  set(DCT_FIRMWARE_FLASH_BUDGET_BYTES 55296)
+endif()
+set(DCT_FIRMWARE_RAM_BUDGET_BYTES 8192)
+# New names (not DCT_FLASH_BUDGET_BYTES): a build folder's cache still holds the old bounds.
+set(DCT_FLASH_BUDGET_OVERRIDE "" CACHE STRING "Flash budget per image, bytes (empty: the board's)")
+set(DCT_RAM_BUDGET_OVERRIDE "" CACHE STRING "RAM budget per image incl. stack (empty: the board's)")
+set(DCT_FLASH_BUDGET_BYTES ${_flash_budget})
+set(DCT_RAM_BUDGET_BYTES ${_ram_budget})
+if(DCT_FLASH_BUDGET_OVERRIDE)
+  set(DCT_FLASH_BUDGET_BYTES ${DCT_FLASH_BUDGET_OVERRIDE})
+endif()
+if(DCT_RAM_BUDGET_OVERRIDE)
+  set(DCT_RAM_BUDGET_BYTES ${DCT_RAM_BUDGET_OVERRIDE})
+endif()
 
 find_program(DCT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(DCT_PYTHON3 python3)
@@ -35,7 +66,7 @@ target_compile_options(dct_board_runtime PRIVATE -fcallgraph-info=su)
 dct_set_warnings(dct_board_runtime)
 
 function(dct_board_image name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINES;CI_DIRS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINES;CI_DIRS;FIRMWARE_BUDGETS" ${ARGN})
   set(image ${name}-${DCT_BOARD})
   add_executable(${image} ${ARG_SOURCES} $<TARGET_OBJECTS:dct_board_runtime>)
   target_include_directories(${image} PRIVATE ${_common})
@@ -57,6 +88,7 @@ function(dct_board_image name)
             --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${image}.dir
             --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/dct_board_runtime.dir ${ci_args}
             --flash-budget ${DCT_FLASH_BUDGET_BYTES} --ram-budget ${DCT_RAM_BUDGET_BYTES}
+            ${ARG_FIRMWARE_BUDGETS}
             --report $<TARGET_FILE_DIR:${image}>/${image}.budget.json
     VERBATIM)
 endfunction()

@@ -83,9 +83,10 @@ if(_mcu_can_record)
   endif()
   # Instruction budget as a build step: the flash/RAM/stack budgets already fail the cross
   # link; this runs the measured replay (QEMU + plugin) after mcu_test is built and fails the
-  # build when a step exceeds 5000 instructions (off in the asan preset: sanitizers change
-  # nothing on the target and would only slow the host side down).
-  option(DCT_MCU_INSTRUCTION_BUDGET_CHECK "Fail the build when a firmware step exceeds 5000 instructions on the M4" ON)
+  # build when a step exceeds its budget (float 4000, fixed 4600 instructions, mcu_replay_test.cpp;
+  # off in the asan preset: sanitizers change nothing on the target and would only slow the host
+  # side down).
+  option(DCT_MCU_INSTRUCTION_BUDGET_CHECK "Fail the build when a firmware step exceeds its instruction budget on the M4" ON)
   set(_all "")
   if(DCT_MCU_INSTRUCTION_BUDGET_CHECK)
     set(_all ALL)
@@ -102,7 +103,7 @@ if(_mcu_can_record)
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${_budget_tmp}
     COMMAND ${CMAKE_COMMAND} -E touch ${_budget_stamp}
     DEPENDS mcu_test ${_mcu_done} ${PROJECT_SOURCE_DIR}/sil/scenarios/launch_50_flat_two.toml
-    COMMENT "Firmware instructions per 1 ms step on the emulated Cortex-M4 (budget 5000)"
+    COMMENT "Firmware instructions per 1 ms step on the emulated Cortex-M4 (budget: float 4000, fixed 4600)"
     USES_TERMINAL)
   add_custom_target(dct_mcu_instruction_budget ${_all} DEPENDS ${_budget_stamp})
 else()

@@ -4,8 +4,9 @@
 //   float build on the Cortex-M4F (mps2-an386): bit-identical (both sides -ffp-contract=off)
 //   fixed build on the Cortex-M3 (lm3s6965evb): bit-identical
 //   the fixed build's image also on the M4 (mps2-an386), for its instruction counts
-// and the instructions per Poll() step (QEMU TCG plugin) stay within the budget of 5000,
-// also with a scripted UDS session running during the launch (docs/diagnostics.md).
+// and the instructions per Poll() step (QEMU TCG plugin) stay within the build's budget (float
+// 4000, fixed 4600; issue 15's targets 2000 / 3000 are not reached: docs/porting.md), also with
+// a scripted UDS session running during the launch (docs/diagnostics.md).
 
 #include <gtest/gtest.h>
 
@@ -25,17 +26,35 @@
 namespace dct::mcu_test {
 namespace {
 
-constexpr std::uint64_t kInstructionBudgetPerStep = 5000;  // issue 6
-constexpr const char* kScenario = DCT_MCU_SCENARIO;        // the standard 50 % two-clutch launch
+// Worst instructions per 1 ms step, by build. The rule (docs/porting.md, "Budgets in the
+// build"): issue 15's target (2000 float, 3000 fixed) where the worst step meets it; where not,
+// the worst step of the four replays at the commit that set the bound (float 3444, fixed 3978,
+// both in the UDS session) plus at least 15 %, rounded up to 100, never above the previous
+// 5000 (issue 6). The build fails above them (dct_mcu_instruction_budget).
+constexpr std::uint64_t kFloatInstructionBudget = 4000;  // target 2000: not met
+constexpr std::uint64_t kFixedInstructionBudget = 4600;  // target 3000: not met
+constexpr std::uint64_t kFloatInstructionTarget = 2000;  // issue 15
+constexpr std::uint64_t kFixedInstructionTarget = 3000;  // issue 15
+constexpr const char* kScenario = DCT_MCU_SCENARIO;      // the standard 50 % two-clutch launch
+
+constexpr std::uint64_t BudgetOf(replay::Arithmetic a) {
+  return a == replay::Arithmetic::kFloat ? kFloatInstructionBudget : kFixedInstructionBudget;
+}
+constexpr std::uint64_t TargetOf(replay::Arithmetic a) {
+  return a == replay::Arithmetic::kFloat ? kFloatInstructionTarget : kFixedInstructionTarget;
+}
 
 struct Stats {
   std::uint64_t min = 0, median = 0, max = 0;
-  std::size_t steps = 0, over_budget = 0;
+  std::size_t steps = 0, over_budget = 0, over_target = 0;
+  std::uint64_t budget = 0, target = 0;
 };
 
 // Window 0 is the empty marker pair; the others are one Poll() each, markers included.
-Stats StepStats(const std::vector<std::uint64_t>& windows) {
+Stats StepStats(const std::vector<std::uint64_t>& windows, replay::Arithmetic a) {
   Stats s;
+  s.budget = BudgetOf(a);
+  s.target = TargetOf(a);
   if (windows.size() < 2) return s;
   const std::uint64_t overhead = windows[0];
   std::vector<std::uint64_t> v;
@@ -45,8 +64,10 @@ Stats StepStats(const std::vector<std::uint64_t>& windows) {
   s.min = v.front();
   s.median = v[v.size() / 2];
   s.max = v.back();
-  s.over_budget = static_cast<std::size_t>(
-      v.end() - std::upper_bound(v.begin(), v.end(), kInstructionBudgetPerStep));
+  s.over_budget =
+      static_cast<std::size_t>(v.end() - std::upper_bound(v.begin(), v.end(), s.budget));
+  s.over_target =
+      static_cast<std::size_t>(v.end() - std::upper_bound(v.begin(), v.end(), s.target));
   return s;
 }
 
@@ -150,13 +171,15 @@ class McuReplay : public ::testing::Test {
     EXPECT_NE(r.run.output.find(expect), std::string::npos) << r.run.output;
     EXPECT_NE(r.run.output.find("mismatches 0 init ok"), std::string::npos) << r.run.output;
     EXPECT_EQ(r.windows.size(), record.steps.size()) << "one window per Poll() plus the empty one";
-    stats = StepStats(r.windows);
+    stats = StepStats(r.windows, a);
     std::printf(
         "mcu figure: %s: %zu steps, instructions per step min %llu median %llu max %llu "
-        "(%zu steps over %llu)\n",
+        "(%zu steps over the budget %llu; issue 15 target %llu %s, %zu steps over it)\n",
         label, stats.steps, static_cast<unsigned long long>(stats.min),
         static_cast<unsigned long long>(stats.median), static_cast<unsigned long long>(stats.max),
-        stats.over_budget, static_cast<unsigned long long>(kInstructionBudgetPerStep));
+        stats.over_budget, static_cast<unsigned long long>(stats.budget),
+        static_cast<unsigned long long>(stats.target),
+        stats.max <= stats.target ? "met" : "NOT met", stats.over_target);
     return stats;
   }
 
@@ -198,14 +221,15 @@ TEST_F(McuReplay, FloatBuildOnCortexM4fIsBitIdenticalAndWithinBudget) {
   if (!missing.empty()) GTEST_SKIP() << missing;
   const Stats s = ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFloat, "float-m4f");
   EXPECT_GT(s.min, 0U);
-  EXPECT_LE(s.max, kInstructionBudgetPerStep);
+  EXPECT_LE(s.max, s.budget);
 }
 
 TEST_F(McuReplay, FixedBuildOnCortexM3IsBitIdentical) {
   const std::string elf = M3Image("dct-replay");
   const std::string missing = MissingForRun(elf);
   if (!missing.empty()) GTEST_SKIP() << missing;
-  (void)ReplayBitExact("lm3s6965evb", elf, replay::Arithmetic::kFixed, "fixed-m3");
+  const Stats s = ReplayBitExact("lm3s6965evb", elf, replay::Arithmetic::kFixed, "fixed-m3");
+  EXPECT_LE(s.max, s.budget);
 }
 
 TEST_F(McuReplay, FixedBuildOnCortexM4IsBitIdenticalAndWithinBudget) {
@@ -214,7 +238,7 @@ TEST_F(McuReplay, FixedBuildOnCortexM4IsBitIdenticalAndWithinBudget) {
   if (!missing.empty()) GTEST_SKIP() << missing;
   const Stats s = ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFixed, "fixed-m4");
   EXPECT_GT(s.min, 0U);
-  EXPECT_LE(s.max, kInstructionBudgetPerStep);
+  EXPECT_LE(s.max, s.budget);
 }
 
 TEST_F(McuReplay, FloatBuildWithAUdsSessionOnCortexM4fIsBitIdenticalAndWithinBudget) {
@@ -224,7 +248,7 @@ TEST_F(McuReplay, FloatBuildWithAUdsSessionOnCortexM4fIsBitIdenticalAndWithinBud
   const Stats s =
       ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFloat, "float-m4f-uds", true);
   EXPECT_GT(s.min, 0U);
-  EXPECT_LE(s.max, kInstructionBudgetPerStep);
+  EXPECT_LE(s.max, s.budget);
 }
 
 TEST_F(McuReplay, FixedBuildWithAUdsSessionOnCortexM4IsBitIdenticalAndWithinBudget) {
@@ -234,7 +258,7 @@ TEST_F(McuReplay, FixedBuildWithAUdsSessionOnCortexM4IsBitIdenticalAndWithinBudg
   const Stats s =
       ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFixed, "fixed-m4-uds", true);
   EXPECT_GT(s.min, 0U);
-  EXPECT_LE(s.max, kInstructionBudgetPerStep);
+  EXPECT_LE(s.max, s.budget);
 }
 
 // A user's workflow: a SIL run (dct-sil --inproc --record-io) recorded by the SIL's own TCU

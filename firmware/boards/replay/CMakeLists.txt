@@ -14,7 +14,9 @@ if(TARGET ${_fw})
                           ${CMAKE_BINARY_DIR}/firmware/isotp/CMakeFiles/dct_isotp.dir
                           ${CMAKE_BINARY_DIR}/firmware/uds/CMakeFiles/dct_uds.dir
                           ${CMAKE_BINARY_DIR}/firmware/secoc/CMakeFiles/dct_secoc.dir
-                          ${CMAKE_BINARY_DIR}/firmware/crypto/CMakeFiles/dct_crypto.dir)
+                          ${CMAKE_BINARY_DIR}/firmware/crypto/CMakeFiles/dct_crypto.dir
+                  FIRMWARE_BUDGETS --firmware-flash-budget ${DCT_FIRMWARE_FLASH_BUDGET_BYTES}
+                                   --firmware-ram-budget ${DCT_FIRMWARE_RAM_BUDGET_BYTES})
   target_include_directories(dct-replay-${DCT_BOARD} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 else()
   message(STATUS "firmware/boards: ${_fw} not defined; dct-replay-${DCT_BOARD} not built")

@@ -9,6 +9,9 @@ stack reservation is exceeded. Writes the figures as JSON for tests/mcu and docs
   ram   = .data + .bss + .stack (the stack is reserved in the linker script); with --nm-tool
           the report lists RAM by symbol (where it goes: the firmware's Application object
           versus the image's harness buffers)
+  firmware share = flash and RAM without the replay harness's symbols (size_by_module.py:
+          the test equipment that feeds a recorded run and compares it), checked against
+          --firmware-flash-budget / --firmware-ram-budget when given (the replay image)
   stack = the deepest call chain from the roots (Reset_Handler and the other handlers):
           sum of static frames along it; a call out of the compiled objects (libgcc, newlib)
           costs EXTERNAL_CALL_BYTES, an indirect call fails the check (cannot be bounded),
@@ -17,9 +20,13 @@ stack reservation is exceeded. Writes the figures as JSON for tests/mcu and docs
 import argparse
 import glob
 import json
+import os
 import re
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import size_by_module  # noqa: E402  (same folder)
 
 EXTERNAL_CALL_BYTES = 64  # assumed, because libgcc soft-float and newlib mem* use < 64 B
 
@@ -113,6 +120,10 @@ def main():
     ap.add_argument("--ram-budget", type=int, required=True, help="bytes")
     ap.add_argument("--report", required=True, help="JSON output")
     ap.add_argument("--nm-tool", help="arm-none-eabi-nm: adds RAM by symbol to the report")
+    ap.add_argument("--firmware-flash-budget", type=int,
+                    help="bytes, for the image without its replay harness (needs --nm-tool)")
+    ap.add_argument("--firmware-ram-budget", type=int,
+                    help="bytes, for the image without its replay harness (needs --nm-tool)")
     args = ap.parse_args()
 
     print(subprocess.run([args.size_tool, args.elf], check=True, capture_output=True,
@@ -138,6 +149,18 @@ def main():
               "ram_budget_bytes": args.ram_budget, "callgraph_files": len(ci_files)}
     if args.nm_tool:
         report["ram_symbols"] = ram_symbols(args.nm_tool, args.elf)
+    fw_flash = fw_ram = None
+    if args.firmware_flash_budget or args.firmware_ram_budget:
+        if not args.nm_tool:
+            sys.exit("check_budgets: --firmware-*-budget needs --nm-tool")
+        by_flash, by_ram, _, _, _ = size_by_module.breakdown(args.elf, args.nm_tool,
+                                                             args.size_tool)
+        fw_flash = flash - by_flash.get(size_by_module.HARNESS, 0)
+        fw_ram = ram - by_ram.get(size_by_module.HARNESS, 0)
+        report.update({"firmware_flash_bytes": fw_flash, "firmware_ram_bytes": fw_ram,
+                       "firmware_flash_budget_bytes": args.firmware_flash_budget,
+                       "firmware_ram_budget_bytes": args.firmware_ram_budget,
+                       "modules_flash_bytes": by_flash, "modules_ram_bytes": by_ram})
     with open(args.report, "w", encoding="utf-8") as f:
         json.dump(report, f, indent=2)
 
@@ -148,7 +171,16 @@ def main():
         top = ", ".join(f"{x['name']} {x['bytes']}" for x in report["ram_symbols"][:5])
         print(f"{name}: RAM by symbol (largest 5 of {len(report['ram_symbols'])}): {top}; "
               f"stack reserve {stack_reserved} for a worst {stack}")
+    if fw_flash is not None:
+        print(f"{name}: firmware share (without the replay harness) flash {fw_flash} B of "
+              f"{args.firmware_flash_budget}, RAM {fw_ram} B of {args.firmware_ram_budget}")
     errors = []
+    if args.firmware_flash_budget and fw_flash > args.firmware_flash_budget:
+        errors.append(f"firmware flash {fw_flash} B exceeds the budget of "
+                      f"{args.firmware_flash_budget} B")
+    if args.firmware_ram_budget and fw_ram > args.firmware_ram_budget:
+        errors.append(f"firmware RAM {fw_ram} B exceeds the budget of "
+                      f"{args.firmware_ram_budget} B")
     if flash > args.flash_budget:
         errors.append(f"flash {flash} B exceeds the budget of {args.flash_budget} B")
     if ram > args.ram_budget:

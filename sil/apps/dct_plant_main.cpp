@@ -38,6 +38,13 @@ int Run(int argc, char** argv) {
   if (!faults || !app::CheckFaultTimesOrReport(kProgram, *faults, *scenario)) {
     return app::kExitUsage;
   }
+  for (const FaultSpec& f : *faults) {
+    if (IsTcuProcessFault(f)) {
+      std::fprintf(stderr, "%s: --fault %s: dct-tcu's own fault; give it to dct-tcu\n", kProgram,
+                   f.text.c_str());
+      return app::kExitUsage;
+    }
+  }
   std::string error;
   auto params = PlantParamsFor(*scenario, error);
   if (!params) {

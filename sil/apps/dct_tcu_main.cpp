@@ -3,12 +3,16 @@
 // Runs until SIGINT/SIGTERM (dct-sil sends it when the plant is done) or --idle-exit.
 #include <cstdio>
 #include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "app_common.hpp"
 #include "dct/calibration/image.hpp"
 #include "dct/can/messages.hpp"
 #include "dct/hal_host/address.hpp"
 #include "dct/sil/crash_safe_file.hpp"
+#include "dct/sil/faults.hpp"
 #include "dct/sil/keys.hpp"
 #include "dct/sil/tcu/calibration_choice.hpp"
 #include "dct/sil/tcu/firmware_stepper.hpp"
@@ -33,6 +37,24 @@ std::optional<tcu::CalibrationBlock> LoadOrReport(const app::TcuOptions& o) {
   return cal.block;
 }
 
+// --fault: kill:dct-tcu@T or stop:dct-tcu@T (one), or empty after printing why not.
+std::optional<TcuSelfFault> SelfFaultOrReport(const std::vector<std::string>& specs) {
+  const auto faults = app::ParseFaultsOrReport(kProgram, specs);
+  if (!faults) return std::nullopt;
+  TcuSelfFault self;
+  for (const FaultSpec& f : *faults) {
+    if (!IsTcuProcessFault(f) || self.signal != 0) {
+      std::fprintf(stderr,
+                   "%s: --fault %s: dct-tcu takes one kill:dct-tcu@T or stop:dct-tcu@T; the "
+                   "plant's faults are dct-plant's\n",
+                   kProgram, f.text.c_str());
+      return std::nullopt;
+    }
+    self = {f.tick, ProcessFaultSignal(f)};
+  }
+  return self;
+}
+
 int Run(int argc, char** argv) {
   CLI::App cli{
       "dct-tcu: the DCT launch-control firmware on the host HAL, talking CAN.\n"
@@ -45,6 +67,8 @@ int Run(int argc, char** argv) {
   app::TcuOptions o;
   app::AddTcuOptions(cli, o);
   if (const auto code = app::ParseCommandLine(cli, kProgram, argc, argv)) return *code;
+  const auto self_fault = SelfFaultOrReport(o.faults);
+  if (!self_fault) return app::kExitUsage;
 
   const auto cal = LoadOrReport(o);
   if (!cal) return app::kExitUsage;
@@ -76,8 +100,9 @@ int Run(int argc, char** argv) {
   }
   app::InstallStopHandlers();
   const auto idle = std::chrono::milliseconds(static_cast<long>(o.idle_exit_s * 1000.0));
-  const TcuRunResult r = o.realtime ? RunTcuRealtime(*t.transport, *fw.stepper, app::g_stop, idle)
-                                    : RunTcuLockstep(*t.transport, *fw.stepper, app::g_stop, idle);
+  const TcuRunResult r =
+      o.realtime ? RunTcuRealtime(*t.transport, *fw.stepper, app::g_stop, idle, *self_fault)
+                 : RunTcuLockstep(*t.transport, *fw.stepper, app::g_stop, idle, *self_fault);
   std::string record_error;
   const bool recorded = fw.stepper->Finish(record_error);
   const nlohmann::json m = TcuMetrics(r.metrics, t.transport->name(), fw.calibration_ok,

@@ -128,8 +128,8 @@ void AddFaultOption(CLI::App& cli, std::vector<std::string>& faults) {
   cli.add_option("--fault", faults,
                  "inject a fault (repeatable): drop|corrupt|lose|freeze|forge|replay:ID@T, "
                  "delay:ID@T,SECONDS, range:ID.SIGNAL@T, offset:ID.SIGNAL@T,VALUE, "
-                 "silence:NODE@T, flood:ID@T, kill|stop:dct-plant@T (docs/sil.md); T (s) must "
-                 "lie within the scenario's duration")
+                 "silence:NODE@T, flood:ID@T, kill|stop:dct-plant@T, kill|stop:dct-tcu@T "
+                 "(docs/sil.md); T (s) must lie within the scenario's duration")
       ->check(NonEmpty());
 }
 
@@ -168,6 +168,11 @@ void AddTcuOptions(CLI::App& cli, TcuOptions& o) {
       ->check(NonEmpty());
   AddRecordIoOption(cli, o.record_path);
   AddCorruptCalibrationFlag(cli, o.corrupt_calibration);
+  cli.add_option("--fault", o.faults,
+                 "test (repeatable): kill:dct-tcu@T or stop:dct-tcu@T, this process sends "
+                 "itself SIGKILL or SIGSTOP at the start of tick T, before the firmware steps "
+                 "(docs/sil.md); the plant's faults are dct-plant's")
+      ->check(NonEmpty());
   AddKeyFileOption(cli, o.key_file,
                    "SecOC key file (docs/secoc.md): the TCU's key and the ECM's and ESP's, "
                    "written into the firmware's NV key store; without it the firmware stays "
@@ -201,6 +206,7 @@ std::vector<std::string> ToArgs(const TcuOptions& o) {
   Value(a, "--record-io", o.record_path);
   Flag(a, "--corrupt-calibration", o.corrupt_calibration);
   Value(a, "--key-file", o.key_file);
+  for (const std::string& f : o.faults) Value(a, "--fault", f);
   return a;
 }
 

@@ -46,7 +46,8 @@ struct TcuOptions {
   bool realtime = false;
   bool corrupt_calibration = false;
   double idle_exit_s = 0.0;
-  std::string key_file;  // SecOC keys; empty: none (the firmware latches KEY_STORE)
+  std::string key_file;             // SecOC keys; empty: none (the firmware latches KEY_STORE)
+  std::vector<std::string> faults;  // kill:dct-tcu@T, stop:dct-tcu@T only
 };
 
 // Checks for option values, run on the text before it is converted. FiniteRange refuses NaN,

@@ -48,6 +48,13 @@ double TcuSilenceLimit_s(const SilOptions& o) {
   return std::min(kMax_s, resends_s + paced_tick_s + kMargin_s);
 }
 
+// How long a lockstep plant takes to find a dead TCU silent: its resends of the tick the TCU
+// did not answer, then its run on alone (a few ms of computing).
+std::chrono::milliseconds PlantFindsTcuLost(const SilOptions& o) {
+  const double resends_ms = o.lockstep.ack_timeout_ms * (o.lockstep.max_resends + 1);
+  return std::chrono::milliseconds(static_cast<long>(resends_ms)) + kStopGrace;
+}
+
 // What the run's metrics.json says when the plant left none (it was killed): what can be
 // read back from its files, which end on whole lines.
 nlohmann::json MetricsWithoutThePlant(const std::string& dir, const Scenario& scenario) {
@@ -99,9 +106,14 @@ int RunOverBus(const SilPlan& plan, const StopWatch& stop) {
     plant_code = PollExit(plant);
     if (plant_code >= 0) break;
     tcu_code = PollExit(tcu);
-    if (tcu_code >= 0) {  // the plant must not run on without a TCU
+    if (tcu_code >= 0) {
       plant_was_stopped = IsStopped(plant);
-      plant_code = Stop(plant, SIGTERM, kStopGrace);
+      // A TCU killed in lockstep: the plant finds it silent itself, runs on alone as the car
+      // does (valve drive off) and records it. Otherwise the plant must not run on without it.
+      if (!plan.options.realtime && tcu_code >= kSignalled && !plant_was_stopped) {
+        plant_code = WaitExit(plant, PlantFindsTcuLost(plan.options));
+      }
+      if (plant_code < 0) plant_code = Stop(plant, SIGTERM, kStopGrace);
       break;
     }
     if (stop.stopped()) {

@@ -143,8 +143,8 @@ PlanOrExit MakePlan(SilOptions o, bool bus_given) {
   for (const FaultSpec& f : *faults) {
     if (o.inproc && IsProcessFault(f)) {
       std::fprintf(stderr,
-                   "%s: --fault %s: kill and stop act on the dct-plant process; they need the "
-                   "two-process run over a bus (not --inproc)\n",
+                   "%s: --fault %s: kill and stop act on the dct-plant or dct-tcu process; they "
+                   "need the two-process run over a bus (not --inproc)\n",
                    kProgram, f.text.c_str());
       return Fail(kExitUsage);
     }
@@ -208,7 +208,9 @@ PlantOptions PlantOptionsFor(const SilPlan& plan) {
   p.bus = plan.address;
   p.scenario_path = o.scenario_path;
   p.out_dir = o.out_dir;
-  p.faults = o.faults;
+  for (const FaultSpec& f : plan.faults) {  // dct-tcu's own kill and stop are dct-tcu's
+    if (!IsTcuProcessFault(f)) p.faults.push_back(f.text);
+  }
   p.realtime = o.realtime;
   p.progress = plan.show_progress;
   p.lockstep = o.lockstep;
@@ -228,6 +230,9 @@ TcuOptions TcuOptionsFor(const SilPlan& plan, const std::string& metrics_path,
   t.realtime = o.realtime;
   t.corrupt_calibration = o.corrupt_calibration;
   t.key_file = plan.key_file;
+  for (const FaultSpec& f : plan.faults) {
+    if (IsTcuProcessFault(f)) t.faults.push_back(f.text);
+  }
   return t;
 }
 

@@ -69,6 +69,12 @@ TEST(FaultSpecs, EveryKindParses) {
   EXPECT_EQ(Parse("flood:0x000@1").id, 0U);
   EXPECT_TRUE(IsProcessFault(Parse("kill:dct-plant@1")));
   EXPECT_TRUE(IsProcessFault(Parse("stop:dct-plant@1")));
+  EXPECT_FALSE(IsTcuProcessFault(Parse("kill:dct-plant@1")));
+  EXPECT_TRUE(IsTcuProcessFault(Parse("kill:dct-tcu@1")));
+  EXPECT_TRUE(IsTcuProcessFault(Parse("stop:dct-tcu@1")));
+  EXPECT_EQ(ProcessFaultSignal(Parse("stop:dct-tcu@1")), SIGSTOP);
+  EXPECT_EQ(ProcessFaultSignal(Parse("kill:dct-tcu@1")), SIGKILL);
+  EXPECT_EQ(ProcessFaultSignal(Parse("drop:PT_CLUTCH_FAST@1")), 0);
   EXPECT_FALSE(IsProcessFault(Parse("lose:SIL_SYNC@1")));
 }
 
@@ -100,7 +106,8 @@ TEST(FaultSpecs, BadSpecsNameWhatIsWrong) {
   EXPECT_NE(ErrorOf("replay:TCU_STATUS@1").find("not a frame the plant sends"), std::string::npos);
   EXPECT_NE(ErrorOf("silence:TCU@1").find("not a node the plant plays"), std::string::npos);
   EXPECT_NE(ErrorOf("flood:0x800@1").find("11-bit CAN id"), std::string::npos);
-  EXPECT_NE(ErrorOf("kill:dct-tcu@1").find("name the process dct-plant"), std::string::npos);
+  EXPECT_NE(ErrorOf("kill:dct-sil@1").find("name the process dct-plant or dct-tcu"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("freeze:SIL_SYNC@1").find("SIL_SYNC can only be lost"), std::string::npos);
   EXPECT_NE(ErrorOf("drop:PT_CLUTCH_FAST@-1").find("time '-1'"), std::string::npos);
   EXPECT_NE(ErrorOf("drop:PT_CLUTCH_FAST").find("expected KIND:ID@TIME_S"), std::string::npos);
@@ -244,6 +251,11 @@ TEST(FaultInjection, ProcessFaultsFireOnceAtTheirTick) {
   std::vector<int> sigs;
   for (std::uint64_t tick = 0; tick < 10; ++tick) sigs.push_back(inj.ProcessSignalDue(tick));
   EXPECT_EQ(sigs, (std::vector<int>{0, 0, 0, 0, 0, SIGSTOP, 0, SIGKILL, 0, 0}));
+}
+
+TEST(FaultInjection, TheTcusProcessFaultsAreNotThePlants) {
+  FaultInjector inj({Parse("kill:dct-tcu@0.002"), Parse("stop:dct-tcu@0.003")});
+  for (std::uint64_t tick = 0; tick < 10; ++tick) EXPECT_EQ(inj.ProcessSignalDue(tick), 0);
 }
 
 }  // namespace

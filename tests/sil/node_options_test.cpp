@@ -49,6 +49,7 @@ TEST(NodeOptions, TcuOptionsSurviveTheCommandLine) {
   o.realtime = true;
   o.corrupt_calibration = true;
   o.idle_exit_s = 2.5;
+  o.faults = {"kill:dct-tcu@1.5"};
   const auto t = ParseBack<TcuOptions>(ToArgs(o), AddTcuOptions);
   EXPECT_EQ(t.bus, o.bus);
   EXPECT_EQ(t.arithmetic, o.arithmetic);
@@ -58,6 +59,7 @@ TEST(NodeOptions, TcuOptionsSurviveTheCommandLine) {
   EXPECT_TRUE(t.realtime);
   EXPECT_TRUE(t.corrupt_calibration);
   EXPECT_EQ(t.idle_exit_s, o.idle_exit_s);
+  EXPECT_EQ(t.faults, o.faults);
 }
 
 TEST(NodeOptions, DefaultsSurviveTheCommandLine) {

@@ -80,6 +80,15 @@ TEST(SilExitCodes, OptionErrorsAreTwoAndNameTheOptionFirst) {
        kUsage,
        "racing.bin: cannot read the calibration image"},
       {{Bin("dct-tcu"), "--idle-exit", "-1"}, kUsage, "--idle-exit"},
+      {{Bin("dct-tcu"), "--fault", "drop:PT_CLUTCH_FAST@1"},
+       kUsage,
+       "dct-tcu takes one kill:dct-tcu@T or stop:dct-tcu@T"},
+      {{Bin("dct-tcu"), "--fault", "kill:dct-tcu@1", "--fault", "stop:dct-tcu@2"},
+       kUsage,
+       "dct-tcu takes one kill:dct-tcu@T"},
+      {{Bin("dct-plant"), "--scenario", s, "--out", "/tmp/x", "--fault", "kill:dct-tcu@1"},
+       kUsage,
+       "dct-tcu's own fault"},
   });
 }
 
@@ -247,9 +256,10 @@ TEST(SilExitCodes, ResultsThatCannotBeWrittenAreFour) {
 }
 
 // Exit 1: the run started and failed. dct-plant alone on a UDP bus with no TCU gives up when
-// its startup timeout passes; dct-sil whose dct-tcu is killed in the middle of a run stops the
-// plant and names the dead process. Each in private network, mount and PID namespaces, so the
-// multicast stays on loopback and pkill sees only this test's processes.
+// its startup timeout passes; dct-sil whose dct-tcu is killed in the middle of a run names the
+// dead process (the plant finds it silent and runs on alone first). Each in private network,
+// mount and PID namespaces, so the multicast stays on loopback and pkill sees only this test's
+// processes.
 TEST(SilExitCodes, ARunThatStartsAndFailsIsOne) {
   constexpr int kRunFailed = 1;
   const std::string namespaces = "ip link set lo up && ip route add 224.0.0.0/4 dev lo && ";

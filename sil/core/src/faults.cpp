@@ -24,11 +24,12 @@ constexpr std::uint64_t kForeignFrameLag_ticks = 2;  // forge, replay: 2 ms afte
 // replay: the genuine frame of this many cycles before (50 ms for a 10 ms message).
 constexpr std::size_t kReplayAge_frames = 5;
 constexpr const char* kPlantProcess = "dct-plant";
+constexpr const char* kTcuProcess = "dct-tcu";
 
 constexpr const char* kUsage =
     "expected KIND:ID@TIME_S, KIND one of drop, corrupt, lose, delay (delay:ID@T,SECONDS), "
     "freeze, range (range:ID.SIGNAL@T), offset (offset:ID.SIGNAL@T,VALUE), forge, replay, "
-    "silence (silence:NODE@T), flood, kill or stop (kill:dct-plant@T); "
+    "silence (silence:NODE@T), flood, kill or stop (kill:dct-plant@T, kill:dct-tcu@T); "
     "e.g. drop:PT_CLUTCH_FAST@1.5 (docs/sil.md, \"Fault injection\")";
 
 std::optional<std::uint32_t> ParseId(const std::string& s) {
@@ -147,6 +148,15 @@ bool IsProcessFault(const FaultSpec& f) {
   return f.kind == FaultKind::kKill || f.kind == FaultKind::kStop;
 }
 
+bool IsTcuProcessFault(const FaultSpec& f) {
+  return IsProcessFault(f) && f.on_tcu;
+}
+
+int ProcessFaultSignal(const FaultSpec& f) {
+  if (!IsProcessFault(f)) return 0;
+  return f.kind == FaultKind::kKill ? SIGKILL : SIGSTOP;
+}
+
 ParsedFault ParseFault(const std::string& text) {
   const std::string bad = "fault '" + text + "': ";
   const std::string usage = bad + kUsage;
@@ -192,12 +202,10 @@ ParsedFault ParseFault(const std::string& text) {
   }
 
   if (IsProcessFault(f)) {
-    if (target != kPlantProcess) {
-      return {{},
-              bad + "'" + target +
-                  "': kill and stop name the process dct-plant (a killed TCU detects "
-                  "nothing; tests/sil/crash_outputs_test.py ends it from outside)"};
+    if (target != kPlantProcess && target != kTcuProcess) {
+      return {{}, bad + "'" + target + "': kill and stop name the process dct-plant or dct-tcu"};
     }
+    f.on_tcu = target == kTcuProcess;
   } else if (f.kind == FaultKind::kSilence) {
     bool known = false;
     for (const can::Node n : {can::Node::kDctIo, can::Node::kEcm, can::Node::kEsp}) {
@@ -415,9 +423,12 @@ void FaultInjector::ApplyOnBus(std::uint64_t tick, std::vector<hal::CanFrame>& f
 
 int FaultInjector::ProcessSignalDue(std::uint64_t tick) {
   for (std::size_t i = 0; i < faults_.size(); ++i) {
-    if (!IsProcessFault(faults_[i]) || state_[i].fired || tick < faults_[i].tick) continue;
+    if (!IsProcessFault(faults_[i]) || IsTcuProcessFault(faults_[i]) || state_[i].fired ||
+        tick < faults_[i].tick) {
+      continue;
+    }
     state_[i].fired = true;
-    return faults_[i].kind == FaultKind::kKill ? SIGKILL : SIGSTOP;
+    return ProcessFaultSignal(faults_[i]);
   }
   return 0;
 }

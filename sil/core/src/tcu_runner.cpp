@@ -1,6 +1,7 @@
 #include "dct/sil/tcu_runner.hpp"
 
 #include <algorithm>
+#include <csignal>
 
 #include "dct/can/bench_messages.hpp"
 #include "dct/can/messages.hpp"
@@ -147,8 +148,19 @@ bool ServiceTcuOnce(LockstepTcuLink& link, TcuStepper& tcu) {
   }
 }
 
+namespace {
+// Raises the self fault's signal once its tick has come (kill: the process ends here).
+void RaiseSelfFault(TcuSelfFault& f, std::uint64_t tick) {
+  if (f.signal == 0 || tick < f.tick) return;
+  const int sig = f.signal;
+  f.signal = 0;
+  (void)std::raise(sig);
+}
+}  // namespace
+
 TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
-                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit) {
+                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit,
+                            TcuSelfFault self_fault) {
   LockstepTcuLink link(bus);
   TcuRunResult result;
   std::vector<hal::CanFrame> rx;
@@ -170,6 +182,7 @@ TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
       result.error = link.error();
       break;
     }
+    RaiseSelfFault(self_fault, link.tick());
     tx.clear();
     tcu.Step(link.tick() * kTickPeriod_us, rx, tx);
     if (link.CompleteTick(tx) != LinkResult::kOk) {
@@ -188,7 +201,8 @@ TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
 }
 
 TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
-                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit) {
+                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit,
+                            TcuSelfFault self_fault) {
   TcuRunResult result;
   std::vector<hal::CanFrame> rx;
   std::vector<hal::CanFrame> tx;
@@ -263,6 +277,7 @@ TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
     holding = plant_late;
     if (!rx.empty()) last_frame_ns = now_ns;
     frames_in += rx.size();
+    RaiseSelfFault(self_fault, firmware_ticks);
     tx.clear();
     tcu.Step(firmware_ticks * kTickPeriod_us, rx, tx);
     rx.clear();

@@ -1,5 +1,6 @@
 #include "dct/sil/plant_node/plant_runner.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -15,6 +16,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::uint64_t kProgressEveryTicks = 100;
 constexpr std::size_t kMaxFramesPerPeriod = 64;
+// After the TCU went silent: long enough for the valve drive's timeout (TCU_SOLENOID_CMD,
+// 10 ms), the exhaust (up to 43 ms from lock-up) and several periods of the driveline's
+// ~8.7 Hz ringing (115 ms) to show in trace.csv.
+constexpr std::uint64_t kRunOnAloneTicks = 500;
 
 void SleepUntilNs(std::uint64_t monotonic_ns) {
   timespec ts{};
@@ -86,6 +91,23 @@ void RaiseProcessFault(PlantCore& core, std::uint64_t tick) {
   if (const int sig = core.ProcessSignalDue(tick); sig != 0) (void)std::raise(sig);
 }
 
+// The TCU did not answer `tick` (its BeginTick done): the plant runs on alone, as the car does
+// when its TCU dies, to the scenario's end or kRunOnAloneTicks. No command arrives, so the
+// bridge's TCU_SOLENOID_CMD timeout takes both valve currents to 0 (a dead TCU's drivers are
+// off; the valves are normally low) and the engine request lapses. Rows go on in trace.csv;
+// nothing is sent or logged (no TCU is there to take a SIL_SYNC).
+nlohmann::json RunOnAlone(PlantCore& core, Fanout& fan, std::uint64_t tick, std::uint64_t ticks) {
+  std::vector<hal::CanFrame> out;
+  std::vector<std::uint32_t> lose;
+  const std::uint64_t end = std::min(ticks, tick + kRunOnAloneTicks);
+  fan.Row(core.EndTick(tick));
+  for (std::uint64_t k = tick + 1; k < end; ++k) {
+    core.BeginTick(k, out, lose);
+    fan.Row(core.EndTick(k));
+  }
+  return {{"silent_at_tick", tick}, {"ran_on_alone_ms", end - tick}};
+}
+
 void Finalise(PlantRunResult& result) {
   if (!result.ok) result.run["error"] = result.error;
   if (result.stopped) result.run["stopped"] = true;
@@ -127,6 +149,7 @@ PlantRunResult RunTicks(PlantCore& core, double max_speed, const Observers& obse
       }
       result.ok = false;
       result.peer_lost = link == LinkResult::kTimeout;  // the TCU stopped answering
+      if (result.peer_lost) result.tcu_lost = RunOnAlone(core, fan, tick, ticks);
       break;
     }
     for (const hal::CanFrame& f : out) fan.Frame(f, stamp_us);
@@ -172,6 +195,7 @@ PlantRunResult RunPlantLockstep(PlantCore& core, hal_host::CanTransport& bus,
   result.run = {
       {"mode", "lockstep"}, {"transport", bus.name()}, {"lockstep", CountersJson(link.counters())}};
   result.run["lockstep"]["intrusions"] = IntrusionsJson(link.intrusions());
+  if (!result.tcu_lost.is_null()) result.run["tcu_lost"] = result.tcu_lost;
   AddTiming(result.run, Seconds(Clock::now() - started), link.counters().ticks);
   Finalise(result);
   return result;

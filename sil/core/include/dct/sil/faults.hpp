@@ -22,6 +22,8 @@
 //                        plant with a higher CAN id loses arbitration and is not sent
 //   kill:dct-plant@T     the dct-plant process sends itself SIGKILL at tick T
 //   stop:dct-plant@T     the dct-plant process sends itself SIGSTOP at tick T
+//   kill:dct-tcu@T       the dct-tcu process sends itself SIGKILL at tick T (before it steps
+//   stop:dct-tcu@T       the firmware), or SIGSTOP: a dead or hung TCU, found by the plant
 // ID is a catalogue name (PT_CLUTCH_FAST) or a hexadecimal id (0x100). Only frames the plant
 // sends can be named; the bench's SIL_SYNC only with lose (the tick's frames arrive, the
 // SYNC that completes them does not). Faults act on simulated time, so they are deterministic.
@@ -61,12 +63,17 @@ struct FaultSpec {
   double offset = 0.0;                      // offset: added to the physical value
   std::uint64_t delay_ticks = 0;            // delay
   std::uint64_t tick = 0;                   // 1 ms ticks
+  bool on_tcu = false;                      // kill, stop: dct-tcu (else dct-plant)
   std::string text;                         // as given, for reports
 };
 
-// True for the faults that act on the dct-plant process itself (kill, stop): they need the
-// two-process run and are refused in-process.
+// True for the faults that act on a process itself (kill, stop of dct-plant or dct-tcu): they
+// need the two-process run and are refused in-process.
 [[nodiscard]] bool IsProcessFault(const FaultSpec& f);
+// kill or stop of dct-tcu: carried out by dct-tcu, not by the plant.
+[[nodiscard]] bool IsTcuProcessFault(const FaultSpec& f);
+// SIGKILL or SIGSTOP for a kill or stop fault, else 0.
+[[nodiscard]] int ProcessFaultSignal(const FaultSpec& f);
 
 struct ParsedFault {
   std::optional<FaultSpec> fault;
@@ -104,7 +111,8 @@ class FaultInjector {
   // A foreign node's frames (forge, replay), on the frames as they go on the bus (secured):
   // appended to the tick they are due in.
   void ApplyOnBus(std::uint64_t tick, std::vector<hal::CanFrame>& frames);
-  // SIGKILL or SIGSTOP when a process fault is due at `tick` (once each), else 0.
+  // SIGKILL or SIGSTOP when a fault of dct-plant's own process is due at `tick` (once each),
+  // else 0 (dct-tcu's are dct-tcu's).
   [[nodiscard]] int ProcessSignalDue(std::uint64_t tick);
 
   [[nodiscard]] const FaultCounters& counters() const { return counters_; }

@@ -83,15 +83,25 @@ struct TcuRunResult {
 [[nodiscard]] nlohmann::json CommandSafeStateAlone(hal_host::CanTransport& bus, TcuStepper& tcu,
                                                    std::uint64_t last_tick);
 
+// --fault kill:dct-tcu@T / stop:dct-tcu@T (docs/sil.md): the signal the TCU process sends
+// itself, once, at the start of tick T (lockstep: the plant's tick; real time: the firmware's
+// period), before the firmware steps it; signal 0: none.
+struct TcuSelfFault {
+  std::uint64_t tick = 0;
+  int signal = 0;
+};
+
 // Lockstep: steps once per complete tick until `stop` is set (polled every 50 ms), or
 // until `idle_exit` passes without a tick after the first (0 = never): then the plant is
 // lost, and the safe state the firmware commands alone is recorded (metrics "peer_lost").
 TcuRunResult RunTcuLockstep(hal_host::CanTransport& bus, TcuStepper& tcu,
-                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit);
+                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit,
+                            TcuSelfFault self_fault = {});
 
 // Real time: waits for the plant's first frame, then runs Poll() every 1 ms on
 // CLOCK_MONOTONIC with whatever frames arrived (latest data), until `stop`.
 TcuRunResult RunTcuRealtime(hal_host::CanTransport& bus, TcuStepper& tcu,
-                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit);
+                            const std::atomic<bool>& stop, std::chrono::milliseconds idle_exit,
+                            TcuSelfFault self_fault = {});
 
 }  // namespace dct::sil

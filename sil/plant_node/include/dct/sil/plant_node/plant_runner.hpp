@@ -26,8 +26,9 @@ inline constexpr const char* kOutcomeInterrupted = "interrupted";  // SIGINT/SIG
 
 struct PlantRunResult {
   bool ok = true;
-  bool stopped = false;    // the stop flag ended the run early
-  bool peer_lost = false;  // lockstep: the TCU stopped answering (after its resends)
+  bool stopped = false;     // the stop flag ended the run early
+  bool peer_lost = false;   // lockstep: the TCU stopped answering (after its resends)
+  nlohmann::json tcu_lost;  // lockstep: when it went silent and how long the plant ran on alone
   std::string error;
   nlohmann::json run;               // mode, link counters, wall time, real-time factor, pacing
   std::uint64_t frames_logged = 0;  // frames handed to the observers (bus.log lines)

@@ -8,9 +8,10 @@ if(TARGET dct-sil AND TARGET dct-plant-sim)
     ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR};TEST_TMPDIR=${DCT_TEST_TMPDIR}")
 endif()
 
-# The fault campaign (dct-fault-campaign): 12 fault kinds x 3 launch phases x 2 launch modes,
-# each cell detected with its code, safe within the stated time, no re-closing, no torque
-# against the brake; a control that must fail; the judge on synthetic traces (docs/campaign.md).
+# The fault campaign (dct-fault-campaign): 21 fault kinds x 3 launch phases x 2 launch modes,
+# each cell held to its stated reaction (detected with its code, safe within the stated time,
+# no re-closing, no torque against the brake; the jerk of every safe-state entry measured); a
+# control that must fail; the judges on synthetic traces (docs/campaign.md).
 if(TARGET dct-sil)
   add_test(NAME sil_fault_campaign_test
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fault_campaign_test.py -v)

@@ -62,6 +62,10 @@ if(_fw_bench)
   dct_add_gtest(firmware_launch_target_test firmware
     SOURCES launch_target_test.cpp
     LIBS dct_firmware_launch_targets)
+  # The slip torque cap's balance bound against a low ECU torque estimate (strategy item 6).
+  dct_add_gtest(firmware_slip_cap_test firmware
+    SOURCES slip_cap_test.cpp
+    LIBS dct_firmware_launch_targets)
   dct_add_gtest(firmware_closed_loop_test firmware SOURCES closed_loop_test.cpp LIBS dct_sil_bench)
   target_compile_definitions(firmware_closed_loop_test PRIVATE ${_fw_scenarios})
   # The graceful safe state: a fault during a launch opened along the ramp vs at once.

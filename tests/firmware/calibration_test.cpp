@@ -121,6 +121,24 @@ TEST(Calibration, SlipTorqueCapOutsideItsRangeIsRejected) {
   }
 }
 
+// The slip torque cap's balance filter (docs/controller.md, strategy item 6): 0 (off) or a time
+// constant of 0.01 .. 2 s (under 10 ms J_e / tau would leave the fixed-point build's format).
+TEST(Calibration, SlipCapBalanceTimeOutsideItsRangeIsRejected) {
+  for (const float v : {0.0F, 0.01F, 0.1F, 2.0F}) {
+    CalibrationBlock block = DefaultCalibration();
+    block.Set(Param::kComfortSlipCapBalanceTime_s, v);
+    EXPECT_EQ(ValidateCalibration(block), Diagnostic::kNone) << v;
+  }
+  for (const float v : {0.0099F, 0.001F, -0.01F, 2.01F, std::numeric_limits<float>::quiet_NaN(),
+                        std::numeric_limits<float>::infinity()}) {
+    CalibrationBlock block = DefaultCalibration();
+    block.Set(Param::kComfortSlipCapBalanceTime_s, v);
+    const Bytes b = Serialised(block);
+    CalibrationBlock out;
+    EXPECT_EQ(ParseCalibration(b.b, sizeof(b.b), out), Diagnostic::kCalibrationRange) << v;
+  }
+}
+
 // The comfort two-clutch share's road-load rule (docs/controller.md, strategy item 8): the load
 // ratio at which the share reaches 0, 0 (off) .. 2.
 TEST(Calibration, ShareZeroLoadOutsideItsRangeIsRejected) {

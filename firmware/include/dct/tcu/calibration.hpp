@@ -107,6 +107,10 @@ enum class Strategy : std::uint8_t { kPaperBaseline = 0, kComfort = 1 };
 // Checks the strategy selector, then values against the table and the cross-parameter rules (tables
 // increasing, release threshold under launch threshold, sync times ordered, clutch 2 released
 // within the shortest synchronisation).
+// Smallest non-zero ComfortSlipCapBalanceTime_s (s): J_e / tau at the largest engine inertia
+// (5 kg m^2) is then 500 Nm/(rad/s), inside the fixed-point build's +-2048.
+inline constexpr float kMinSlipCapBalanceTime_s = 0.01F;
+
 [[nodiscard]] constexpr Diagnostic ValidateCalibration(const CalibrationBlock& block) {
   if (block.version != kCalibrationVersion) return Diagnostic::kCalibrationVersion;
   // The strategy selector first, so an unknown strategy is named as such (not as a range).
@@ -117,6 +121,12 @@ enum class Strategy : std::uint8_t { kPaperBaseline = 0, kComfort = 1 };
     if (!(v >= kParamLimits[i].minimum && v <= kParamLimits[i].maximum)) {
       return Diagnostic::kCalibrationRange;  // also catches NaN
     }
+  }
+  // The cap's balance filter: 0 is off, a time constant under 10 ms is outside its range
+  // (its derived gain J_e / tau must fit the fixed-point build's Nm/(rad/s) format).
+  const float balance_time = block.Get(Param::kComfortSlipCapBalanceTime_s);
+  if (balance_time != 0.0F && balance_time < kMinSlipCapBalanceTime_s) {
+    return Diagnostic::kCalibrationRange;
   }
   const auto increasing = [&block](Param first, std::size_t count) {
     const std::size_t f = static_cast<std::size_t>(first);

@@ -171,4 +171,7 @@
   X(kComfortShareZeroLoad, "1", 0, 2, 0.289,                                                       \
     "comfort: in TWO_CLUTCH slip, clutch 2's share is TwoClutchShare x max(0, 1 - H / (this x "    \
     "T_e)), H the hill-hold's learned holding torque, T_e the ECU estimate: 0 at this road load "  \
-    "ratio; 0 = off [derived: keeps the slip phase's modelled W/KE at its flat value]")
+    "ratio; 0 = off [derived: keeps the slip phase's modelled W/KE at its flat value]")            \
+  X(kComfortSlipCapBalanceTime_s, "s", 0, 2, 0.1,                                                  \
+    "comfort: the slip torque cap uses max(ECU estimate, LPF(T_c + J_e dw_d/dt)), the engine's "   \
+    "own balance low-passed over this time; 0 = off, else >= 0.01 s [tuned, launch_table]")

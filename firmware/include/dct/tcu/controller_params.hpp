@@ -89,6 +89,8 @@ struct ControllerParams {
   typename A::Ratio torque_hold_pedal_max{};
   typename A::Ratio comfort_handback_step{};  // per 10 ms tick
   typename A::Ratio slip_torque_cap{};        // times the ECU torque estimate
+  typename A::Ratio balance_step{};           // dt / tau of the cap's balance filter (0: off)
+  typename A::SpeedGain balance_gain{};       // Nm/(rad/s), J_e / tau
   typename A::Speed micro_slip{};             // rad/s, synchronisation ends here (0: off)
   std::uint32_t micro_hold_ticks = 0;         // 1 ms ticks the micro-slip is held
   typename A::Time micro_close_time{};        // s, then slip to zero over this
@@ -128,6 +130,12 @@ void DeriveComfortParams(const CalibrationBlock& c, ControllerParams<A>& r) {
   r.comfort_handback_step = FromFloat<typename A::Ratio>(c.Get(Param::kComfortHandbackRate_per_s) *
                                                          kStrategyTaskPeriod_s);
   r.slip_torque_cap = FromFloat<typename A::Ratio>(c.Get(Param::kComfortSlipTorqueCap));
+  const float balance_time = c.Get(Param::kComfortSlipCapBalanceTime_s);
+  if (balance_time > 0.0F) {
+    r.balance_step = FromFloat<typename A::Ratio>(dt / balance_time);
+    r.balance_gain =
+        FromFloat<typename A::SpeedGain>(c.Get(Param::kEngineInertia_kg_m2) / balance_time);
+  }
   r.micro_slip = FromFloat<typename A::Speed>(c.Get(Param::kComfortMicroSlip_rad_s));
   r.micro_hold_ticks = params_detail::Ticks(c.Get(Param::kComfortMicroSlipTime_s));
   r.micro_close_time = FromFloat<typename A::Time>(c.Get(Param::kComfortMicroCloseTime_s));

@@ -49,6 +49,8 @@ struct ControllerState {
   bool engaged[2] = {false, false};
   typename A::Ratio share{};         // clutch 2 fraction of the total
   typename A::Ratio share_target{};  // comfort: what the share moves to in slip (road load)
+  Speed balance_speed{};    // rad/s, comfort: drum speed low-passed (the cap's balance bound)
+  Torque balance_clutch{};  // Nm, comfort: clutch torque commanded, low-passed alike
   typename ControllerParams<A>::SpeedPi speed_pi{};
   // synchronisation
   Speed sync_slip0{};

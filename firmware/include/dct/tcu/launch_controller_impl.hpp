@@ -387,6 +387,9 @@ void LaunchController<A>::StepFill(const SensorInputs<A>& in, const ControllerPa
   s_.total_torque = preload;  // the slip torque builds on from the preload
   s_.share = s_.mode == LaunchMode::kTwoClutch ? p.two_clutch_share : typename A::Ratio{};
   s_.share_target = s_.share;
+  // The cap's balance bound starts at the ECU's estimate (no drum acceleration seen yet).
+  s_.balance_speed = in.drum_speed;
+  s_.balance_clutch = s_.engine_torque;
 }
 
 // Launch model (docs/controller.md, "Synchronisation"): total clutch torque T at the drum,
@@ -424,11 +427,22 @@ void LaunchController<A>::SpeedControl(const SensorInputs<A>& in, const Controll
     // holds the integrator (anti-windup against the follower and the cap). The demand is
     // capped at slip_torque_cap x the engine's torque (the clutch does not pull the engine
     // down: a drum over its target is the throttle's flare cut's), the hill-hold floor
-    // excepted.
+    // excepted. The engine's torque is the ECU's estimate or, if higher, its own balance at
+    // the drum, low-passed over tau (balance_step = dt / tau, balance_gain = J_e / tau):
+    //   T_bal = LPF(T_c) + (J_e / tau) (w_d - LPF(w_d)) = LPF(T_c + J_e dw_d/dt),
+    // T_c the torque commanded the step before. A low estimate would otherwise lower the cap
+    // as the flare cut lowers the throttle, and the two run away together.
     const Torque held = s_.speed_pi.integral();
     const Torque hill = HillHold(p);
     const Torque demand = Max(s_.speed_pi.Step(error, feedforward, gains), hill);
-    const Torque cap = Cast<Torque>(p.slip_torque_cap * Max(s_.engine_torque, Torque{}));
+    Torque engine = Max(s_.engine_torque, Torque{});
+    if (p.balance_step != typename A::Ratio{}) {
+      const Speed rise = in.drum_speed - s_.balance_speed;
+      s_.balance_speed += Cast<Speed>(p.balance_step * rise);
+      s_.balance_clutch += Cast<Torque>(p.balance_step * (previous - s_.balance_clutch));
+      engine = Max(engine, s_.balance_clutch + Cast<Torque>(p.balance_gain * rise));
+    }
+    const Torque cap = Cast<Torque>(p.slip_torque_cap * engine);
     s_.total_torque = FollowJerkLimited(Max(Min(demand, cap), hill), p);
     const Torque lag = demand - s_.total_torque;
     const bool pushes_up = error > Speed{};

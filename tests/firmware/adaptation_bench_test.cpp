@@ -5,11 +5,13 @@
 //   docs/plant-model.md section 15) -> estimate within 10 kPa after <= 5 launches;
 //   friction off by +-20 % -> feed-forward torque error <= 5 % after <= 10 launches, the error
 //   being sum |T_model(p) - T_plant| / sum T_plant over slip and synchronisation (clutch 1
-//   torque above 20 Nm), T_model(p) = (p - p_kiss^) N_s R_m mu A f^ with the values in force.
+//   torque above 20 Nm), T_model(p) = (p - p_kiss^) N_s R_m mu A f^ with the values in force;
+//   a negative mu-v slope -> no sustained stick-slip after adaptation (the mu-v slope monitor).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -136,6 +138,81 @@ INSTANTIATE_TEST_SUITE_P(Off20Percent, FrictionAdaptation,
                                   (std::get<1>(c.param) == Arithmetic::kFixed ? "_fixed"
                                                                               : "_float");
                          });
+
+// --- The mu-v slope monitor on judder-prone plants ---------------------------------------
+// Issue 12: "on a negative mu-v slope plant, no sustained stick-slip after adaptation". Five
+// launches of one vehicle, NV carried over; after the first the monitor has the slope and
+// clutch 1 is judder-prone, and every later launch (adapted) locks with at most one
+// stick-slip transition on clutch 1 (the campaign's criterion, docs/campaign.md) and a peak
+// jerk within issue 11's judder bound (30 m/s^3). Without the monitor's reaction (the
+// launch-mean friction line) launch 2 had a peak jerk of 43 m/s^3 on judder_50_flat_one and
+// 29 stick-slip transitions on the -4e-4 s/rad plant.
+struct JudderCase {
+  const char* name;
+  const char* scenario;
+  double slope_delta_s_rad;  // added to both clutches' mu-v slope (0: the scenario's curve)
+  Arithmetic arithmetic;
+};
+void PrintTo(const JudderCase& c, std::ostream* os) {
+  *os << c.name;
+}
+class JudderAdaptation : public ::testing::TestWithParam<JudderCase> {};
+
+TEST_P(JudderAdaptation, NoSustainedStickSlipAfterAdaptation) {
+  const JudderCase& c = GetParam();
+  std::string error;
+  auto loaded = LoadLaunch(std::string(DCT_SIL_SCENARIO_DIR) + "/" + c.scenario, error);
+  ASSERT_TRUE(loaded) << error;
+  Launch launch = *loaded;
+  launch.arithmetic = c.arithmetic;
+  launch.params.clutch1.mu_slope_delta_s_rad = c.slope_delta_s_rad;
+  launch.params.clutch2.mu_slope_delta_s_rad = c.slope_delta_s_rad;
+  std::vector<std::uint8_t> record;
+  std::vector<std::uint8_t> next;
+  Adapted after;
+  for (int i = 1; i <= 5; ++i) {
+    const LaunchResult r = RunFrom(launch, record, next, after);
+    record = next;
+    const nlohmann::json& a = r.metrics["tcu"]["board"]["adaptation"]["clutch1"];
+    const int transitions = r.metrics["launch"]["clutch1"]["stick_slip_transitions"].get<int>();
+    const double peak = r.metrics["comfort"]["peak_jerk_filtered_m_s3"].get<double>();
+    std::printf(
+        "launch %d: stick-slip transitions %d, peak jerk %.1f m/s^3, lock-up %.3f s; "
+        "then slope %.2e /(rad/s), judder-prone %d, friction %.4f, kiss %.1f kPa\n",
+        i, transitions, peak, r.metrics["launch"]["lockup_s"].get<double>(),
+        a["mu_slope_per_rad_s"].get<double>(), a["judder_prone"].get<bool>() ? 1 : 0,
+        after.friction, after.kiss_Pa / 1e3);
+    EXPECT_TRUE(a["judder_prone"].get<bool>()) << "launch " << i;
+    if (i == 1) continue;  // the first launch runs on the calibration's values
+    EXPECT_LE(transitions, 1) << "launch " << i;
+    EXPECT_LE(peak, 30.0) << "launch " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    NegativeMuSlope, JudderAdaptation,
+    ::testing::Values(
+        JudderCase{"judder_50_flat_one_float", "judder_50_flat_one.toml", 0.0, Arithmetic::kFloat},
+        JudderCase{"judder_50_flat_one_fixed", "judder_50_flat_one.toml", 0.0, Arithmetic::kFixed},
+        JudderCase{"slope_minus4e4_50_flat_one_float", "launch_50_flat_one.toml", -4e-4,
+                   Arithmetic::kFloat},
+        JudderCase{"slope_minus4e4_50_flat_one_fixed", "launch_50_flat_one.toml", -4e-4,
+                   Arithmetic::kFixed}),
+    [](const ::testing::TestParamInfo<JudderCase>& c) { return std::string(c.param.name); });
+
+// The nominal (rising) friction is not judder-prone: the monitor reads a positive slope and
+// changes nothing of the adaptation as it was.
+TEST(JudderAdaptation, TheNominalClutchIsNotJudderProne) {
+  for (const Arithmetic arithmetic : {Arithmetic::kFloat, Arithmetic::kFixed}) {
+    std::vector<std::uint8_t> next;
+    Adapted after;
+    const LaunchResult r = RunFrom(LoadStandard(arithmetic), {}, next, after);
+    const nlohmann::json& a = r.metrics["tcu"]["board"]["adaptation"]["clutch1"];
+    EXPECT_GT(a["mu_slope_per_rad_s"].get<double>(), 2e-4);
+    EXPECT_EQ(a["slope_launches"].get<int>(), 1);
+    EXPECT_FALSE(a["judder_prone"].get<bool>());
+  }
+}
 
 }  // namespace
 }  // namespace dct::sil

@@ -1,7 +1,7 @@
 // Kiss-point and friction adaptation (firmware/include/dct/tcu/adaptation.hpp) on synthetic
 // launches with known answers, both arithmetics; the NV record's round trip through the
 // Application on the in-memory board, and a corrupted or out-of-bounds record falling back
-// to the calibration's values.
+// to the calibration's values; the mu-v slope monitor on launches of known slope.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,6 +62,33 @@ class AdaptationTest : public ::testing::Test {
     s.phase = Phase::kLocked;
     return a.Observe(in, s);
   }
+  // A launch whose clutch's friction changes with slip, mu(s) = friction (1 + slope (s - 10)),
+  // relative to the model's (mu-v slope monitor): the slip falls 140 -> 20 rad/s while the
+  // pressure ramps 220 -> 520 kPa (so model torque and slip are not collinear). The 40 ms
+  // mean slip is 20 ms old, as the pressure the adaptation pairs it with.
+  bool SlopedLaunch(double kiss_Pa, double friction, double slope_per_rad_s) {
+    ControllerState<A> s;
+    SensorInputs<A> in;
+    s.engaged[0] = true;
+    s.phase = Phase::kSlip;
+    constexpr double kAccel = 20.0;
+    double drum = 100.0;
+    const auto slip_at = [](int i) { return 140.0 - 120.0 * std::max(i, 0) / 120.0; };
+    for (int i = 0; i < 120; ++i) {
+      const double pressure = 220e3 + 300e3 * i / 120.0;
+      const double mu = friction * (1.0 + slope_per_rad_s * (slip_at(i) - 10.0));
+      const double torque = std::max(0.0, mu * kTorquePerPressure1 * (pressure - kiss_Pa));
+      in.clutch1_pressure = Lit<typename A::Pressure>(pressure);
+      s.engine_torque = Lit<typename A::Torque>(torque + kEngineInertia * kAccel);
+      drum += kAccel * 0.010;
+      s.slip_mean = Lit<typename A::Speed>(slip_at(i - 2));
+      s.hub_mean = Lit<typename A::Speed>(drum - slip_at(i - 2));
+      (void)a.Observe(in, s);
+    }
+    s.phase = Phase::kLocked;
+    return a.Observe(in, s);
+  }
+  double slope() const { return 1e-6 * a.mu_slope_e6(0); }
   double kiss() const { return ToDouble(a.kiss_pressure(0)); }
   double friction() const { return ToDouble(a.friction(0)); }
 
@@ -120,6 +147,72 @@ TYPED_TEST(AdaptationTest, AShortLaunchChangesNothing) {
   EXPECT_EQ(this->a.launches(0), 0);
 }
 
+// --- The mu-v slope monitor ----------------------------------------------------------------
+
+// The monitor's slope is relative to the friction at zero slip: for mu = f (1 + m (s - 10))
+// that is m / (1 - 10 m).
+double RelativeToZeroSlip(double m) {
+  return m / (1.0 - 10.0 * m);
+}
+
+// A judder-prone clutch (friction falling by 1.5e-3 per rad/s, the judder scenarios' order):
+// the slope is found in one launch, the clutch is judder-prone, and the friction factor is
+// its value at the lowest sampled slip (10 rad/s), not the launch mean (the plain line gives
+// 0.99 here).
+TYPED_TEST(AdaptationTest, MonitorFindsAFallingFrictionAndAdaptsAtLowSlip) {
+  EXPECT_TRUE(this->SlopedLaunch(200e3, 1.1, -1.5e-3));
+  EXPECT_NEAR(this->slope(), RelativeToZeroSlip(-1.5e-3), 2e-5);
+  EXPECT_TRUE(this->a.judder_prone(0));
+  EXPECT_FALSE(this->a.judder_prone(1));
+  EXPECT_EQ(this->a.slope_launches(0), 1);
+  EXPECT_NEAR(this->friction(), 1.1, 0.005);
+  EXPECT_NEAR(this->kiss(), 200e3, 1.0e3);
+}
+
+// With the kiss point 30 kPa low as well, one launch's three-parameter line is biased (the
+// kiss error's torque changes with the friction, so with slip: 23 of the 30 kPa found), and
+// successive launches reduce it: within issue 12's 10 kPa after five, friction within 5 %.
+TYPED_TEST(AdaptationTest, MonitorConvergesWithAShiftedKissPoint) {
+  EXPECT_TRUE(this->SlopedLaunch(170e3, 1.1, -1.5e-3));
+  EXPECT_GT(this->kiss(), 171e3);  // one launch: biased
+  for (int i = 1; i < 5; ++i) EXPECT_TRUE(this->SlopedLaunch(170e3, 1.1, -1.5e-3));
+  EXPECT_TRUE(this->a.judder_prone(0));
+  EXPECT_NEAR(this->kiss(), 170e3, 10.0e3);
+  EXPECT_NEAR(this->friction(), 1.1, 0.055);
+  EXPECT_NEAR(this->slope(), RelativeToZeroSlip(-1.5e-3), 1e-4);
+}
+
+// A rising friction (the nominal curve's +7e-4 per rad/s) is not judder-prone: the update
+// is the launch's plain line, as without the monitor.
+TYPED_TEST(AdaptationTest, MonitorLeavesARisingFrictionToThePlainLine) {
+  EXPECT_TRUE(this->SlopedLaunch(200e3, 1.0, 7e-4));
+  EXPECT_NEAR(this->slope(), RelativeToZeroSlip(7e-4), 2e-5);
+  EXPECT_FALSE(this->a.judder_prone(0));
+  EXPECT_GE(this->friction(), 1.0);
+  EXPECT_LT(this->friction(), 1.0 + 7e-4 * 130.0);
+}
+
+// The slope estimate converges with the adaptation's gain schedule (1, 1/2, ...): a second
+// launch of another slope averages the two; a flat friction reads zero.
+TYPED_TEST(AdaptationTest, MonitorAveragesItsLaunches) {
+  EXPECT_TRUE(this->SlopedLaunch(200e3, 1.0, 0.0));
+  EXPECT_NEAR(this->slope(), 0.0, 2e-5);
+  EXPECT_FALSE(this->a.judder_prone(0));
+  EXPECT_TRUE(this->SlopedLaunch(200e3, 1.0, -1.0e-3));
+  EXPECT_NEAR(this->slope(), 0.5 * RelativeToZeroSlip(-1.0e-3), 2e-5);
+  EXPECT_TRUE(this->a.judder_prone(0));  // -5e-4 < -2e-4
+  EXPECT_EQ(this->a.slope_launches(0), 2);
+}
+
+// A launch whose slip hardly changes (60 -> 84 rad/s) cannot separate the friction from its
+// slope: the kiss point and friction adapt, the slope is not fitted.
+TYPED_TEST(AdaptationTest, MonitorNeedsSlipSpread) {
+  EXPECT_TRUE(this->Launch(150e3, 1.2));
+  EXPECT_EQ(this->a.launches(0), 1);
+  EXPECT_EQ(this->a.slope_launches(0), 0);
+  EXPECT_FALSE(this->a.judder_prone(0));
+}
+
 TYPED_TEST(AdaptationTest, ApplyMovesTheActuationChain) {
   ASSERT_TRUE(this->Launch(150e3, 1.2));
   ControllerParams<TypeParam> q = this->p;
@@ -137,9 +230,10 @@ void StoreCalibration(MemoryBoard& board) {
   ASSERT_TRUE(test::StoreCalibration(board.nv));
 }
 
-void StoreRecord(MemoryBoard& board, std::int32_t kiss1_Pa, std::int32_t friction1_e4) {
+void StoreRecord(MemoryBoard& board, std::int32_t kiss1_Pa, std::int32_t friction1_e4,
+                 std::int32_t slope1_e6 = -1300) {
   ClutchAdaptationRecord r[2];
-  r[0] = {kiss1_Pa, friction1_e4, 3};
+  r[0] = {kiss1_Pa, friction1_e4, 3, slope1_e6, 2};
   r[1] = {200000, 10000, 0};
   std::uint8_t bytes[kAdaptationBlockBytes] = {};
   SerialiseAdaptation(r, bytes);
@@ -156,6 +250,9 @@ TYPED_TEST(AdaptationTest, RecordSurvivesAResetAndMovesTheParameters) {
   EXPECT_NEAR(ToDouble(app.adaptation().kiss_pressure(0)), 160e3, 1.0);
   EXPECT_NEAR(ToDouble(app.adaptation().friction(0)), 1.15, 1e-4);
   EXPECT_EQ(app.adaptation().launches(0), 3);
+  EXPECT_EQ(app.adaptation().mu_slope_e6(0), -1300);
+  EXPECT_EQ(app.adaptation().slope_launches(0), 2);
+  EXPECT_TRUE(app.adaptation().judder_prone(0));
   EXPECT_NEAR(ToDouble(app.params().clutch[0].kiss_pressure), 160e3, 1.0);
   EXPECT_NEAR(ToDouble(app.params().clutch[0].pressure_per_torque),
               1.0 / kTorquePerPressure1 / 1.15, 5.0);
@@ -163,15 +260,21 @@ TYPED_TEST(AdaptationTest, RecordSurvivesAResetAndMovesTheParameters) {
   app.adaptation().Store(back);
   EXPECT_EQ(back[0].kiss_pressure_Pa, 160000);
   EXPECT_EQ(back[0].friction_e4, 11500);
+  EXPECT_EQ(back[0].slope_e6, -1300);
+  EXPECT_EQ(back[0].slope_launches, 2);
 }
 
 // A flipped bit (CRC), a wrong magic or a value out of bounds: the calibration's values,
 // no fault (adaptation starts again from scratch), and the source says why.
 TYPED_TEST(AdaptationTest, BadRecordFallsBackToTheCalibration) {
-  for (int kind = 0; kind < 3; ++kind) {
+  for (int kind = 0; kind < 5; ++kind) {
     MemoryBoard board;
     StoreCalibration(board);
-    StoreRecord(board, kind == 2 ? 50000 : 160000, 11500);  // 50 kPa: 150 kPa off, refused
+    // 50 kPa: 150 kPa off, refused; a slope of -0.011 /(rad/s): outside +-0.01, refused
+    StoreRecord(board, kind == 2 ? 50000 : 160000, 11500, kind == 3 ? -11000 : -1300);
+    if (kind == 4) {  // a version 1 record (before the slope): not used
+      board.nv.data()[kAdaptationNvOffset + 4] = 0x01U;
+    }
     if (kind == 0) board.nv.data()[kAdaptationNvOffset + 9] ^= 0x04U;
     if (kind == 1) board.nv.data()[kAdaptationNvOffset] = 0x00U;
     Application<MemoryBoard, TypeParam> app{board};

@@ -146,7 +146,10 @@ class FirmwareStepper final : public TcuStepper {
       j["clutch" + std::to_string(k + 1)] = {
           {"kiss_pressure_Pa", tcu::ToDouble(a.kiss_pressure(k))},
           {"friction_factor", tcu::ToDouble(a.friction(k))},
-          {"launches", a.launches(k)}};
+          {"launches", a.launches(k)},
+          {"mu_slope_per_rad_s", 1e-6 * a.mu_slope_e6(k)},
+          {"slope_launches", a.slope_launches(k)},
+          {"judder_prone", a.judder_prone(k)}};
     }
     std::uint8_t nv[tcu::kAdaptationBlockBytes] = {};
     std::string hex;

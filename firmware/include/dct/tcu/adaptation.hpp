@@ -11,7 +11,13 @@
 // most, later ones average out noise), within bounds around the calibration. Only a clutch
 // that carries the torque alone is sampled (in TWO_CLUTCH: clutch 1 after clutch 2's release).
 //
-// Allocation-free, fixed size (about 100 bytes), the same integer fit in both arithmetics;
+// The same samples give the mu-v slope monitor (mu_v_slope.hpp): the friction's relative
+// slope against slip speed per clutch, with its own confidence (launches fitted). A launch
+// whose slope is judder-prone (falling friction) takes its kiss and friction update from that
+// three-parameter fit at the lowest sampled slip, where the clutch locks, instead of the
+// launch-mean line (docs/controller.md, "Mu-v slope monitor").
+//
+// Allocation-free, fixed size (about 200 bytes), the same integer fit in both arithmetics;
 // the 64-bit divisions run once per launch, never in a 1 ms step without a lock-up.
 
 #include <cstddef>
@@ -21,6 +27,7 @@
 #include "dct/tcu/calibration.hpp"
 #include "dct/tcu/controller_params.hpp"
 #include "dct/tcu/launch_controller.hpp"
+#include "dct/tcu/mu_v_slope.hpp"
 #include "dct/tcu/sensor_inputs.hpp"
 
 namespace dct::tcu {
@@ -37,6 +44,12 @@ struct PascalScale {  // 1 Pa
   static constexpr double kOffset = 0.0;
   static constexpr std::int64_t kRawMin = -4000000;
   static constexpr std::int64_t kRawMax = 4000000;
+};
+struct DeciRadianPerSecondScale {  // 0.1 rad/s
+  static constexpr double kScale = 0.1;
+  static constexpr double kOffset = 0.0;
+  static constexpr std::int64_t kRawMin = -100000;
+  static constexpr std::int64_t kRawMax = 100000;
 };
 struct TenThousandthScale {  // 1e-4
   static constexpr double kScale = 1e-4;
@@ -69,6 +82,18 @@ inline constexpr double kMinSlip_rad_s = 10.0;
 inline constexpr double kMinTorque_Nm = 5.0;
 inline constexpr double kStrategyPeriod_s = 0.010;
 inline constexpr std::uint8_t kGainLaunches = 4;  // gain 1/min(launches + 1, 4)
+// Mu-v slope monitor: the estimate's bound +-0.01 /(rad/s) (mu halves over 50 rad/s; the
+// judder scenarios' curve falls by about 1.2e-3 /(rad/s), the nominal one rises by 0.7e-3), a
+// launch's slope used within +-0.02 /(rad/s). Assumed, because twice and four times the
+// steepest slope of the plant's allowed variation (mu_slope_delta_s_rad -1e-3 on mu 0.13).
+inline constexpr std::int32_t kSlopeMax_e6 = 10000;
+inline constexpr std::int32_t kLaunchSlopeMax_e6 = 20000;
+// Judder-prone below -2e-4 /(rad/s): the friction falls by more than 2 % per 100 rad/s of
+// slip. Assumed, because a sixth of the judder scenarios' slope and far from the nominal
+// curve's +7e-4, while the launch-to-launch spread of the estimate is about 1e-4
+// (docs/controller.md, "Mu-v slope monitor").
+inline constexpr std::int32_t kJudderSlope_e6 = -200;
+inline constexpr std::int64_t kSlopeRefSlip_dr = 100;  // 10 rad/s = kMinSlip_rad_s, 0.1 rad/s
 }  // namespace adapt_detail
 
 // What survives a reset, per clutch (NV record, adaptation_nv.hpp).
@@ -76,6 +101,8 @@ struct ClutchAdaptationRecord {
   std::int32_t kiss_pressure_Pa = 0;
   std::int32_t friction_e4 = 10000;  // friction factor x 1e4
   std::uint8_t launches = 0;         // launches adapted (the confidence), saturating at 255
+  std::int32_t slope_e6 = 0;         // mu-v slope monitor: relative slope x 1e6, 1/(rad/s)
+  std::uint8_t slope_launches = 0;   // launches whose slope was fitted (its confidence)
 };
 
 template <class A>
@@ -104,7 +131,9 @@ class Adaptation {
     for (int k = 0; k < 2; ++k) {
       const Pressure kiss = FromScaled<Pressure, PascalScale>(r[k].kiss_pressure_Pa);
       if (r[k].friction_e4 < adapt_detail::kFrictionMin_e4 ||
-          r[k].friction_e4 > adapt_detail::kFrictionMax_e4 || !InKissRange(k, kiss)) {
+          r[k].friction_e4 > adapt_detail::kFrictionMax_e4 || !InKissRange(k, kiss) ||
+          r[k].slope_e6 < -adapt_detail::kSlopeMax_e6 ||
+          r[k].slope_e6 > adapt_detail::kSlopeMax_e6) {
         return false;
       }
     }
@@ -112,6 +141,8 @@ class Adaptation {
       est_[k].kiss = FromScaled<Pressure, PascalScale>(r[k].kiss_pressure_Pa);
       est_[k].friction = FromScaled<Ratio, TenThousandthScale>(r[k].friction_e4);
       est_[k].launches = r[k].launches;
+      est_[k].slope_e6 = r[k].slope_e6;
+      est_[k].slope_launches = r[k].slope_launches;
       est_[k].per_torque = Slope(k);
     }
     return true;
@@ -122,6 +153,8 @@ class Adaptation {
       r[k].kiss_pressure_Pa = ToScaled<PascalScale>(est_[k].kiss);
       r[k].friction_e4 = ToScaled<TenThousandthScale>(est_[k].friction);
       r[k].launches = est_[k].launches;
+      r[k].slope_e6 = est_[k].slope_e6;
+      r[k].slope_launches = est_[k].slope_launches;
     }
   }
 
@@ -145,13 +178,18 @@ class Adaptation {
       constexpr Torque kMinTorque = Lit<Torque>(adapt_detail::kMinTorque_Nm);
       const Torque inertial = Cast<Torque>(inertia_per_period_ * (drum - last_drum_));
       const Torque measured = delayed_engine_torque_ - inertial;
+      // Each clutch's own slip for the slope: clutch 1 the 40 ms mean (centred 20 ms back, as
+      // the delayed model torque), clutch 2 its 1 ms slip from 20 ms back.
+      const typename A::Speed slip[2] = {s.slip_mean, delayed_slip2_};
+      delayed_slip2_ = previous_slip2_;
+      previous_slip2_ = in.drum_speed - in.shaft2_speed;
       for (int k = 0; k < 2; ++k) {
         const bool alone = s.engaged[k] && !s.engaged[1 - k];
         const Pressure p = k == 0 ? in.clutch1_pressure : in.clutch2_pressure;
         const Torque model = alone ? Div<Torque>(p - est_[k].kiss, est_[k].per_torque) : Torque{};
         if (history_ >= 2 && alone && delayed_alone_[k] && s.slip_mean > kMinSlip &&
             !s.pressure_open_loop[k] && measured > kMinTorque && delayed_model_[k] > Torque{}) {
-          Add(k, delayed_model_[k], measured);
+          Add(k, delayed_model_[k], measured, slip[k]);
         }
         // The 40 ms mean's difference is centred 25 ms back: pair it with the 20 ms-old
         // pressure and engine torque.
@@ -179,17 +217,23 @@ class Adaptation {
   [[nodiscard]] Ratio friction(int k) const { return est_[k].friction; }
   [[nodiscard]] std::uint8_t launches(int k) const { return est_[k].launches; }
   [[nodiscard]] std::int32_t samples(int k) const { return sums_[k].n; }
+  // Mu-v slope monitor: the relative slope estimate (x 1e6, 1/(rad/s)), its confidence, and
+  // whether the clutch is judder-prone (a fitted slope under kJudderSlope_e6).
+  [[nodiscard]] std::int32_t mu_slope_e6(int k) const { return est_[k].slope_e6; }
+  [[nodiscard]] std::uint8_t slope_launches(int k) const { return est_[k].slope_launches; }
+  [[nodiscard]] bool judder_prone(int k) const {
+    return est_[k].slope_launches > 0U && est_[k].slope_e6 < adapt_detail::kJudderSlope_e6;
+  }
 
  private:
-  struct Sums {
-    std::int32_t n = 0;
-    std::int64_t sx = 0, sy = 0, sxx = 0, sxy = 0;  // 0.1 Nm, 0.01 Nm^2
-  };
+  using Sums = SlopeSums;  // 0.1 Nm, 0.01 Nm^2; z = x s / 16 (mu_v_slope.hpp)
   struct Estimate {
     Pressure kiss{};
     Ratio friction{};
     typename A::PressurePerTorque per_torque{};  // Pa/Nm, the calibration's / friction
     std::uint8_t launches = 0;
+    std::int32_t slope_e6 = 0;
+    std::uint8_t slope_launches = 0;
   };
   struct Calibration {
     Pressure kiss{};
@@ -203,16 +247,25 @@ class Adaptation {
     constexpr Pressure kRange = Lit<Pressure>(adapt_detail::kKissRange_Pa);
     return kiss >= cal_[k].kiss - kRange && kiss <= cal_[k].kiss + kRange;
   }
-  void Add(int k, Torque model, Torque measured) {
+  void Add(int k, Torque model, Torque measured, typename A::Speed slip) {
     Sums& s = sums_[k];
     if (s.n >= adapt_detail::kMaxSamples) return;
-    const std::int64_t x = ToScaled<DeciNewtonMetreScale>(model);
+    // 0 < x <= 1000 Nm, |y| < 2^17 (0.1 Nm), 0 <= slip <= 400 rad/s: 0 <= z < 2^22, so the
+    // n^2 covariances of FitSlope stay under 2^63 for n <= kMaxSamples.
+    const std::int64_t x = Clamp<std::int64_t>(ToScaled<DeciNewtonMetreScale>(model), 0, 10000);
     const std::int64_t y = ToScaled<DeciNewtonMetreScale>(measured);
+    const std::int64_t slip_dr =
+        Clamp<std::int64_t>(ToScaled<DeciRadianPerSecondScale>(slip), 0, 4000);
+    const std::int64_t z = x * slip_dr / slope_detail::kZPerSlip;
     ++s.n;
     s.sx += x;
     s.sy += y;
+    s.sz += z;
     s.sxx += x * x;
     s.sxy += x * y;
+    s.sxz += x * z;
+    s.szz += z * z;
+    s.szy += z * y;
   }
   void ClearSums() {
     for (Sums& s : sums_) s = Sums{};
@@ -228,14 +281,26 @@ class Adaptation {
     if (denominator < n * n * adapt_detail::kMinSpread_dNm * adapt_detail::kMinSpread_dNm) {
       return false;
     }
-    const std::int64_t factor_e4 = (n * s.sxy - s.sx * s.sy) * 10000 / denominator;
+    std::int64_t factor_e4 = (n * s.sxy - s.sx * s.sy) * 10000 / denominator;
+    // Kiss shift in model torque: mean(x) - mean(y) / f, 0.1 Nm.
+    std::int64_t shift_dNm = 0;
+    Estimate& e = est_[k];
+    // The mu-v slope: a judder-prone launch (friction falling with slip) takes the factor and
+    // the kiss shift at the lowest sampled slip, where the clutch locks: the launch-mean line
+    // would under-read the friction there and the clutch would grab (docs/controller.md).
+    const SlopeFit slope = FitSlope(s, adapt_detail::kSlopeRefSlip_dr);
+    const bool slope_ok = slope.ok && slope.slope_e6 >= -adapt_detail::kLaunchSlopeMax_e6 &&
+                          slope.slope_e6 <= adapt_detail::kLaunchSlopeMax_e6;
+    if (slope_ok && slope.slope_e6 < adapt_detail::kJudderSlope_e6) {
+      factor_e4 = slope.factor_e4;
+      shift_dNm = slope.shift_dNm;
+    } else if (factor_e4 > 0) {
+      shift_dNm = (s.sx - s.sy * 10000 / factor_e4) / n;
+    }
     if (factor_e4 < adapt_detail::kLaunchFactorMin_e4 ||
         factor_e4 > adapt_detail::kLaunchFactorMax_e4) {
       return false;
     }
-    // Kiss shift in model torque: mean(x) - mean(y) / f, 0.1 Nm.
-    const std::int64_t shift_dNm = (s.sx - s.sy * 10000 / factor_e4) / n;
-    Estimate& e = est_[k];
     constexpr Ratio kGain[adapt_detail::kGainLaunches] = {Lit<Ratio>(1.0), Lit<Ratio>(0.5),
                                                           Lit<Ratio>(1.0 / 3.0), Lit<Ratio>(0.25)};
     const Ratio gain =
@@ -257,6 +322,14 @@ class Adaptation {
                        FromScaled<Ratio, TenThousandthScale>(adapt_detail::kFrictionMax_e4));
     e.per_torque = Slope(k);
     if (e.launches < 255U) ++e.launches;
+    if (slope_ok) {  // the slope estimate moves by the same gain schedule, its own count
+      const std::int32_t divisor = e.slope_launches < adapt_detail::kGainLaunches
+                                       ? e.slope_launches + 1
+                                       : adapt_detail::kGainLaunches;
+      e.slope_e6 = Clamp<std::int32_t>(e.slope_e6 + (slope.slope_e6 - e.slope_e6) / divisor,
+                                       -adapt_detail::kSlopeMax_e6, adapt_detail::kSlopeMax_e6);
+      if (e.slope_launches < 255U) ++e.slope_launches;
+    }
     return true;
   }
 
@@ -267,6 +340,8 @@ class Adaptation {
   typename A::Speed last_drum_{};
   Torque previous_engine_torque_{};
   Torque delayed_engine_torque_{};
+  typename A::Speed previous_slip2_{};
+  typename A::Speed delayed_slip2_{};
   Torque previous_model_[2]{};
   Torque delayed_model_[2]{};
   bool previous_alone_[2] = {false, false};

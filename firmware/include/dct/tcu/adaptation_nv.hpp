@@ -6,8 +6,10 @@
 //   0   u32  magic 'DCTA' (0x41544344)
 //   4   u16  layout version (kAdaptationVersion)
 //   6   u16  payload bytes (kAdaptationPayloadBytes)
-//   8   per clutch 1, 2: i32 kiss pressure (Pa), i32 friction factor x 1e4, u8 launches adapted
-//   26  u32  CRC-32 (as the calibration block's) over every byte before it
+//   8   per clutch 1, 2 (14 bytes each): i32 kiss pressure (Pa), i32 friction factor x 1e4,
+//       u8 launches adapted, i32 mu-v slope x 1e6 (1/(rad/s)), u8 launches with a slope fit
+//   36  u32  CRC-32 (as the calibration block's) over every byte before it
+// Version 2 added the slope (the mu-v slope monitor); a version 1 record is not used.
 // A block that fails any check is not used: the calibration's values stand (adaptation from
 // scratch), which is always safe.
 
@@ -22,8 +24,9 @@
 namespace dct::tcu {
 
 inline constexpr std::uint32_t kAdaptationMagic = 0x41544344U;  // "DCTA" little-endian
-inline constexpr std::uint16_t kAdaptationVersion = 1;
-inline constexpr std::size_t kAdaptationPayloadBytes = 2 * 9;
+inline constexpr std::uint16_t kAdaptationVersion = 2;
+inline constexpr std::size_t kAdaptationClutchBytes = 14;
+inline constexpr std::size_t kAdaptationPayloadBytes = 2 * kAdaptationClutchBytes;
 inline constexpr std::size_t kAdaptationBlockBytes = 8 + kAdaptationPayloadBytes + 4;
 // Behind the calibration block, on a 32-byte boundary.
 inline constexpr std::size_t kAdaptationNvOffset = (kCalibrationBlockBytes + 31U) / 32U * 32U;
@@ -41,10 +44,12 @@ constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
   dct::bytes::PutU16(&out[4], kAdaptationVersion);
   dct::bytes::PutU16(&out[6], static_cast<std::uint16_t>(kAdaptationPayloadBytes));
   for (std::size_t k = 0; k < 2; ++k) {
-    const std::size_t at = 8 + 9 * k;
+    const std::size_t at = 8 + kAdaptationClutchBytes * k;
     dct::bytes::PutU32(&out[at], static_cast<std::uint32_t>(r[k].kiss_pressure_Pa));
     dct::bytes::PutU32(&out[at + 4], static_cast<std::uint32_t>(r[k].friction_e4));
     out[at + 8] = r[k].launches;
+    dct::bytes::PutU32(&out[at + 9], static_cast<std::uint32_t>(r[k].slope_e6));
+    out[at + 13] = r[k].slope_launches;
   }
   constexpr std::size_t kCrcAt = kAdaptationBlockBytes - 4;
   dct::bytes::PutU32(&out[kCrcAt], dct::bytes::Crc32Of(out, kCrcAt));
@@ -69,10 +74,12 @@ constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
     return AdaptationSource::kRejected;
   }
   for (std::size_t k = 0; k < 2; ++k) {
-    const std::size_t at = 8 + 9 * k;
+    const std::size_t at = 8 + kAdaptationClutchBytes * k;
     out[k].kiss_pressure_Pa = static_cast<std::int32_t>(dct::bytes::GetU32(&bytes[at]));
     out[k].friction_e4 = static_cast<std::int32_t>(dct::bytes::GetU32(&bytes[at + 4]));
     out[k].launches = bytes[at + 8];
+    out[k].slope_e6 = static_cast<std::int32_t>(dct::bytes::GetU32(&bytes[at + 9]));
+    out[k].slope_launches = bytes[at + 13];
   }
   return AdaptationSource::kStored;
 }

@@ -7,8 +7,8 @@
 // Bus: CAN FD, 11-bit identifiers, nominal 1 Mbit/s, data phase 2 Mbit/s. The four
 // vehicle-network messages (ENGINE_STATUS, VEHICLE_STATUS, TCU_ENGINE_REQUEST, TCU_STATUS) are
 // secured (MessageSpec::secured: 12-byte CAN FD frames with a SecOC authenticator); the two
-// 1 ms frames stand in for the TCU's wiring and stay classic (docs/can-bus.md). Worst-case load is computed in
-// docs/can-bus.md (and checked by a test) from the cycles and lengths below.
+// 1 ms frames stand in for the TCU's wiring and stay classic (docs/can-bus.md). Worst-case load is
+// computed in docs/can-bus.md (and checked by a test) from the cycles and lengths below.
 //
 // Encodings shared by several signals (all little-endian):
 //   shaft speed   14 bit, 0.05 rad/s, offset -100 rad/s  -> -100 .. 719.15 rad/s
@@ -22,6 +22,10 @@
 #include "dct/can/values.hpp"
 
 namespace dct::can {
+
+// The catalogue is laid out by hand as a table (a signal or a message per row, in DBC order):
+// clang-format would put every positional field of a MessageSpec on a line of its own.
+// clang-format off
 
 namespace detail {
 inline constexpr double kSpeedScale_rad_s = 0.05;
@@ -285,5 +289,7 @@ constexpr const MessageSpec* FindMessage(std::uint32_t id) {
   }
   return nullptr;
 }
+
+// clang-format on
 
 }  // namespace dct::can

@@ -3,6 +3,8 @@
 // of junk python-can would reject, plus frames this classic 11-bit bus does not carry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -95,6 +97,31 @@ TEST(UdpWire, CanFdFrameIsByteIdenticalToPythonCan) {
   EXPECT_TRUE(back.frame.fd);
   EXPECT_EQ(back.frame.dlc, 12);
   EXPECT_EQ(back.frame.data[11], 0xAB);
+}
+
+// python's msgpack writes a float timestamp as float64 even when it is integral; msgpack-cxx's
+// pack_double would have written 0.0 as the integer 0 and, near 2^64, converted out of range
+// (the fuzz input tests/fuzz/corpus/udp_wire/timestamp_uint64_near_2_64).
+// /usr/bin/python3: pack_message(can.Message(timestamp=T, ...)) bytes 11..19 for T below.
+TEST(UdpWire, IntegralTimestampsAreFloat64LikePythonCan) {
+  struct Case {
+    double timestamp_s;
+    std::array<std::uint8_t, 9> float64;
+  };
+  const Case cases[] = {
+      {0.0, {0xCB, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}},
+      {3.0, {0xCB, 0x40, 0x08, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}},
+      {18446744073709551360.0, {0xCB, 0x43, 0xF0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}},
+  };
+  for (const Case& c : cases) {
+    const EncodedDatagram d = EncodeDatagram(Frame(0x123, {0xDE, 0xAD, 0xBE, 0xEF}), c.timestamp_s);
+    std::vector<std::uint8_t> expected = kPythonCanGolden;
+    std::copy(c.float64.begin(), c.float64.end(), expected.begin() + 11);
+    EXPECT_EQ(std::vector<std::uint8_t>(d.bytes, d.bytes + d.size), expected) << c.timestamp_s;
+    const DecodedDatagram back = DecodeDatagram({d.bytes, d.size});
+    ASSERT_EQ(back.error, WireError::kNone);
+    EXPECT_EQ(back.timestamp_s, c.timestamp_s);
+  }
 }
 
 TEST(UdpWire, CanFdLengthsCarriedAndRefused) {

@@ -41,6 +41,22 @@ class FixedStream {
   EncodedDatagram& out_;
 };
 
+// python's msgpack writes every float as float64 (0xCB + 8 big-endian bytes). msgpack-cxx's
+// pack_double would write an integral value (0.0, 3.0) as an integer, and for values near 2^64
+// converts out of uint64_t's range (undefined behaviour, found by fuzz_udp_wire), so the
+// float64 is written here.
+void PackFloat64(FixedStream& stream, double value) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  char buf[9];
+  buf[0] = static_cast<char>(0xCBU);
+  for (int i = 0; i < 8; ++i) {
+    buf[1 + i] =
+        static_cast<char>(static_cast<std::uint8_t>(bits >> (56U - 8U * static_cast<unsigned>(i))));
+  }
+  stream.write(buf, sizeof buf);
+}
+
 void PackKey(msgpack::packer<FixedStream>& pk, std::string_view key) {
   pk.pack_str(static_cast<std::uint32_t>(key.size()));
   pk.pack_str_body(key.data(), static_cast<std::uint32_t>(key.size()));
@@ -247,7 +263,7 @@ EncodedDatagram EncodeDatagram(const hal::CanFrame& frame, double timestamp_s) {
   const std::uint8_t dlc = frame.dlc <= limit ? frame.dlc : limit;
   pk.pack_map(kMapSize);
   PackKey(pk, kKeys[kTimestamp]);
-  pk.pack_double(timestamp_s);
+  PackFloat64(stream, timestamp_s);
   PackKey(pk, kKeys[kArbitrationId]);
   pk.pack_uint32(frame.id);
   PackKey(pk, kKeys[kIsExtendedId]);

@@ -35,6 +35,10 @@ if(DCT_ARM_GCC)
       CMAKE_GENERATOR Ninja
       CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/toolchain-arm-none-eabi.cmake
                  -DDCT_ARM_CPU=${cpu} -DCMAKE_BUILD_TYPE=MinSizeRel -DDCT_WERROR=${DCT_WERROR}
+                 # No compiler launcher, even one set in the environment: ccache (4.7) does not
+                 # store -fcallgraph-info's .ci files, so a cache hit would leave the stack
+                 # budget check (check_budgets.py) without its call graph.
+                 -DCMAKE_C_COMPILER_LAUNCHER= -DCMAKE_CXX_COMPILER_LAUNCHER=
       BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> -j 2
       BUILD_ALWAYS OFF
       INSTALL_COMMAND ""

@@ -1,11 +1,15 @@
 // docs/dct.dbc in Debian's canmatrix: `canconvert` turns it into other formats without error,
 // and canmatrix reads back every message and signal, from the DBC and from the converted
-// .sym, with the catalogue's start bit, length, factor, offset, range, unit and cycle.
+// .sym, with the catalogue's start bit, length, factor, offset, range, unit and cycle; and a
+// candump log read with python-can decodes, through the DBC, to the physical values the
+// catalogue's codec gives (offsets and signed signals included).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -14,6 +18,9 @@
 #include "dct/can/bench_messages.hpp"
 #include "dct/can/diagnostic_messages.hpp"
 #include "dct/can/messages.hpp"
+#include "dct/can/signal_codec.hpp"
+#include "dct/can/signal_physical.hpp"
+#include "dct/hal_host/candump_log.hpp"
 #include "support/child_process.hpp"
 
 namespace dct::can {
@@ -135,6 +142,74 @@ TEST_F(Canmatrix, ReadsEveryMessageAndSignalOfTheDbc) {
       << dump;
   CheckDump(dump, "dct.dbc", true, kAllMessages);
   CheckDump(dump, "dct.dbc", true, diag::kAllMessages);
+}
+
+// One line "P index id signal physical" per decoded signal of every frame of a candump log.
+const char* kDecodeScript = R"(
+import sys, can, canmatrix.formats
+db = canmatrix.formats.loadp_flat(sys.argv[1])
+for i, m in enumerate(can.CanutilsLogReader(sys.argv[2])):
+    f = db.frame_by_id(canmatrix.ArbitrationId(m.arbitration_id))
+    for name, s in f.decode(bytes(m.data)).items():
+        print("P", i, m.arbitration_id, name, repr(float(s.phys_value)))
+)";
+
+// Every catalogue message three times, every signal at its raw minimum, maximum and middle,
+// written as candump writes it (FD for the secured ones) and decoded by python-can and
+// canmatrix from docs/dct.dbc: each signal's physical value is the codec's, so a tool user
+// reads e.g. TCU_MU_SLOPE's negative slopes (offset -0.01024) as the firmware sends them.
+TEST_F(Canmatrix, PythonCanDecodesACandumpLogToTheCodecsPhysicalValues) {
+  std::string out;
+  if (test::RunProcess({"/usr/bin/python3", "-c", "import can"}, out, kToolTimeout) != 0) {
+    GTEST_SKIP() << "python3-can missing: " << out;
+  }
+  const std::string log =
+      testing::TempDir() + "/dct_canmatrix_decode_" + std::to_string(getpid()) + ".log";
+  std::map<std::string, double> expected;  // "index signal" -> physical value
+  {
+    std::ofstream file(log);
+    ASSERT_TRUE(file) << log;
+    int index = 0;
+    for (const MessageSpec* m : kAllMessages) {
+      for (int pattern = 0; pattern < 3; ++pattern, ++index) {
+        hal::CanFrame f{};
+        f.id = m->id;
+        f.fd = m->secured;
+        f.dlc = FrameLength(*m);
+        for (std::size_t i = 0; i < m->signal_count; ++i) {
+          const SignalSpec& s = *m->signals[i];
+          const std::int64_t lo = RawMinimum(s);
+          const std::int64_t hi = RawMaximum(s);
+          const std::int64_t raw = pattern == 0 ? lo : pattern == 1 ? hi : lo + (hi - lo) / 2;
+          InsertRaw(f.data, s, static_cast<std::uint32_t>(raw));
+          expected[std::to_string(index) + " " + s.name] =
+              ToPhysical<double>(ExtractRawSigned(f.data, s), s);
+        }
+        file << hal_host::FormatCandumpLine(1000000ULL + 1000ULL * static_cast<unsigned>(index),
+                                            "vcan0", f)
+             << "\n";
+      }
+    }
+  }
+  ASSERT_EQ(
+      test::RunProcess({"/usr/bin/python3", "-c", kDecodeScript, kDbc, log}, out, kToolTimeout), 0)
+      << out;
+  std::remove(log.c_str());
+  std::istringstream in(out);
+  std::string line;
+  std::size_t matched = 0;
+  while (std::getline(in, line)) {
+    std::istringstream w(line);
+    std::string kind, index, id, name;
+    double physical = 0;
+    if (!(w >> kind >> index >> id >> name >> physical) || kind != "P") continue;
+    const auto it = expected.find(index + " " + name);
+    if (it == expected.end()) continue;  // a signal only the DBC has (SecOC freshness, MAC)
+    ++matched;
+    EXPECT_NEAR(physical, it->second, 1e-9 * (1 + std::fabs(it->second)))
+        << "frame " << index << " (id " << id << ") " << name;
+  }
+  EXPECT_EQ(matched, expected.size()) << out;
 }
 
 TEST_F(Canmatrix, ReadsEveryFrameOfTheBenchDbc) {

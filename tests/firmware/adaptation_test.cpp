@@ -353,6 +353,56 @@ TYPED_TEST(AdaptationTest, AdaptationFrameReportsTheEstimatesEvery100ms) {
   EXPECT_EQ(frames, 3);
 }
 
+// TCU_MU_SLOPE: every 100 ms on the run with period % 100 == 37, E2E-protected, carrying the
+// stored slope estimates (1e-5 /(rad/s)), judder-prone and the launches fitted (saturating at
+// 7 on the bus).
+TYPED_TEST(AdaptationTest, MuSlopeFrameReportsTheMonitorEvery100ms) {
+  MemoryBoard board;
+  StoreCalibration(board);
+  ClutchAdaptationRecord r[2];
+  r[0] = {190000, 8900, 3, -1270, 2};
+  r[1] = {200000, 10000, 0, 700, 9};
+  std::uint8_t bytes[kAdaptationBlockBytes] = {};
+  SerialiseAdaptation(r, bytes);
+  ASSERT_TRUE(hal::IsOk(board.nv.Write(kAdaptationNvOffset, bytes, sizeof bytes)));
+  Application<MemoryBoard, TypeParam> app{board};
+  ASSERT_TRUE(hal::IsOk(app.Init()));
+  ASSERT_EQ(app.adaptation_source(), AdaptationSource::kStored);
+  test::FrameFactory make{test::Frames::kSecured};
+  const test::SensorValues v;
+  can::E2eReceiver rx;
+  int frames = 0;
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    ASSERT_TRUE(hal::IsOk(board.can.Deliver(make.Fast(v))));
+    if (k % 10 == 8) {
+      ASSERT_TRUE(hal::IsOk(board.can.Deliver(make.Engine(v))));
+    }
+    if (k % 10 == 4) {
+      ASSERT_TRUE(hal::IsOk(board.can.Deliver(make.Vehicle(v))));
+    }
+    board.tick.Set(k * 1000);
+    app.Poll();
+    hal::CanFrame f;
+    while (hal::IsOk(board.can.TakeSent(f))) {
+      if (f.id != can::kTcuMuSlope.id) continue;
+      ++frames;
+      EXPECT_EQ(k % kMuSlopeFrameDivider, kMuSlopeFramePhase) << k;
+      EXPECT_FALSE(f.fd);
+      ASSERT_EQ(f.dlc, can::kTcuMuSlope.dlc);
+      EXPECT_TRUE(can::E2eStatusIsUsable(rx.Check(can::kTcuMuSlope, f))) << k;
+      namespace m = can::tcu_mu_slope;
+      EXPECT_NEAR(can::DecodePhysical<double>(f.data, m::kClutch1MuSlope), -0.00127, 1e-12);
+      EXPECT_EQ(can::ExtractRaw(f.data, m::kClutch1JudderProne), 1U);
+      EXPECT_EQ(can::ExtractRaw(f.data, m::kClutch1SlopeLaunches), 2U);
+      EXPECT_NEAR(can::DecodePhysical<double>(f.data, m::kClutch2MuSlope), 0.0007, 1e-12);
+      EXPECT_EQ(can::ExtractRaw(f.data, m::kClutch2JudderProne), 0U);    // a rising friction
+      EXPECT_EQ(can::ExtractRaw(f.data, m::kClutch2SlopeLaunches), 7U);  // 9, saturated
+    }
+  }
+  EXPECT_FALSE(app.fault_latched()) << static_cast<int>(app.diagnostic());
+  EXPECT_EQ(frames, 3);
+}
+
 // The image a flashing tool (and the SIL) writes in one piece: calibration, adaptation record
 // and key store, each where Init looks for it.
 TYPED_TEST(AdaptationTest, AComposedNvImageIsWhatInitReads) {

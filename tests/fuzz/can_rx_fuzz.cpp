@@ -108,8 +108,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       {kTcuKey, dct::can::kTcuEngineRequest.e2e_data_id},
       {kTcuKey, dct::can::kTcuStatus.e2e_data_id},
       {kTcuKey, 0},   // TCU_ADAPTATION: not secured
+      {kTcuKey, 0},   // TCU_MU_SLOPE: not secured
       {kTcuKey, 0}};  // TCU_CLUTCH_THERMAL: not secured
-  static_assert(dct::can::kMessageCount == 9,
+  static_assert(dct::can::kMessageCount == 10,
                 "one authenticator per message, in kAllMessages order");
   std::uint64_t now_us = 0;
   float_rx.Reset(now_us);
@@ -121,7 +122,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t length = in.Byte();
     now_us += std::uint64_t{in.Byte()} * 250U;
     dct::hal::CanFrame frame;
-    const std::size_t index = selector % (dct::can::kMessageCount + 2U);  // 2 of 11: any id
+    const std::size_t index = selector % (dct::can::kMessageCount + 2U);  // 2 of 12: any id
     const dct::can::MessageSpec* spec =
         index < dct::can::kMessageCount ? dct::can::kAllMessages[index] : nullptr;
     frame.id = spec != nullptr ? spec->id : (in.U16() & dct::hal::kCanStandardIdMax);
@@ -161,6 +162,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                      std::isfinite(adaptation.friction_factor[k]) &&
                      adaptation.adapted_launches[k] <= 7U);
       DCT_FUZZ_CHECK(std::isfinite(bridge.tcu_thermal().temperature_C[k]));
+      DCT_FUZZ_CHECK(std::isfinite(bridge.tcu_mu_slope().mu_slope_per_rad_s[k]) &&
+                     bridge.tcu_mu_slope().slope_launches[k] <= 7U);
     }
     DCT_FUZZ_CHECK(std::isfinite(bridge.tcu_thermal().launch_derating));
     dct::plant::PlantInputs actuators;

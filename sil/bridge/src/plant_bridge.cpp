@@ -173,6 +173,7 @@ TcuFrameResult PlantBridge::ApplyTcuFrame(const hal::CanFrame& frame, std::uint6
   }
   if (frame.id == can::kTcuAdaptation.id) return Count(ApplyAdaptation(frame));
   if (frame.id == can::kTcuClutchThermal.id) return Count(ApplyThermal(frame));
+  if (frame.id == can::kTcuMuSlope.id) return Count(ApplyMuSlope(frame));
   return Count(TcuFrameResult::kUnknownId);
 }
 
@@ -245,6 +246,22 @@ TcuFrameResult PlantBridge::ApplyAdaptation(const hal::CanFrame& frame) {
       static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kClutch1AdaptedLaunches));
   adaptation_.adapted_launches[1] =
       static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kClutch2AdaptedLaunches));
+  return r;
+}
+
+TcuFrameResult PlantBridge::ApplyMuSlope(const hal::CanFrame& frame) {
+  const TcuFrameResult r = CheckFrame(can::kTcuMuSlope, frame, mu_slope_receiver_);
+  if (r != TcuFrameResult::kApplied) return r;
+  namespace m = can::tcu_mu_slope;
+  mu_slope_.received = true;
+  mu_slope_.mu_slope_per_rad_s[0] = can::DecodePhysical<double>(frame.data, m::kClutch1MuSlope);
+  mu_slope_.mu_slope_per_rad_s[1] = can::DecodePhysical<double>(frame.data, m::kClutch2MuSlope);
+  mu_slope_.judder_prone[0] = can::ExtractRaw(frame.data, m::kClutch1JudderProne) != 0U;
+  mu_slope_.judder_prone[1] = can::ExtractRaw(frame.data, m::kClutch2JudderProne) != 0U;
+  mu_slope_.slope_launches[0] =
+      static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kClutch1SlopeLaunches));
+  mu_slope_.slope_launches[1] =
+      static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kClutch2SlopeLaunches));
   return r;
 }
 

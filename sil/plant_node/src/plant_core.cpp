@@ -172,6 +172,15 @@ nlohmann::json PlantCore::Summary() const {
           {"launches", a.adapted_launches[k]}};
     }
   }
+  const TcuMuSlopeView& ms = bridge_.tcu_mu_slope();
+  if (ms.received) {  // the last TCU_MU_SLOPE the plant received, as the bus carries it
+    for (int k = 0; k < 2; ++k) {
+      summary["tcu_mu_slope"]["clutch" + std::to_string(k + 1)] = {
+          {"mu_slope_per_rad_s", ms.mu_slope_per_rad_s[k]},
+          {"judder_prone", ms.judder_prone[k]},
+          {"slope_launches", ms.slope_launches[k]}};
+    }
+  }
   const TcuThermalView& th = bridge_.tcu_thermal();
   if (th.received) {  // the last TCU_CLUTCH_THERMAL the plant received
     summary["tcu_thermal"] = {{"clutch1_temperature_C", th.temperature_C[0]},

@@ -58,4 +58,53 @@ template <class A>
   return f;
 }
 
+// TCU_MU_SLOPE (docs/controller.md, "Mu-v slope monitor"): per clutch the slope estimate
+// (1e-5 /(rad/s), the estimate's 1e-6 truncated), judder-prone and the launches fitted
+// (saturating at 7). Every 100 ms on period % 100 == kMuSlopeFramePhase, slot 7 as
+// TCU_ADAPTATION (57) and TCU_CLUTCH_THERMAL (77).
+inline constexpr std::uint32_t kMuSlopeFrameDivider =
+    std::uint32_t{can::kTcuMuSlope.cycle_ms} / can::kPtClutchFast.cycle_ms;
+inline constexpr std::uint32_t kMuSlopeFramePhase = 37;
+static_assert(kMuSlopeFramePhase < kMuSlopeFrameDivider, "a phase inside the cycle");
+
+namespace adapt_frame_detail {
+template <const can::SignalSpec& kSlope, const can::SignalSpec& kProne,
+          const can::SignalSpec& kLaunches, class A>
+constexpr void PutSlope(std::uint64_t& word, const Adaptation<A>& a, int k) {
+  constexpr std::uint32_t kLaunchesMax = (1U << kLaunches.length_bits) - 1U;
+  constexpr std::int32_t kPerRaw = 10;       // 1e-6 estimate units per 1e-5 on the bus
+  constexpr std::int32_t kOffsetRaw = 1024;  // the signal's offset, -0.01024 /(rad/s)
+  // The two constants are the catalogue's scale and offset, and the estimate's bound
+  // (+-kSlopeMax_e6) fits the signal's raw range, so the raw value never wraps.
+  static_assert(kSlope.scale * 1e6 > kPerRaw - 1e-9 && kSlope.scale * 1e6 < kPerRaw + 1e-9,
+                "kPerRaw is the signal's scale in 1e-6 units");
+  static_assert(-kSlope.offset * 1e6 > kOffsetRaw * kPerRaw - 1e-6 &&
+                    -kSlope.offset * 1e6 < kOffsetRaw * kPerRaw + 1e-6,
+                "kOffsetRaw is the signal's offset in raw units");
+  static_assert(kOffsetRaw - adapt_detail::kSlopeMax_e6 / kPerRaw >= 0 &&
+                    kOffsetRaw + adapt_detail::kSlopeMax_e6 / kPerRaw < (1 << kSlope.length_bits),
+                "the bounded estimate fits the signal");
+  PutRaw<kSlope>(word, static_cast<std::uint32_t>(a.mu_slope_e6(k) / kPerRaw + kOffsetRaw));
+  PutRaw<kProne>(word, a.judder_prone(k) ? 1U : 0U);
+  const std::uint32_t launches = a.slope_launches(k);
+  PutRaw<kLaunches>(word, launches > kLaunchesMax ? kLaunchesMax : launches);
+}
+}  // namespace adapt_frame_detail
+
+template <class A>
+[[nodiscard]] constexpr hal::CanFrame PackMuSlope(const Adaptation<A>& a, can::E2eSender& sender) {
+  namespace s = can::tcu_mu_slope;
+  hal::CanFrame f;
+  f.id = can::kTcuMuSlope.id;
+  f.dlc = can::kTcuMuSlope.dlc;
+  std::uint64_t word = 0;
+  adapt_frame_detail::PutSlope<s::kClutch1MuSlope, s::kClutch1JudderProne,
+                               s::kClutch1SlopeLaunches>(word, a, 0);
+  adapt_frame_detail::PutSlope<s::kClutch2MuSlope, s::kClutch2JudderProne,
+                               s::kClutch2SlopeLaunches>(word, a, 1);
+  can::StorePayload(word, f.data);
+  sender.Protect(can::kTcuMuSlope, f);
+  return f;
+}
+
 }  // namespace dct::tcu

@@ -204,6 +204,7 @@ class Application {
   can::E2eSender engine_request_tx_{};
   can::E2eSender status_tx_{};
   can::E2eSender adaptation_tx_{};
+  can::E2eSender mu_slope_tx_{};
   Thermal<A> thermal_{};
   can::E2eSender thermal_tx_{};
   // SecOC: the keys (TCU's own to send, ECM's and ESP's to check), one receiver per secured
@@ -448,6 +449,7 @@ void Application<Board, Arith>::Restart() {
   engine_request_tx_ = can::E2eSender{};
   status_tx_ = can::E2eSender{};
   adaptation_tx_ = can::E2eSender{};
+  mu_slope_tx_ = can::E2eSender{};
   thermal_tx_ = can::E2eSender{};
   request_due_ = status_due_ = false;
   for (std::uint8_t i = 0; i < kSecuredRxCount; ++i) {
@@ -526,6 +528,14 @@ void Application<Board, Arith>::Poll() {
   if (window_slot == kAdaptationFramePhase % kStrategyDivider &&
       period % kAdaptationFrameDivider == kAdaptationFramePhase) {
     hal::CanFrame f = PackAdaptation<A>(adapt_, adaptation_tx_);
+    if (!hal::IsOk(board_.can.Send(f))) ++send_failures_;
+  }
+  // TCU_MU_SLOPE likewise, on period % 100 == 37 (the same slot, another run).
+  static_assert(kMuSlopeFramePhase % kStrategyDivider == kAdaptationFramePhase % kStrategyDivider,
+                "slot 7 as TCU_ADAPTATION");
+  if (window_slot == kMuSlopeFramePhase % kStrategyDivider &&
+      period % kMuSlopeFrameDivider == kMuSlopeFramePhase) {
+    hal::CanFrame f = PackMuSlope<A>(adapt_, mu_slope_tx_);
     if (!hal::IsOk(board_.can.Send(f))) ++send_failures_;
   }
   // Thermal derating (thermal.hpp) in ready, and TCU_CLUTCH_THERMAL every 100 ms, both on

@@ -276,10 +276,42 @@ inline constexpr MessageSpec kTcuClutchThermal{
     tcu_clutch_thermal::kSignals, sizeof(tcu_clutch_thermal::kSignals) / sizeof(void*),
     "Clutch temperatures as the TCU sees them, derated clutches, launch derating factor"};
 
+// 0x3B4 TCU_MU_SLOPE, 100 ms: the mu-v slope monitor (docs/controller.md, "Mu-v slope
+// monitor"): per clutch the estimated relative slope of the friction against slip speed
+// (1e-5 /(rad/s), offset -0.01024; negative: the friction falls with slip), whether the TCU
+// treats the clutch as judder-prone, and the launches whose slope was fitted (its confidence,
+// saturating at 7). For the bench and service tools, as TCU_ADAPTATION: classic and
+// E2E-protected, not SecOC-secured.
+namespace tcu_mu_slope {
+inline constexpr SignalSpec kCrc = detail::Crc();
+inline constexpr SignalSpec kCounter = detail::Counter();
+inline constexpr SignalSpec kClutch1MuSlope{"Clutch1MuSlope", 12, 11, false, 1e-5, -0.01024,
+                                            -0.01024, 0.01023, "s/rad"};
+inline constexpr SignalSpec kClutch1JudderProne =
+    Enumerated({"Clutch1JudderProne", 23, 1, false, 1, 0, 0, 1, ""}, kJudderProneValues);
+inline constexpr SignalSpec kClutch1SlopeLaunches{"Clutch1SlopeLaunches", 24, 3, false, 1, 0, 0,
+                                                  7, ""};
+inline constexpr SignalSpec kClutch2MuSlope{"Clutch2MuSlope", 27, 11, false, 1e-5, -0.01024,
+                                            -0.01024, 0.01023, "s/rad"};
+inline constexpr SignalSpec kClutch2JudderProne =
+    Enumerated({"Clutch2JudderProne", 38, 1, false, 1, 0, 0, 1, ""}, kJudderProneValues);
+inline constexpr SignalSpec kClutch2SlopeLaunches{"Clutch2SlopeLaunches", 39, 3, false, 1, 0, 0,
+                                                  7, ""};
+inline constexpr const SignalSpec* kSignals[] = {
+    &kCrc,           &kCounter,
+    &kClutch1MuSlope, &kClutch1JudderProne, &kClutch1SlopeLaunches,
+    &kClutch2MuSlope, &kClutch2JudderProne, &kClutch2SlopeLaunches};
+}  // namespace tcu_mu_slope
+inline constexpr MessageSpec kTcuMuSlope{
+    "TCU_MU_SLOPE", 0x3B4, 6, 100, 500, Node::kTcu, Node::kTester, true, 0x03B4,
+    tcu_mu_slope::kSignals, sizeof(tcu_mu_slope::kSignals) / sizeof(void*),
+    "Mu-v slope estimate, judder-prone flag and launches fitted (confidence) per clutch"};
+
 // Every message, for iteration (DBC generation, bus-load computation, id lookup).
 inline constexpr const MessageSpec* kAllMessages[] = {
     &kPtClutchFast,   &kEngineStatus,     &kVehicleStatus,   &kPtClutchThermal,
-    &kTcuSolenoidCmd, &kTcuEngineRequest, &kTcuStatus,     &kTcuAdaptation, &kTcuClutchThermal};
+    &kTcuSolenoidCmd, &kTcuEngineRequest, &kTcuStatus,     &kTcuAdaptation, &kTcuMuSlope,
+    &kTcuClutchThermal};
 inline constexpr std::size_t kMessageCount = sizeof(kAllMessages) / sizeof(kAllMessages[0]);
 
 // Null when the id is not in the catalogue.

@@ -178,6 +178,7 @@ inline constexpr ValueName kActiveValues[] = {{0, "INACTIVE"}, {1, "ACTIVE"}};
 inline constexpr ValueName kFaultLatchedValues[] = {{0, "NO_FAULT"}, {1, "FAULT_LATCHED"}};
 inline constexpr ValueName kDeratedValues[] = {{0, "NOT_DERATED"}, {1, "DERATED"}};
 inline constexpr ValueName kValidValues[] = {{0, "INVALID"}, {1, "VALID"}};
+inline constexpr ValueName kJudderProneValues[] = {{0, "NOT_JUDDER_PRONE"}, {1, "JUDDER_PRONE"}};
 
 // The name of a raw value in a signal's table, or null when it has none.
 [[nodiscard]] constexpr const char* ValueNameOf(const SignalSpec& s, std::uint32_t raw) {

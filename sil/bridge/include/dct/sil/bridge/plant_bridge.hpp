@@ -45,6 +45,14 @@ struct TcuAdaptationView {
   std::uint8_t adapted_launches[2] = {0, 0};
 };
 
+// What the TCU last reported in TCU_MU_SLOPE (metrics.json tcu_mu_slope), per clutch.
+struct TcuMuSlopeView {
+  bool received = false;
+  double mu_slope_per_rad_s[2] = {0.0, 0.0};
+  bool judder_prone[2] = {false, false};
+  std::uint8_t slope_launches[2] = {0, 0};
+};
+
 // What the TCU last reported in TCU_CLUTCH_THERMAL (metrics.json tcu_thermal).
 struct TcuThermalView {
   bool received = false;
@@ -126,6 +134,7 @@ class PlantBridge {
   [[nodiscard]] const TcuStatusView& tcu_status() const { return status_; }
   [[nodiscard]] const TcuAdaptationView& tcu_adaptation() const { return adaptation_; }
   [[nodiscard]] const TcuThermalView& tcu_thermal() const { return thermal_; }
+  [[nodiscard]] const TcuMuSlopeView& tcu_mu_slope() const { return mu_slope_; }
   // The torque intervention in force at the last UpdateActuators (none once the request
   // timed out).
   [[nodiscard]] const EngineTorqueRequestView& engine_torque_request() const {
@@ -145,6 +154,7 @@ class PlantBridge {
   TcuFrameResult ApplyStatus(const hal::CanFrame& frame);
   TcuFrameResult ApplyAdaptation(const hal::CanFrame& frame);
   TcuFrameResult ApplyThermal(const hal::CanFrame& frame);
+  TcuFrameResult ApplyMuSlope(const hal::CanFrame& frame);
   TcuFrameResult Count(TcuFrameResult r);
 
   crypto::Cmac tcu_key_;
@@ -163,6 +173,7 @@ class PlantBridge {
   can::E2eReceiver status_receiver_;
   can::E2eReceiver adaptation_receiver_;
   can::E2eReceiver thermal_receiver_;
+  can::E2eReceiver mu_slope_receiver_;
 
   Command solenoid_;
   double solenoid1_current_A_ = 0.0;
@@ -175,6 +186,7 @@ class PlantBridge {
   TcuStatusView status_;
   TcuAdaptationView adaptation_;
   TcuThermalView thermal_;
+  TcuMuSlopeView mu_slope_;
   BridgeCounters counters_;
 };
 

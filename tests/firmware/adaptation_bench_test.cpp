@@ -146,7 +146,9 @@ INSTANTIATE_TEST_SUITE_P(Off20Percent, FrictionAdaptation,
 // stick-slip transition on clutch 1 (the campaign's criterion, docs/campaign.md) and a peak
 // jerk within issue 11's judder bound (30 m/s^3). Without the monitor's reaction (the
 // launch-mean friction line) launch 2 had a peak jerk of 43 m/s^3 on judder_50_flat_one and
-// 29 stick-slip transitions on the -4e-4 s/rad plant.
+// 29 stick-slip transitions on the -4e-4 s/rad plant. The -4e-4 plant at 30 % pedal too: the
+// judder campaign's case that failed before the slip torque cap's balance bound (its first
+// launch's slope fit was refused, docs/controller.md, "Mu-v slope monitor").
 struct JudderCase {
   const char* name;
   const char* scenario;
@@ -197,6 +199,10 @@ INSTANTIATE_TEST_SUITE_P(
         JudderCase{"slope_minus4e4_50_flat_one_float", "launch_50_flat_one.toml", -4e-4,
                    Arithmetic::kFloat},
         JudderCase{"slope_minus4e4_50_flat_one_fixed", "launch_50_flat_one.toml", -4e-4,
+                   Arithmetic::kFixed},
+        JudderCase{"slope_minus4e4_30_flat_one_float", "launch_30_flat_one.toml", -4e-4,
+                   Arithmetic::kFloat},
+        JudderCase{"slope_minus4e4_30_flat_one_fixed", "launch_30_flat_one.toml", -4e-4,
                    Arithmetic::kFixed}),
     [](const ::testing::TestParamInfo<JudderCase>& c) { return std::string(c.param.name); });
 

@@ -30,10 +30,11 @@ target_link_libraries(dct_sil_core PUBLIC dct_catalogue dct_hal_host dct_plant_p
 target_compile_features(dct_sil_core PUBLIC cxx_std_20)
 dct_set_warnings(dct_sil_core)
 
-# The host Board the firmware runs on in the TCU process (needs only the HAL interfaces).
-add_library(dct_sil_board STATIC board/src/sil_board.cpp)
+# The host Board the firmware runs on in the TCU process (the HAL interfaces), and the I/O
+# adapter that authenticates the wiring stand-ins at the SIL's boundary (dct_secoc).
+add_library(dct_sil_board STATIC board/src/sil_board.cpp board/src/stand_in_secoc.cpp)
 target_include_directories(dct_sil_board PUBLIC board/include)
-target_link_libraries(dct_sil_board PUBLIC dct_hal dct_catalogue)
+target_link_libraries(dct_sil_board PUBLIC dct_hal dct_catalogue dct_secoc)
 target_compile_features(dct_sil_board PUBLIC cxx_std_20)
 dct_set_warnings(dct_sil_board)
 

@@ -60,7 +60,8 @@ std::optional<secoc::KeyFile> LoadKeysOrReport(const std::string& program,
     std::fprintf(stderr, "%s: --key-file %s\n", program.c_str(), error.c_str());
     return std::nullopt;
   }
-  if (!HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp}, error)) {
+  if (!HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp, can::Node::kDctIo},
+                  error)) {
     std::fprintf(stderr, "%s: --key-file %s: no key for %s\n", program.c_str(), path.c_str(),
                  error.c_str());
     return std::nullopt;

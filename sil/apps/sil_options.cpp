@@ -164,7 +164,9 @@ PlanOrExit MakePlan(SilOptions o, bool bus_given) {
   SilPlan plan{o, *scenario, *params, *faults, cal.block, "", false, {}, {}, o.key_file};
   if (!o.key_file.empty()) {
     const auto keys = ReadKeyFile(o.key_file, error);
-    if (!keys || !HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp}, error)) {
+    if (!keys ||
+        !HasKeysFor(*keys, {can::Node::kTcu, can::Node::kEcm, can::Node::kEsp, can::Node::kDctIo},
+                    error)) {
       std::fprintf(stderr, "%s: --key-file %s\n", kProgram,
                    keys ? (o.key_file + ": no key for " + error).c_str() : error.c_str());
       return Fail(kExitUsage);

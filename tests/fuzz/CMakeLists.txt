@@ -29,7 +29,7 @@ endfunction()
 
 dct_add_fuzz_target(udp_wire LIBS dct_hal_host)
 dct_add_fuzz_target(candump_line LIBS dct_hal_host)
-dct_add_fuzz_target(can_rx LIBS dct_firmware_float dct_firmware_fixed dct_sil_bridge)
+dct_add_fuzz_target(can_rx LIBS dct_firmware_float dct_firmware_fixed dct_sil_bridge dct_sil_board)
 dct_add_fuzz_target(secoc_verify LIBS dct_secoc)
 dct_add_fuzz_target(secoc_key_file LIBS dct_secoc)
 dct_add_fuzz_target(scenario_toml LIBS dct_sil_core dct_plant dct_sil_tcu_node)

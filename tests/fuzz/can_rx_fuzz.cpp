@@ -1,12 +1,16 @@
 // Fuzz target: catalogue decode and E2E checks on a stream of received frames, on both sides
 // of the bus: the firmware's RxMonitor (length, E2E CRC / counter, range, decode into
-// SensorInputs), in the float and the fixed-point build, and the plant's PlantBridge
-// (TCU commands and reports). Each 4-byte record header chooses a message (or any id), flags and a
-// time step, then the payload follows. Flags can seal the frame with a correct E2E counter and CRC,
-// so the decode behind the CRC is reached as often as the CRC check itself.
-// Properties: both arithmetics give every frame the same verdict and latch the same first
+// SensorInputs), in the float and the fixed-point build, the TCU process's I/O adapter for the
+// wiring stand-ins (sil::StandInSecOc::Open: PT_CLUTCH_FAST / PT_CLUTCH_THERMAL's MAC and
+// freshness, then the opened classic frame into both monitors, as the SIL board gets it) and
+// the plant's PlantBridge (TCU commands and reports). Each 4-byte record header chooses a message
+// (or any id), flags and a time step, then the payload follows. Flags can seal the frame with a
+// correct E2E counter and CRC, so the decode behind the CRC is reached as often as the CRC check
+// itself. Properties: both arithmetics give every frame the same verdict and latch the same first
 // fault; every accepted value is finite and the two builds decode it to the same number; the
-// plant's actuator inputs stay finite.
+// plant's actuator inputs stay finite; the adapter passes a stand-in frame only as the classic
+// frame of its message and counts every frame it drops, and accepts no more frames of a
+// stand-in than its sender sealed.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -16,6 +20,7 @@
 #include "dct/can/messages.hpp"
 #include "dct/crypto/cmac.hpp"
 #include "dct/secoc/secured_frame.hpp"
+#include "dct/sil/board/stand_in_secoc.hpp"
 #include "dct/sil/bridge/plant_bridge.hpp"
 #include "dct/tcu/arithmetic.hpp"
 #include "dct/tcu/rx_monitor.hpp"
@@ -69,7 +74,7 @@ dct::secoc::KeyFile FuzzKeys() {
   std::mt19937 rng(13);
   dct::secoc::KeyFile keys;
   for (const dct::can::Node node :
-       {dct::can::Node::kTcu, dct::can::Node::kEcm, dct::can::Node::kEsp}) {
+       {dct::can::Node::kTcu, dct::can::Node::kEcm, dct::can::Node::kEsp, dct::can::Node::kDctIo}) {
     dct::secoc::NodeKey& k = keys.keys[keys.count++];
     k.node = node;
     for (std::uint8_t& b : k.key) b = static_cast<std::uint8_t>(rng() | 1U);
@@ -99,12 +104,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const dct::crypto::Cmac kTcuKey(*kKeys.Find(dct::can::Node::kTcu));
   static const dct::crypto::Cmac kEcmKey(*kKeys.Find(dct::can::Node::kEcm));
   static const dct::crypto::Cmac kEspKey(*kKeys.Find(dct::can::Node::kEsp));
+  static const dct::crypto::Cmac kIoKey(*kKeys.Find(dct::can::Node::kDctIo));
   dct::secoc::Transmitter authenticators[dct::can::kMessageCount] = {
-      {kTcuKey, 0},
+      {kIoKey, dct::can::kPtClutchFast.e2e_data_id},  // wiring stand-in, DCT_IO's key
       {kEcmKey, dct::can::kEngineStatus.e2e_data_id},
       {kEspKey, dct::can::kVehicleStatus.e2e_data_id},
-      {kTcuKey, 0},  // PT_CLUTCH_THERMAL: not secured
-      {kTcuKey, 0},
+      {kIoKey, dct::can::kPtClutchThermal.e2e_data_id},  // wiring stand-in
+      {kTcuKey, dct::can::kTcuSolenoidCmd.e2e_data_id},  // wiring stand-in, the TCU's key
       {kTcuKey, dct::can::kTcuEngineRequest.e2e_data_id},
       {kTcuKey, dct::can::kTcuStatus.e2e_data_id},
       {kTcuKey, 0},   // TCU_ADAPTATION: not secured
@@ -112,6 +118,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       {kTcuKey, 0}};  // TCU_CLUTCH_THERMAL: not secured
   static_assert(dct::can::kMessageCount == 10,
                 "one authenticator per message, in kAllMessages order");
+  dct::sil::StandInSecOc stand_ins;
+  DCT_FUZZ_CHECK(stand_ins.SetKeys(kKeys));
+  std::uint64_t sealed_fast = 0;
+  std::uint64_t sealed_thermal = 0;
   std::uint64_t now_us = 0;
   float_rx.Reset(now_us);
   fixed_rx.Reset(now_us);
@@ -138,9 +148,28 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (spec != nullptr && spec->has_e2e && (flags & kSealCrc) != 0) {
       frame.data[0] = dct::can::E2eCrc(frame.data, spec->dlc, spec->e2e_data_id);
     }
-    if (spec != nullptr && spec->secured && (flags & kSecure) != 0) {
-      (void)dct::secoc::SecureFrame(authenticators[index], *spec, frame);  // refuses FD frames
+    if (spec != nullptr && spec->secured && (flags & kSecure) != 0 &&
+        dct::hal::IsOk(dct::secoc::SecureFrame(authenticators[index], *spec, frame))) {
+      sealed_fast += spec == &dct::can::kPtClutchFast ? 1U : 0U;
+      sealed_thermal += spec == &dct::can::kPtClutchThermal ? 1U : 0U;
     }
+
+    // The SIL's boundary for the stand-ins: what passes is the classic frame of its message.
+    const bool stand_in =
+        frame.id == dct::can::kPtClutchFast.id || frame.id == dct::can::kPtClutchThermal.id;
+    dct::hal::CanFrame opened = frame;
+    if (stand_in && stand_ins.Open(opened)) {
+      const dct::can::MessageSpec& m = *dct::can::FindMessage(opened.id);
+      DCT_FUZZ_CHECK(!opened.fd && opened.dlc == m.dlc);
+      DCT_FUZZ_CHECK(float_rx.Accept(opened, now_us) == fixed_rx.Accept(opened, now_us));
+    } else {
+      DCT_FUZZ_CHECK(!stand_in || (opened.id == frame.id && opened.dlc == frame.dlc &&
+                                   opened.fd == frame.fd));  // a dropped frame is unchanged
+    }
+    const dct::sil::StandInRxCounts& fc = stand_ins.pt_clutch_fast();
+    const dct::sil::StandInRxCounts& tc = stand_ins.pt_clutch_thermal();
+    DCT_FUZZ_CHECK(fc.accepted <= sealed_fast && tc.accepted <= sealed_thermal);
+    DCT_FUZZ_CHECK(fc.unkeyed == 0 && tc.unkeyed == 0);
 
     const dct::tcu::FrameFault f = float_rx.Accept(frame, now_us);
     const dct::tcu::FrameFault x = fixed_rx.Accept(frame, now_us);

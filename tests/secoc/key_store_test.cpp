@@ -115,10 +115,10 @@ TEST(SecuredFrame, RefusesWhatIsNotItsMessagesFrame) {
   Transmitter tx(tcu, can::kTcuStatus.e2e_data_id);
   Receiver rx(tcu, can::kTcuStatus.e2e_data_id);
   can::E2eSender e2e;
-  hal::CanFrame fast;
-  fast.id = can::kPtClutchFast.id;
-  fast.dlc = can::kPtClutchFast.dlc;
-  EXPECT_EQ(SecureFrame(tx, can::kPtClutchFast, fast), hal::Status::kInvalidArgument)
+  hal::CanFrame report;
+  report.id = can::kTcuAdaptation.id;
+  report.dlc = can::kTcuAdaptation.dlc;
+  EXPECT_EQ(SecureFrame(tx, can::kTcuAdaptation, report), hal::Status::kInvalidArgument)
       << "not a secured message";
   hal::CanFrame classic = ClassicStatus(e2e, 1);
   EXPECT_EQ(OpenFrame(rx, can::kTcuStatus, classic), Verification::kWrongLength)

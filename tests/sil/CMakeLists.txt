@@ -104,6 +104,13 @@ if(TARGET dct-sil)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/secoc_attack_test.py)
   set_tests_properties(sil_secoc_attack_test PROPERTIES LABELS sil TIMEOUT 300
                        SKIP_RETURN_CODE 77 ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
+# The wiring stand-ins' SecOC at the SIL's boundary against a python-can forger and replayer
+# of TCU_SOLENOID_CMD and PT_CLUTCH_FAST, and the control with the keys (docs/secoc.md, "The
+# wiring stand-ins").
+  add_test(NAME sil_stand_in_attack_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/stand_in_attack_test.py)
+  set_tests_properties(sil_stand_in_attack_test PROPERTIES LABELS sil TIMEOUT 300
+                       SKIP_RETURN_CODE 77 ENVIRONMENT "DCT_SIL_BIN_DIR=${DCT_SIL_BIN_DIR}")
 endif()
 
 # The diagnostics against python3-scapy's UDS / ISO-TP client on the UDP bus, during a

@@ -65,6 +65,12 @@ TEST(FaultSpecs, EveryKindParses) {
   EXPECT_DOUBLE_EQ(o.offset, -40.5);
   EXPECT_EQ(Parse("forge:VEHICLE_STATUS@1").kind, FaultKind::kForge);
   EXPECT_EQ(Parse("replay:ENGINE_STATUS@1").kind, FaultKind::kReplay);
+  // The wiring stand-ins are secured in the SIL, so a foreign node's forgery is a fault too;
+  // the TCU's own secured frames at the plant's receiver.
+  EXPECT_EQ(Parse("forge:PT_CLUTCH_FAST@1").id, can::kPtClutchFast.id);
+  EXPECT_EQ(Parse("replay:PT_CLUTCH_THERMAL@1").id, can::kPtClutchThermal.id);
+  EXPECT_EQ(Parse("forge:TCU_SOLENOID_CMD@1").id, can::kTcuSolenoidCmd.id);
+  EXPECT_EQ(Parse("replay:TCU_STATUS@1").kind, FaultKind::kReplay);
   EXPECT_EQ(Parse("silence:ECM@1").node, can::Node::kEcm);
   EXPECT_EQ(Parse("flood:0x000@1").id, 0U);
   EXPECT_TRUE(IsProcessFault(Parse("kill:dct-plant@1")));
@@ -102,8 +108,10 @@ TEST(FaultSpecs, BadSpecsNameWhatIsWrong) {
   EXPECT_NE(ErrorOf("range:PT_CLUTCH_FAST.Counter@1").find("E2E protection"), std::string::npos);
   EXPECT_NE(ErrorOf("offset:VEHICLE_STATUS.BrakePressed@1,1").find("enumerated"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("forge:PT_CLUTCH_FAST@1").find("not SecOC-secured"), std::string::npos);
-  EXPECT_NE(ErrorOf("replay:TCU_STATUS@1").find("not a frame the plant sends"), std::string::npos);
+  EXPECT_NE(ErrorOf("forge:TCU_ADAPTATION@1").find("not SecOC-secured"), std::string::npos);
+  EXPECT_NE(ErrorOf("drop:TCU_SOLENOID_CMD@1").find("not a frame the plant sends"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("replay:TCU_CLUTCH_THERMAL@1").find("not SecOC-secured"), std::string::npos);
   EXPECT_NE(ErrorOf("silence:TCU@1").find("not a node the plant plays"), std::string::npos);
   EXPECT_NE(ErrorOf("flood:0x800@1").find("11-bit CAN id"), std::string::npos);
   EXPECT_NE(ErrorOf("kill:dct-sil@1").find("name the process dct-plant or dct-tcu"),
@@ -244,6 +252,42 @@ TEST(FaultInjection, ForgeAndReplayFollowEachGenuineFrame) {
   for (std::size_t k = 0; k < replayed.size(); ++k) {
     for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(replayed[k].data[i], genuine[k + 1].data[i]);
   }
+}
+
+// forge:TCU_SOLENOID_CMD: a foreign node's command (both valves at 2 A, valid E2E, a guessed
+// MAC) 2 ms after each genuine one, among the frames the plant received; never on its own bus
+// side, and a plant-side forgery never among the received frames.
+TEST(FaultInjection, SolenoidForgeriesJoinTheFramesThePlantReceives) {
+  FaultInjector inj({Parse("forge:TCU_SOLENOID_CMD@0.010"), Parse("forge:PT_CLUTCH_FAST@0")});
+  can::E2eSender tcu;
+  can::E2eSender io;
+  std::vector<hal::CanFrame> genuine;
+  std::size_t forged = 0;
+  for (std::uint64_t tick = 0; tick < 30; ++tick) {
+    std::vector<hal::CanFrame> received = {
+        Secured(can::kTcuSolenoidCmd, tcu, static_cast<std::uint8_t>(tick + 1))};
+    genuine.push_back(received.front());
+    std::vector<hal::CanFrame> sent = {
+        Secured(can::kPtClutchFast, io, static_cast<std::uint8_t>(tick + 1))};
+    inj.ApplyOnBus(tick, sent);
+    for (const hal::CanFrame& f : sent) EXPECT_EQ(f.id, can::kPtClutchFast.id);
+    inj.ApplyOnReceive(tick, received);
+    for (std::size_t i = 1; i < received.size(); ++i) {
+      const hal::CanFrame& x = received[i];
+      const hal::CanFrame& g = genuine[tick - 2];
+      EXPECT_GE(tick, 12U) << "from 10 ms on, 2 ms after the genuine one";
+      EXPECT_EQ(x.id, can::kTcuSolenoidCmd.id);
+      EXPECT_TRUE(CrcOk(can::kTcuSolenoidCmd, x));
+      EXPECT_EQ(x.data[8], static_cast<std::uint8_t>(g.data[8] + 1));
+      EXPECT_DOUBLE_EQ(
+          can::DecodePhysical<double>(x.data, can::tcu_solenoid_cmd::kSolenoid1Current), 2.0);
+      EXPECT_DOUBLE_EQ(
+          can::DecodePhysical<double>(x.data, can::tcu_solenoid_cmd::kSolenoid2Current), 2.0);
+      ++forged;
+    }
+  }
+  EXPECT_EQ(forged, 18U);                       // genuine at 10..27 ms, forgeries at 12..29 ms
+  EXPECT_EQ(inj.counters().forged, 20U + 30U);  // held: 20 solenoid (10..29), 30 PT_CLUTCH_FAST
 }
 
 TEST(FaultInjection, ProcessFaultsFireOnceAtTheirTick) {

@@ -2,6 +2,8 @@
 // checked before they act, and lost commands time out to the safe actuator values.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "dct/can/e2e.hpp"
 #include "dct/can/messages.hpp"
 #include "dct/can/signal_physical.hpp"
@@ -14,15 +16,17 @@ namespace {
 
 const secoc::KeyFile kKeys = GenerateKeys();  // this test's own, random
 
-// The TCU's side of SecOC: its secured frames, as its firmware sends them.
+// The TCU's side of SecOC: its secured frames, as its firmware sends them (TCU_ENGINE_REQUEST,
+// TCU_STATUS) and as the SIL's I/O adapter secures the wiring stand-in TCU_SOLENOID_CMD.
 class TcuAuth {
  public:
   explicit TcuAuth(const secoc::KeyFile& keys = kKeys) : key_(*keys.Find(can::Node::kTcu)) {}
   hal::CanFrame Secured(hal::CanFrame f) {
-    const can::MessageSpec& spec =
-        f.id == can::kTcuStatus.id ? can::kTcuStatus : can::kTcuEngineRequest;
-    EXPECT_TRUE(
-        hal::IsOk(secoc::SecureFrame(f.id == can::kTcuStatus.id ? status_ : request_, spec, f)));
+    const can::MessageSpec& spec = *can::FindMessage(f.id);
+    secoc::Transmitter& tx = f.id == can::kTcuStatus.id        ? status_
+                             : f.id == can::kTcuSolenoidCmd.id ? solenoid_
+                                                               : request_;
+    EXPECT_TRUE(hal::IsOk(secoc::SecureFrame(tx, spec, f)));
     return f;
   }
 
@@ -30,8 +34,10 @@ class TcuAuth {
   crypto::Cmac key_;
   secoc::Transmitter request_{key_, can::kTcuEngineRequest.e2e_data_id};
   secoc::Transmitter status_{key_, can::kTcuStatus.e2e_data_id};
+  secoc::Transmitter solenoid_{key_, can::kTcuSolenoidCmd.e2e_data_id};
 };
 
+// TCU_SOLENOID_CMD as the board's driver packs it (classic, E2E), before the adapter secures it.
 hal::CanFrame SolenoidFrame(can::E2eSender& sender, double i1_A, double i2_A) {
   hal::CanFrame f{};
   f.id = can::kTcuSolenoidCmd.id;
@@ -88,11 +94,13 @@ TEST(PlantBridge, SensorFramesCarryThePlantValuesAndPassE2e) {
 TEST(PlantBridge, SolenoidCommandAppliesAndTimesOutToZero) {
   PlantBridge bridge(kKeys);
   can::E2eSender tcu;
+  TcuAuth auth;
   plant::PlantInputs in;
   bridge.UpdateActuators(0, in);
   EXPECT_EQ(in.solenoid1_current_A, 0.0);  // nothing received yet: normally low
 
-  EXPECT_EQ(bridge.ApplyTcuFrame(SolenoidFrame(tcu, 0.6, 0.25), 1000), TcuFrameResult::kApplied);
+  EXPECT_EQ(bridge.ApplyTcuFrame(auth.Secured(SolenoidFrame(tcu, 0.6, 0.25)), 1000),
+            TcuFrameResult::kApplied);
   bridge.UpdateActuators(1000, in);
   EXPECT_NEAR(in.solenoid1_current_A, 0.6, 25e-6);
   EXPECT_NEAR(in.solenoid2_current_A, 0.25, 25e-6);
@@ -109,12 +117,16 @@ TEST(PlantBridge, SolenoidCommandAppliesAndTimesOutToZero) {
 TEST(PlantBridge, RejectsCorruptShortAndUnknownFrames) {
   PlantBridge bridge(kKeys);
   can::E2eSender tcu;
+  TcuAuth auth;
   hal::CanFrame f = SolenoidFrame(tcu, 0.5, 0.0);
-  f.data[3] ^= 0x01;  // corrupt a payload bit
-  EXPECT_EQ(bridge.ApplyTcuFrame(f, 0), TcuFrameResult::kE2eRejected);
+  f.data[3] ^= 0x01;  // a payload bit the sender corrupted before securing: E2E finds it
+  EXPECT_EQ(bridge.ApplyTcuFrame(auth.Secured(f), 0), TcuFrameResult::kE2eRejected);
+  hal::CanFrame on_bus = auth.Secured(SolenoidFrame(tcu, 0.5, 0.0));
+  on_bus.data[3] ^= 0x01;  // corrupted on the bus: the MAC fails first
+  EXPECT_EQ(bridge.ApplyTcuFrame(on_bus, 0), TcuFrameResult::kNotAuthentic);
   hal::CanFrame shortf = SolenoidFrame(tcu, 0.5, 0.0);
-  shortf.dlc = 4;
-  EXPECT_EQ(bridge.ApplyTcuFrame(shortf, 0), TcuFrameResult::kWrongLength);
+  shortf.dlc = 4;  // not the stand-in's secured frame at all
+  EXPECT_EQ(bridge.ApplyTcuFrame(shortf, 0), TcuFrameResult::kNotAuthentic);
   hal::CanFrame unknown{};
   unknown.id = 0x555;
   EXPECT_EQ(bridge.ApplyTcuFrame(unknown, 0), TcuFrameResult::kUnknownId);
@@ -122,8 +134,46 @@ TEST(PlantBridge, RejectsCorruptShortAndUnknownFrames) {
   bridge.UpdateActuators(0, in);
   EXPECT_EQ(in.solenoid1_current_A, 0.0);
   EXPECT_EQ(bridge.counters().e2e_rejected, 1U);
-  EXPECT_EQ(bridge.counters().wrong_length, 1U);
+  EXPECT_EQ(bridge.counters().not_authentic, 2U);
+  EXPECT_EQ(bridge.counters().solenoid_not_authentic, 2U);
   EXPECT_EQ(bridge.counters().unknown_id, 1U);
+}
+
+// The wiring stand-in TCU_SOLENOID_CMD on the SIL's shared bus (issue 13): a foreign node's
+// command with a correct E2E CRC and counter, classic or with a guessed MAC, and a replay of
+// a genuine one never reach the valves; the genuine stream goes on.
+TEST(PlantBridge, ForgedAndReplayedSolenoidCommandsNeverDriveTheValves) {
+  PlantBridge bridge(kKeys);
+  can::E2eSender tcu;
+  can::E2eSender forger_e2e;
+  TcuAuth auth;
+  TcuAuth forger(GenerateKeys());  // another key: what a node without the TCU's key can do
+  std::vector<hal::CanFrame> genuine;
+  plant::PlantInputs in;
+  std::uint64_t now_us = 0;
+  int forgeries = 0;
+  int replays = 0;
+  for (int k = 0; k < 300; ++k, now_us += 1000) {
+    const double i1_A = 0.001 * k;
+    genuine.push_back(auth.Secured(SolenoidFrame(tcu, i1_A, 0.0)));
+    ASSERT_EQ(bridge.ApplyTcuFrame(genuine.back(), now_us), TcuFrameResult::kApplied) << k;
+    hal::CanFrame classic = SolenoidFrame(forger_e2e, 2.0, 2.0);
+    EXPECT_EQ(bridge.ApplyTcuFrame(classic, now_us), TcuFrameResult::kNotAuthentic);
+    EXPECT_EQ(bridge.ApplyTcuFrame(forger.Secured(SolenoidFrame(forger_e2e, 2.0, 2.0)), now_us),
+              TcuFrameResult::kNotAuthentic);
+    forgeries += 2;
+    if (k >= 5) {
+      EXPECT_EQ(bridge.ApplyTcuFrame(genuine[static_cast<std::size_t>(k - 5)], now_us),
+                TcuFrameResult::kReplayed);
+      ++replays;
+    }
+    bridge.UpdateActuators(now_us, in);
+    EXPECT_NEAR(in.solenoid1_current_A, i1_A, 25e-6) << k;
+    EXPECT_EQ(in.solenoid2_current_A, 0.0) << k;
+  }
+  EXPECT_EQ(bridge.counters().solenoid_not_authentic, static_cast<std::uint32_t>(forgeries));
+  EXPECT_EQ(bridge.counters().solenoid_replayed, static_cast<std::uint32_t>(replays));
+  EXPECT_EQ(bridge.counters().applied, 300U);
 }
 
 TEST(PlantBridge, EngineTorqueInterventionIsDecodedAndDroppedOnTimeout) {
@@ -197,7 +247,14 @@ TEST(PlantBridge, SecuresVehicleFramesAndChecksTheTcusMac) {
   hal::CanFrame fast = frames[0];
   hal::CanFrame engine = frames[1];
   ASSERT_TRUE(bridge.Secure(fast));
-  EXPECT_FALSE(fast.fd) << "PT_CLUTCH_FAST stands in for wiring: not secured";
+  EXPECT_TRUE(fast.fd) << "PT_CLUTCH_FAST, a wiring stand-in, is secured in the SIL too";
+  EXPECT_EQ(fast.dlc, can::kSecuredFrameBytes);
+  crypto::Cmac io(*kKeys.Find(can::Node::kDctIo));
+  secoc::Receiver fast_rx(io, can::kPtClutchFast.e2e_data_id);
+  hal::CanFrame fast_opened = fast;
+  ASSERT_EQ(secoc::OpenFrame(fast_rx, can::kPtClutchFast, fast_opened), secoc::Verification::kOk);
+  EXPECT_EQ(fast_opened.dlc, can::kPtClutchFast.dlc);
+  EXPECT_EQ(bridge.counters().pt_clutch_fast_sent, 1U);
   ASSERT_TRUE(bridge.Secure(engine));
   EXPECT_TRUE(engine.fd);
   EXPECT_EQ(engine.dlc, can::kSecuredFrameBytes);

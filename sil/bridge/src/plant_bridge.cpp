@@ -47,11 +47,12 @@ PlantBridge::PlantBridge(const secoc::KeyFile& keys) {
   if (const crypto::Aes128Key* k = keys.Find(can::Node::kTcu)) tcu_key_.SetKey(*k);
   if (const crypto::Aes128Key* k = keys.Find(can::Node::kEcm)) ecm_key_.SetKey(*k);
   if (const crypto::Aes128Key* k = keys.Find(can::Node::kEsp)) esp_key_.SetKey(*k);
+  if (const crypto::Aes128Key* k = keys.Find(can::Node::kDctIo)) io_key_.SetKey(*k);
 }
 
 bool PlantBridge::HasKeys(const secoc::KeyFile& keys) {
   return keys.Find(can::Node::kTcu) != nullptr && keys.Find(can::Node::kEcm) != nullptr &&
-         keys.Find(can::Node::kEsp) != nullptr;
+         keys.Find(can::Node::kEsp) != nullptr && keys.Find(can::Node::kDctIo) != nullptr;
 }
 
 bool PlantBridge::Secure(hal::CanFrame& frame) {
@@ -61,6 +62,12 @@ bool PlantBridge::Secure(hal::CanFrame& frame) {
   } else if (frame.id == can::kVehicleStatus.id) {
     if (!hal::IsOk(secoc::SecureFrame(vehicle_auth_, can::kVehicleStatus, frame))) return false;
     ++counters_.vehicle_status_sent;
+  } else if (frame.id == can::kPtClutchFast.id) {
+    if (!hal::IsOk(secoc::SecureFrame(fast_auth_, can::kPtClutchFast, frame))) return false;
+    ++counters_.pt_clutch_fast_sent;
+  } else if (frame.id == can::kPtClutchThermal.id) {
+    if (!hal::IsOk(secoc::SecureFrame(thermal_auth_, can::kPtClutchThermal, frame))) return false;
+    ++counters_.pt_clutch_thermal_sent;
   }
   return true;
 }
@@ -161,8 +168,14 @@ TcuFrameResult Authenticate(secoc::Receiver& rx, const can::MessageSpec& spec,
 }  // namespace
 
 TcuFrameResult PlantBridge::ApplyTcuFrame(const hal::CanFrame& frame, std::uint64_t now_us) {
-  if (frame.id == can::kTcuSolenoidCmd.id) return Count(ApplySolenoidCmd(frame, now_us));
   hal::CanFrame opened = frame;
+  if (frame.id == can::kTcuSolenoidCmd.id) {
+    const TcuFrameResult a = Authenticate(solenoid_auth_, can::kTcuSolenoidCmd, opened);
+    counters_.solenoid_accepted += a == TcuFrameResult::kApplied ? 1U : 0U;
+    counters_.solenoid_not_authentic += a == TcuFrameResult::kNotAuthentic ? 1U : 0U;
+    counters_.solenoid_replayed += a == TcuFrameResult::kReplayed ? 1U : 0U;
+    return Count(a == TcuFrameResult::kApplied ? ApplySolenoidCmd(opened, now_us) : a);
+  }
   if (frame.id == can::kTcuEngineRequest.id) {
     const TcuFrameResult a = Authenticate(request_auth_, can::kTcuEngineRequest, opened);
     return Count(a == TcuFrameResult::kApplied ? ApplyEngineRequest(opened, now_us) : a);

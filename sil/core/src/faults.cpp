@@ -23,6 +23,7 @@ constexpr std::uint32_t kMaxCanId = 0x7FF;           // 11-bit identifiers (the 
 constexpr std::uint64_t kForeignFrameLag_ticks = 2;  // forge, replay: 2 ms after the genuine
 // replay: the genuine frame of this many cycles before (50 ms for a 10 ms message).
 constexpr std::size_t kReplayAge_frames = 5;
+constexpr double kForgedCurrent_A = 2.0;  // forge:TCU_SOLENOID_CMD, hal::kSolenoidCurrentMax_uA
 constexpr const char* kPlantProcess = "dct-plant";
 constexpr const char* kTcuProcess = "dct-tcu";
 
@@ -54,6 +55,9 @@ bool ParseNumber(const std::string& s, double& value) {
 
 bool NeedsValue(FaultKind k) {
   return k == FaultKind::kDelay || k == FaultKind::kOffset;
+}
+bool IsForeign(FaultKind k) {  // a foreign node's frames: forge, replay
+  return k == FaultKind::kForge || k == FaultKind::kReplay;
 }
 bool NeedsSignal(FaultKind k) {
   return k == FaultKind::kRange || k == FaultKind::kOffset;
@@ -98,7 +102,8 @@ void CopySignals(const can::MessageSpec& m, const hal::CanFrame& from, hal::CanF
 }
 
 // A forgery of a genuine secured frame by a node without the key: what the attacker
-// sent (VEHICLE_STATUS: pedal 100 %, brake released; other messages their genuine signals),
+// sent (VEHICLE_STATUS: pedal 100 %, brake released; TCU_SOLENOID_CMD: both valves at 2 A;
+// PT_CLUTCH_FAST: both pressures 0; other messages their genuine signals),
 // the next E2E counter with a correct CRC, the next freshness value's low byte, and the
 // genuine frame's MAC bits inverted: a guess without the key, right by chance 1 in 2^24 per
 // frame, as any forger's (the campaign's forge cells would then show the forgery accepted).
@@ -109,6 +114,14 @@ hal::CanFrame Forge(const can::MessageSpec& m, const hal::CanFrame& genuine) {
         f.data, can::vehicle_status::kPedalPosition,
         static_cast<std::uint32_t>(can::RawMaximum(can::vehicle_status::kPedalPosition)));
     can::InsertRaw(f.data, can::vehicle_status::kBrakePressed, 0);
+  } else if (m.id == can::kTcuSolenoidCmd.id) {
+    // Both valves driven at the driver's 2 A limit: the attack closed clutch 1.
+    (void)can::EncodeInto(f.data, can::tcu_solenoid_cmd::kSolenoid1Current, kForgedCurrent_A);
+    (void)can::EncodeInto(f.data, can::tcu_solenoid_cmd::kSolenoid2Current, kForgedCurrent_A);
+  } else if (m.id == can::kPtClutchFast.id) {
+    // Both pressure sensors read 0: the TCU's pressure loops would drive the currents up.
+    (void)can::EncodeInto(f.data, can::pt_clutch_fast::kClutch1Pressure, 0.0);
+    (void)can::EncodeInto(f.data, can::pt_clutch_fast::kClutch2Pressure, 0.0);
   }
   const auto counter =
       static_cast<std::uint8_t>((can::E2eCounter(f.data) + 1U) % can::kE2eCounterModulo);
@@ -238,16 +251,19 @@ ParsedFault ParseFault(const std::string& text) {
         return {{}, bad + "SIL_SYNC can only be lost once (lose:SIL_SYNC@T)"};
       }
     } else if (const can::MessageSpec* m = can::FindMessage(*id);
-               m == nullptr || can::bench::SideOf(m->sender) != can::bench::Side::kPlant) {
+               m == nullptr ||
+               (can::bench::SideOf(m->sender) != can::bench::Side::kPlant && !IsForeign(f.kind))) {
       return {{},
               bad + "'" + target +
                   "' is not a frame the plant sends (PT_CLUTCH_FAST, ENGINE_STATUS, "
-                  "VEHICLE_STATUS, PT_CLUTCH_THERMAL, or SIL_SYNC for lose)"};
-    } else if ((f.kind == FaultKind::kForge || f.kind == FaultKind::kReplay) && !m->secured) {
+                  "VEHICLE_STATUS, PT_CLUTCH_THERMAL, or SIL_SYNC for lose; forge and replay "
+                  "also take the TCU's secured frames, at the plant's receiver)"};
+    } else if (IsForeign(f.kind) && !m->secured) {
       return {{},
               bad + "'" + target +
-                  "' is not SecOC-secured (forge and replay: ENGINE_STATUS, "
-                  "VEHICLE_STATUS; an unsecured frame with a valid E2E is offset or freeze)"};
+                  "' is not SecOC-secured (forge and replay: the secured messages, e.g. "
+                  "VEHICLE_STATUS, PT_CLUTCH_FAST, TCU_SOLENOID_CMD; an unsecured frame with a "
+                  "valid E2E is offset or freeze)"};
     } else if (NeedsSignal(f.kind)) {
       for (std::size_t i = 0; i < m->signal_count; ++i) {
         if (signal_name == m->signals[i]->name) f.signal = m->signals[i];
@@ -393,11 +409,21 @@ std::vector<std::uint32_t> FaultInjector::Apply(std::uint64_t tick,
 }
 
 void FaultInjector::ApplyOnBus(std::uint64_t tick, std::vector<hal::CanFrame>& frames) {
+  ApplyForeign(tick, frames, can::bench::Side::kPlant);
+}
+
+void FaultInjector::ApplyOnReceive(std::uint64_t tick, std::vector<hal::CanFrame>& frames) {
+  ApplyForeign(tick, frames, can::bench::Side::kTcu);
+}
+
+void FaultInjector::ApplyForeign(std::uint64_t tick, std::vector<hal::CanFrame>& frames,
+                                 can::bench::Side sender) {
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const FaultSpec& f = faults_[i];
-    if (f.kind != FaultKind::kForge && f.kind != FaultKind::kReplay) continue;
-    State& s = state_[i];
+    if (!IsForeign(f.kind)) continue;
     const can::MessageSpec* m = can::FindMessage(f.id);
+    if (m == nullptr || can::bench::SideOf(m->sender) != sender) continue;
+    State& s = state_[i];
     std::vector<hal::CanFrame> genuine;
     for (const hal::CanFrame& fr : frames) {
       if (fr.id == f.id && fr.fd) genuine.push_back(fr);

@@ -22,6 +22,11 @@ nlohmann::json BridgeJson(const BridgeCounters& c) {
           {"secoc_replayed", c.replayed},
           {"secoc_engine_status_sent", c.engine_status_sent},
           {"secoc_vehicle_status_sent", c.vehicle_status_sent},
+          {"secoc_pt_clutch_fast_sent", c.pt_clutch_fast_sent},
+          {"secoc_pt_clutch_thermal_sent", c.pt_clutch_thermal_sent},
+          {"secoc_solenoid_accepted", c.solenoid_accepted},
+          {"secoc_solenoid_not_authentic", c.solenoid_not_authentic},
+          {"secoc_solenoid_replayed", c.solenoid_replayed},
           {"solenoid_timeouts", c.solenoid_timeouts},
           {"engine_request_timeouts", c.engine_request_timeouts}};
 }
@@ -45,7 +50,7 @@ std::unique_ptr<PlantCore> PlantCore::Create(Scenario scenario, const plant::Pla
                                              std::vector<FaultSpec> faults,
                                              const secoc::KeyFile& keys, std::string& error) {
   if (!PlantBridge::HasKeys(keys)) {
-    error = "the key file needs the keys of TCU, ECM and ESP";
+    error = "the key file needs the keys of TCU, ECM, ESP and DCT_IO";
     return nullptr;
   }
   auto plant = plant::Plant::Create(params);
@@ -96,9 +101,17 @@ void PlantCore::BeginTick(std::uint64_t tick, std::vector<hal::CanFrame>& out,
 
 void PlantCore::OnTcuFrame(const hal::CanFrame& frame, std::uint64_t tick) {
   bridge_.ApplyTcuFrame(frame, tick * kTickPeriod_us);  // rejected frames are counted there
+  tcu_frames_.push_back(frame);
 }
 
 TraceRow PlantCore::EndTick(std::uint64_t tick) {
+  // A foreign node's frames of the TCU's ids (forge, replay), after the TCU's own of the tick.
+  const std::size_t genuine = tcu_frames_.size();
+  faults_.ApplyOnReceive(tick, tcu_frames_);
+  for (std::size_t i = genuine; i < tcu_frames_.size(); ++i) {
+    bridge_.ApplyTcuFrame(tcu_frames_[i], tick * kTickPeriod_us);
+  }
+  tcu_frames_.clear();
   bridge_.UpdateActuators(tick * kTickPeriod_us, inputs_);
   const TraceRow row = MakeRow();
   plant_.Advance(inputs_);

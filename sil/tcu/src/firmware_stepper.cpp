@@ -7,6 +7,7 @@
 
 #include "dct/replay_host/recorder.hpp"
 #include "dct/sil/board/sil_board.hpp"
+#include "dct/sil/board/stand_in_secoc.hpp"
 #include "dct/tcu/application.hpp"
 
 namespace dct::sil {
@@ -38,6 +39,7 @@ class FirmwareStepper final : public TcuStepper {
         have_keys ? key_store : nullptr, bytes);
     if (corrupt_nv) bytes[tcu::kCalibrationHeaderBytes] ^= 0x01U;
     hal::IgnoreError(board_.nv.Write(0, bytes, sizeof bytes));
+    if (keys != nullptr) (void)stand_ins_.SetKeys(*keys);  // unkeyed: no stand-in passes
     if constexpr (kRecord) {
       rec_.Open(std::is_same_v<Arith, tcu::FixedArith> ? replay::Arithmetic::kFixed
                                                        : replay::Arithmetic::kFloat,
@@ -66,7 +68,9 @@ class FirmwareStepper final : public TcuStepper {
             std::vector<hal::CanFrame>& tx) override {
     for (hal::CanFrame f : rx) {
       f.timestamp_us = now_us;  // the board's clock, not the transport's receive time
-      board_.can.Push(f);
+      // The wiring stand-ins' SecOC is the SIL's boundary, not the firmware's: a sensor
+      // frame without a valid, fresh MAC never reaches the board (counted, metrics "secoc").
+      if (stand_ins_.Open(f)) board_.can.Push(f);
     }
     board_.tick.Set(now_us);
     if constexpr (kRecord) rec_.BeginStep(now_us);
@@ -74,7 +78,7 @@ class FirmwareStepper final : public TcuStepper {
     if constexpr (kRecord) rec_.EndStep();
     if (app_.fault_latched() && latched_at_us_ < 0) latched_at_us_ = static_cast<double>(now_us);
     hal::CanFrame solenoid;
-    if (board_.solenoids.PackFrame(solenoid)) {
+    if (board_.solenoids.PackFrame(solenoid) && stand_ins_.Secure(solenoid)) {
       solenoid.timestamp_us = now_us;
       tx.push_back(solenoid);  // the 1 ms frame first, as the solenoid driver is written first
     }
@@ -134,6 +138,19 @@ class FirmwareStepper final : public TcuStepper {
                  {"wrong_length", c.wrong_length},
                  {"superseded", c.superseded}};
     }
+    // The wiring stand-ins, checked and secured by the SIL's I/O adapter, not the firmware.
+    const std::pair<const char*, const StandInRxCounts*> stand_ins[] = {
+        {"PT_CLUTCH_FAST", &stand_ins_.pt_clutch_fast()},
+        {"PT_CLUTCH_THERMAL", &stand_ins_.pt_clutch_thermal()}};
+    for (const auto& [name, c] : stand_ins) {
+      j[name] = {{"checked_by", "sil_adapter"},     {"accepted", c->accepted},
+                 {"wrong_mac", c->wrong_mac},       {"stale", c->stale},
+                 {"wrong_length", c->wrong_length}, {"unkeyed", c->unkeyed}};
+    }
+    j["TCU_SOLENOID_CMD"] = {{"secured_by", "sil_adapter"},
+                             {"sent", stand_ins_.solenoid_cmd_sent()},
+                             {"unsent", stand_ins_.solenoid_cmd_unsent()}};
+    j["stand_ins_keyed"] = stand_ins_.keyed();
     return j;
   }
 
@@ -176,6 +193,7 @@ class FirmwareStepper final : public TcuStepper {
   std::string record_path_;
   double latched_at_us_ = -1.0;  // board time of the first step ending with a latched fault
   SilBoard board_;
+  StandInSecOc stand_ins_;  // between the bus and the board (see Step)
   replay::Recorder rec_;
   Wrapper wrapper_{board_, rec_};
   tcu::Application<AppBoard, Arith> app_{app_board()};

@@ -151,6 +151,9 @@ void WriteComments(std::ostringstream& out, const std::vector<const MessageSpec*
     if (m->timeout_ms > 0) text += ", receiver timeout " + std::to_string(m->timeout_ms) + " ms";
     if (m->has_e2e) text += ", E2E profile 01";
     if (m->secured) text += ", SecOC (24-bit CMAC, 8-bit freshness; CAN FD)";
+    if (m->wiring_stand_in) {
+      text += "; a wiring stand-in: a wire on a board, secured by the SIL's boundary";
+    }
     out << "CM_ BO_ " << m->id << " " << Quoted(text) << ";\n";
     std::vector<const SignalSpec*> signals(m->signals, m->signals + m->signal_count);
     if (m->secured) signals.insert(signals.end(), {&kSecOcFreshness, &kSecOcMac});

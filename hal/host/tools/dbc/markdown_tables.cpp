@@ -50,9 +50,11 @@ void MessageTable(std::ostringstream& out, const std::vector<const MessageSpec*>
       << "|---|---|---|---|---|---|---|---|---|\n";
   for (const MessageSpec* m : messages) {
     out << "| " << Hex(m->id, 3) << " | " << m->name << " | " << int{m->dlc} << " | "
-        << (m->secured ? "12 B CAN FD, SecOC" : "classic") << " | "
-        << (m->cycle_ms > 0 ? std::to_string(m->cycle_ms) + " ms" : std::string("event")) << " | "
-        << (m->timeout_ms > 0 ? std::to_string(m->timeout_ms) + " ms" : "-") << " | "
+        << (!m->secured          ? "classic"
+            : m->wiring_stand_in ? "12 B CAN FD, SecOC (SIL; a wire on a board)"
+                                 : "12 B CAN FD, SecOC")
+        << " | " << (m->cycle_ms > 0 ? std::to_string(m->cycle_ms) + " ms" : std::string("event"))
+        << " | " << (m->timeout_ms > 0 ? std::to_string(m->timeout_ms) + " ms" : "-") << " | "
         << can::NodeName(m->sender) << " -> " << can::NodeName(m->receiver) << " | "
         << (m->has_e2e ? Hex(m->e2e_data_id, 4) : std::string("none")) << " | " << m->comment
         << " |\n";

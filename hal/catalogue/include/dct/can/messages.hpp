@@ -6,8 +6,10 @@
 //
 // Bus: CAN FD, 11-bit identifiers, nominal 1 Mbit/s, data phase 2 Mbit/s. The four
 // vehicle-network messages (ENGINE_STATUS, VEHICLE_STATUS, TCU_ENGINE_REQUEST, TCU_STATUS) are
-// secured (MessageSpec::secured: 12-byte CAN FD frames with a SecOC authenticator); the two
-// 1 ms frames stand in for the TCU's wiring and stay classic (docs/can-bus.md). Worst-case load is
+// secured (MessageSpec::secured: 12-byte CAN FD frames with a SecOC authenticator); the three
+// wiring stand-ins (PT_CLUTCH_FAST, PT_CLUTCH_THERMAL, TCU_SOLENOID_CMD: wires on a board) are
+// secured the same way, by the SIL's boundary, not the firmware (MessageSpec::wiring_stand_in,
+// docs/can-bus.md, docs/secoc.md). Worst-case load is
 // computed in docs/can-bus.md (and checked by a test) from the cycles and lengths below.
 //
 // Encodings shared by several signals (all little-endian):
@@ -78,7 +80,7 @@ inline constexpr const SignalSpec* kSignals[] = {&kCrc, &kCounter, &kClutch1Pres
 inline constexpr MessageSpec kPtClutchFast{
     "PT_CLUTCH_FAST", 0x100, 8, 1, 10, Node::kDctIo, Node::kTcu, true, 0x0100,
     pt_clutch_fast::kSignals, sizeof(pt_clutch_fast::kSignals) / sizeof(void*),
-    "Clutch pressures (sensors) and clutch drum / input shaft 1 speeds"};
+    "Clutch pressures (sensors) and clutch drum / input shaft 1 speeds", true, true};
 
 // 0x110 ENGINE_STATUS, 10 ms: the engine ECU's view of the engine.
 namespace engine_status {
@@ -131,7 +133,7 @@ inline constexpr MessageSpec kVehicleStatus{
 
 // 0x130 PT_CLUTCH_THERMAL, 100 ms: the transmission's temperature sensing (in SIL: the
 // plant's lumped clutch temperatures and its sump oil temperature, docs/plant-model.md
-// section 16). Wiring stand-in like PT_CLUTCH_FAST, so classic and not SecOC-secured. A slow
+// section 16). Wiring stand-in like PT_CLUTCH_FAST: secured by the SIL's boundary only. A slow
 // frame: a pack's temperature moves with a 7 s time constant.
 namespace pt_clutch_thermal {
 inline constexpr SignalSpec kCrc = detail::Crc();
@@ -145,7 +147,7 @@ inline constexpr const SignalSpec* kSignals[] = {&kCrc, &kCounter, &kClutch1Temp
 inline constexpr MessageSpec kPtClutchThermal{
     "PT_CLUTCH_THERMAL", 0x130, 6, 100, 500, Node::kDctIo, Node::kTcu, true, 0x0130,
     pt_clutch_thermal::kSignals, sizeof(pt_clutch_thermal::kSignals) / sizeof(void*),
-    "Clutch 1 and clutch 2 pack temperatures and the sump oil temperature (sensors)"};
+    "Clutch 1 and clutch 2 pack temperatures and the sump oil temperature (sensors)", true, true};
 
 // ---------------------------------------------------------------------------------------
 // TCU -> DCT_IO, ECM (in SIL: dct-tcu -> dct-plant)
@@ -163,7 +165,7 @@ inline constexpr const SignalSpec* kSignals[] = {&kCrc, &kCounter, &kSolenoid1Cu
 inline constexpr MessageSpec kTcuSolenoidCmd{
     "TCU_SOLENOID_CMD", 0x0A0, 6, 1, 10, Node::kTcu, Node::kDctIo, true, 0x00A0,
     tcu_solenoid_cmd::kSignals, sizeof(tcu_solenoid_cmd::kSignals) / sizeof(void*),
-    "Clutch 1 and clutch 2 VFS current commands"};
+    "Clutch 1 and clutch 2 VFS current commands", true, true};
 
 // 0x0B0 TCU_ENGINE_REQUEST, 10 ms: throttle and engine torque intervention requests to the
 // engine ECU. TorqueRequestType: 0 none, 1 limit (the ECU delivers at most TorqueRequest),

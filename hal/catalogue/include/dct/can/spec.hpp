@@ -96,6 +96,12 @@ struct MessageSpec {
   // CAN FD frame, the dlc bytes above zero-padded to 8, then 8 freshness bits and a 24-bit
   // truncated AES-128-CMAC (kSecuredFrameBytes). dlc stays the E2E-protected payload.
   bool secured = false;
+  // A wiring stand-in (docs/can-bus.md, "Bus"): on a board a wire between the TCU and the
+  // transmission, in the SIL a frame on a shared host bus. Secured like the vehicle frames,
+  // but its MAC is made and checked at the SIL's boundary (the TCU process's I/O adapter,
+  // dct/sil/board/stand_in_secoc.hpp, and the plant), never by the firmware, which gets and
+  // gives the classic frame as a board's I/O would (docs/secoc.md, "The wiring stand-ins").
+  bool wiring_stand_in = false;
 };
 
 // The layout of a secured message's frame (docs/secoc.md, "Frames on the bus").

@@ -14,9 +14,11 @@
 //                        range, E2E intact (a biased sensor: implausible, not invalid)
 //   forge:ID@T           from T on, 2 ms after each genuine frame ID, a foreign node's forgery
 //                        with a correct E2E CRC and counter and the next freshness value but
-//                        no valid MAC (the SecOC-secured messages only)
+//                        no valid MAC (the SecOC-secured messages only, the wiring stand-ins
+//                        included; a TCU frame, e.g. TCU_SOLENOID_CMD, at the plant's receiver)
 //   replay:ID@T          from T on, 2 ms after each genuine frame ID, the genuine frame of
-//                        50 ms before, byte for byte (valid MAC, stale freshness)
+//                        5 frames before (50 ms for a 10 ms message), byte for byte (valid
+//                        MAC, stale freshness); a TCU frame at the plant's receiver
 //   silence:NODE@T       from T on node NODE (DCT_IO, ECM, ESP) sends nothing
 //   flood:ID@T           from T on a babbling node sends ID back to back: every frame of the
 //                        plant with a higher CAN id loses arbitration and is not sent
@@ -25,8 +27,9 @@
 //   kill:dct-tcu@T       the dct-tcu process sends itself SIGKILL at tick T (before it steps
 //   stop:dct-tcu@T       the firmware), or SIGSTOP: a dead or hung TCU, found by the plant
 // ID is a catalogue name (PT_CLUTCH_FAST) or a hexadecimal id (0x100). Only frames the plant
-// sends can be named; the bench's SIL_SYNC only with lose (the tick's frames arrive, the
-// SYNC that completes them does not). Faults act on simulated time, so they are deterministic.
+// sends can be named (forge and replay: also the TCU's secured ones); the bench's SIL_SYNC only
+// with lose (the tick's frames arrive, the SYNC that completes them does not). Faults act on
+// simulated time, so they are deterministic.
 
 #include <cstdint>
 #include <deque>
@@ -34,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "dct/can/bench_messages.hpp"
 #include "dct/can/spec.hpp"
 #include "dct/hal/can_frame.hpp"
 
@@ -111,6 +115,10 @@ class FaultInjector {
   // A foreign node's frames (forge, replay), on the frames as they go on the bus (secured):
   // appended to the tick they are due in.
   void ApplyOnBus(std::uint64_t tick, std::vector<hal::CanFrame>& frames);
+  // A foreign node's frames of the TCU's ids (forge, replay of a secured TCU frame), on the
+  // frames the plant received from the TCU in the tick: appended to the tick they are due in,
+  // as if they had come over the bus after the TCU's (not logged in bus.log).
+  void ApplyOnReceive(std::uint64_t tick, std::vector<hal::CanFrame>& frames);
   // SIGKILL or SIGSTOP when a fault of dct-plant's own process is due at `tick` (once each),
   // else 0 (dct-tcu's are dct-tcu's).
   [[nodiscard]] int ProcessSignalDue(std::uint64_t tick);
@@ -125,6 +133,9 @@ class FaultInjector {
     std::deque<hal::CanFrame> history;         // replay: the last genuine frames
     std::deque<Held> held;                     // delay, forge, replay: frames still to send
   };
+
+  void ApplyForeign(std::uint64_t tick, std::vector<hal::CanFrame>& frames,
+                    can::bench::Side sender);
 
   std::vector<FaultSpec> faults_;
   std::vector<State> state_;

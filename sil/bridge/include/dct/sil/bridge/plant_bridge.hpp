@@ -2,8 +2,9 @@
 // The plant's side of the bus: turns plant outputs and driver inputs into the catalogue's
 // sensor frames, and the TCU's command frames into plant inputs. It stands for the engine
 // ECU's, the chassis unit's and the smart solenoid driver's CAN interfaces, so it checks
-// every TCU frame (SecOC MAC and freshness for the secured ones, then length, E2E CRC and
-// counter, range) and applies their timeouts:
+// every TCU frame (SecOC MAC and freshness for the secured ones, TCU_SOLENOID_CMD included:
+// the SIL's boundary authenticates the wiring stand-ins, docs/secoc.md; then length, E2E CRC
+// and counter, range) and applies their timeouts:
 //   TCU_SOLENOID_CMD lost  -> both currents 0 (normally-low VFS: clutches open),
 //   TCU_ENGINE_REQUEST lost -> request inactive (the ECU follows the pedal) and no engine
 //                              torque intervention.
@@ -82,6 +83,11 @@ struct BridgeCounters {
   std::uint32_t replayed = 0;                 // SecOC: stale freshness
   std::uint32_t engine_status_sent = 0;       // secured ENGINE_STATUS frames put on the bus
   std::uint32_t vehicle_status_sent = 0;      // secured VEHICLE_STATUS frames put on the bus
+  std::uint32_t pt_clutch_fast_sent = 0;      // secured PT_CLUTCH_FAST (wiring stand-in)
+  std::uint32_t pt_clutch_thermal_sent = 0;   // secured PT_CLUTCH_THERMAL (wiring stand-in)
+  std::uint32_t solenoid_accepted = 0;        // TCU_SOLENOID_CMD authentic (then E2E, range)
+  std::uint32_t solenoid_not_authentic = 0;   // TCU_SOLENOID_CMD of those not authentic
+  std::uint32_t solenoid_replayed = 0;        // TCU_SOLENOID_CMD of those replayed
   std::uint32_t solenoid_timeouts = 0;        // transitions into "solenoid command lost"
   std::uint32_t engine_request_timeouts = 0;  // transitions into "engine request lost"
 };
@@ -101,9 +107,9 @@ struct DriverSwitches {
 
 class PlantBridge {
  public:
-  // `keys` must hold the ECM's and the ESP's keys (this side sends as them) and the TCU's (it
-  // checks the TCU's secured frames); HasKeys() tells. Not copyable: the SecOC state refers
-  // to the prepared keys.
+  // `keys` must hold the ECM's, the ESP's and DCT_IO's keys (this side sends as them) and the
+  // TCU's (it checks the TCU's secured frames); HasKeys() tells. Not copyable: the SecOC state
+  // refers to the prepared keys.
   explicit PlantBridge(const secoc::KeyFile& keys);
   PlantBridge(const PlantBridge&) = delete;
   PlantBridge& operator=(const PlantBridge&) = delete;
@@ -160,8 +166,12 @@ class PlantBridge {
   crypto::Cmac tcu_key_;
   crypto::Cmac ecm_key_;
   crypto::Cmac esp_key_;
+  crypto::Cmac io_key_;
   secoc::Transmitter engine_auth_{ecm_key_, can::kEngineStatus.e2e_data_id};
   secoc::Transmitter vehicle_auth_{esp_key_, can::kVehicleStatus.e2e_data_id};
+  secoc::Transmitter fast_auth_{io_key_, can::kPtClutchFast.e2e_data_id};
+  secoc::Transmitter thermal_auth_{io_key_, can::kPtClutchThermal.e2e_data_id};
+  secoc::Receiver solenoid_auth_{tcu_key_, can::kTcuSolenoidCmd.e2e_data_id};
   secoc::Receiver request_auth_{tcu_key_, can::kTcuEngineRequest.e2e_data_id};
   secoc::Receiver status_auth_{tcu_key_, can::kTcuStatus.e2e_data_id};
   can::E2eSender fast_sender_;

@@ -24,8 +24,8 @@ namespace dct::sil {
 
 class PlantCore {
  public:
-  // Null + error when the plant parameters are invalid or `keys` lacks the TCU's, the ECM's
-  // or the ESP's SecOC key (PlantBridge).
+  // Null + error when the plant parameters are invalid or `keys` lacks the TCU's, the ECM's,
+  // the ESP's or DCT_IO's SecOC key (PlantBridge).
   static std::unique_ptr<PlantCore> Create(Scenario scenario, const plant::PlantParams& params,
                                            std::vector<FaultSpec> faults,
                                            const secoc::KeyFile& keys, std::string& error);
@@ -63,7 +63,8 @@ class PlantCore {
   FaultInjector faults_;
   DriverSwitches switches_;
   plant::PlantInputs inputs_;
-  std::uint64_t unsendable_ = 0;  // secured frames that could not be secured (not sent)
+  std::uint64_t unsendable_ = 0;           // secured frames that could not be secured (not sent)
+  std::vector<hal::CanFrame> tcu_frames_;  // the TCU's frames of the tick (forge, replay)
 };
 
 // metrics.json "tcu_last_state" from the plant's side: the TCU_STATUS phase, fault and

@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """dct-fault-campaign (sil/campaign, docs/campaign.md "The fault campaign"; issue 13 part 8).
 
-- The whole campaign (21 fault kinds x fill / slip / near lock-up x one- and two-clutch launch,
-  126 cells: the 12 bench kinds, the TCU killed and stopped, a second fault inside the reaction
-  to a first, four faults on PT_CLUTCH_THERMAL and a real-time stop and resume of the plant)
+- The whole campaign (25 fault kinds x fill / slip / near lock-up x one- and two-clutch launch,
+  150 cells: the 12 bench kinds, the forged and replayed wiring stand-ins (PT_CLUTCH_FAST,
+  TCU_SOLENOID_CMD), the TCU killed and stopped, a second fault inside the reaction to a
+  first, four faults on PT_CLUTCH_THERMAL and a real-time stop and resume of the plant)
   passes every cell: the right
   code, detected within the stated time, zero torque and current within 50 ms of the
   detection, no clutch re-closing, no torque against the brake, the jerk of every safe-state
@@ -13,7 +14,8 @@
 - The judges on synthetic traces: a clutch that re-closes, a wrong code, a late detection, a
   fault before the injection and torque against the brake each fail their cell; a thermal
   fault that changed the launch, injected nothing, left a lost sensor valid, derated under a
-  launch or was not received; a second fault that moved the latch or changed the currents; a
+  launch or was not received; a stand-in forgery or replay accepted, not counted, counted by
+  the wrong counter, or one that changed the launch; a second fault that moved the latch or changed the currents; a
   killed TCU whose plant did not run on, cut the currents late or reached zero torque late.
 - Bad options are exit 2 with one line naming the problem.
 
@@ -127,6 +129,61 @@ def thermal_metrics(valid=1, c1=140.0, derated=0, factor=1.0, injected=1):
             "tcu_thermal": {"temperature_valid": valid, "clutch1_temperature_C": c1,
                             "clutch2_temperature_C": 40.0, "clutch1_derated": derated,
                             "clutch2_derated": 0, "launch_derating": factor}}
+
+
+def stand_in_metrics(injected=300, wrong_mac=None, stale=0, accepted=600, sent=600,
+                     not_authentic=None, replayed=0):
+    return {"faults": {"forged_frames": injected, "replayed_frames": injected},
+            "tcu": {"board": {"secoc": {
+                "PT_CLUTCH_FAST": {"accepted": accepted, "wrong_mac":
+                                   injected if wrong_mac is None else wrong_mac,
+                                   "stale": stale, "wrong_length": 0, "unkeyed": 0},
+                "TCU_SOLENOID_CMD": {"sent": sent}}}},
+            "bridge": {"secoc_pt_clutch_fast_sent": sent, "secoc_solenoid_accepted": accepted,
+                       "secoc_solenoid_not_authentic":
+                       injected if not_authentic is None else not_authentic,
+                       "secoc_solenoid_replayed": replayed}}
+
+
+class JudgeStandIn(unittest.TestCase):
+    """judge_stand_in: a forged or replayed wiring stand-in is dropped at the SIL's boundary,
+    counted by its named counter, and changes nothing."""
+
+    def setUp(self):
+        self.rows = trace(1.010, 1.050)
+
+    def judge(self, kind, m, rows=None):
+        return fc.judge_stand_in(kind, self.rows if rows is None else rows, self.rows, m)[1]
+
+    def test_every_forgery_counted_passes(self):
+        self.assertEqual(self.judge("forge_stand_in_sensor", stand_in_metrics()), [])
+        self.assertEqual(self.judge("forge_stand_in_drive", stand_in_metrics()), [])
+        # the last two still held behind their genuine frame when the cell ends
+        self.assertEqual(self.judge("forge_stand_in_sensor", stand_in_metrics(wrong_mac=298)), [])
+
+    def test_a_forgery_accepted_fails(self):
+        failures = self.judge("forge_stand_in_sensor",
+                              stand_in_metrics(wrong_mac=290, accepted=610))
+        self.assertTrue(any("counted by tcu.board.secoc.PT_CLUTCH_FAST.wrong_mac" in f
+                            for f in failures), failures)
+        self.assertIn("610 genuine frames accepted of 600 sent", failures)
+
+    def test_a_replay_counted_as_forgery_fails(self):
+        m = stand_in_metrics(not_authentic=300, replayed=0)
+        failures = self.judge("replay_stand_in_drive", m)
+        self.assertTrue(any("300 by other counters" in f for f in failures), failures)
+
+    def test_too_few_injected_fails(self):
+        failures = self.judge("replay_stand_in_sensor", stand_in_metrics(injected=5, stale=5,
+                                                                          wrong_mac=0))
+        self.assertIn("only 5 frames injected", failures)
+
+    def test_a_launch_that_changed_fails(self):
+        rows = [dict(r) for r in self.rows]
+        rows[700]["solenoid1_current_A"] = 2.0
+        m = stand_in_metrics()
+        self.assertIn("trace differs from the clean run's",
+                      self.judge("forge_stand_in_drive", m, rows))
 
 
 class JudgeThermal(unittest.TestCase):

@@ -13,6 +13,7 @@ add_library(dct_plant
   src/engine.cpp
   src/hydraulic_circuit.cpp
   src/linear_model.cpp
+  src/hill_hold.cpp
   src/mechanics.cpp
   src/param_table.cpp
   src/params.cpp

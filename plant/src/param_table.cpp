@@ -242,6 +242,22 @@ const ParamInfo kTable[] = {
          "assumed, because passenger-car tyres have a slip stiffness of the order of 20 F_z "
          "(Pacejka, Tire and Vehicle Dynamics)"),
     REAL(vehicle.tyre_road_friction, 1.0, "-", 0, POS, 2, "[typical] dry asphalt peak mu"),
+    // ESP hill-hold (docs/plant-model.md section 17)
+    BOOL(hill_hold.enabled, 0,
+         "off: the driver's brake alone, as before the model (section 17 says when to turn it "
+         "on: most cars with a DCT and ESP have hill-start assist)"),
+    REAL(hill_hold.min_grade, 0.02, "-", 0, NNEG, 0.6,
+         "[src: Fiat owner's manual] the hill holder arms above a 2 % gradient"),
+    REAL(hill_hold.grade_margin, 0.02, "-", 0, NNEG, 0.2,
+         "assumed, because the held torque must cover the ESP's grade estimate (longitudinal "
+         "accelerometer at rest) and the lag of the reported torque behind the clutch's"),
+    REAL(hill_hold.max_hold_time_s, 2.0, "s", 0, POS, 10,
+         "[src: Fiat owner's manual; Ford Edge workshop manual] holds for at most 2 s"),
+    REAL(hill_hold.release_rate_Nm_s, 1000.0, "Nm/s", 0, POS, 1e6,
+         "assumed, because the manuals say only 'gradually released' after the time limit: "
+         "about 0.5 s from the torque that holds a car on 10 %"),
+    REAL(hill_hold.standstill_speed_m_s, 0.05, "m/s", 0, POS, 1,
+         "assumed, because wheel-speed sensors resolve a car at rest to a few cm/s"),
     // Sensors and numerics
     REAL(sensors.speed_noise_rad_s, 0, "rad/s", 0, NNEG, 100, "off by default"),
     REAL(sensors.speed_offset_rad_s, 0, "rad/s", -10, NNEG, 10,

@@ -21,6 +21,7 @@ constexpr double kMaxGrade = 0.6;                  // 60 % is beyond any road
 constexpr double kMaxPressureSignal_Pa = 4.095e6;  // CAN range of the pressure signals
 constexpr double kMinTorqueRequest_Nm = -500.0;    // CAN range of TorqueRequest
 constexpr double kMaxTorqueRequest_Nm = 1500.0;
+constexpr double kMaxReportedClutchTorque_Nm = 1100.0;  // beyond TCU_STATUS's 1023.5 Nm
 
 double Clamp(double v, double lo, double hi, bool& clamped) {
   if (!std::isfinite(v)) {
@@ -241,7 +242,13 @@ const PlantOutputs& Plant::Advance(const PlantInputs& raw) {
   }
   in.engine_torque_request_Nm =
       Clamp(raw.engine_torque_request_Nm, kMinTorqueRequest_Nm, kMaxTorqueRequest_Nm, clamped);
+  in.reported_clutch1_torque_Nm =
+      Clamp(raw.reported_clutch1_torque_Nm, 0.0, kMaxReportedClutchTorque_Nm, clamped);
+  in.reported_clutch2_torque_Nm =
+      Clamp(raw.reported_clutch2_torque_Nm, 0.0, kMaxReportedClutchTorque_Nm, clamped);
 
+  // The brakes hold with the larger of the driver's torque and the ESP's hill-hold.
+  in.brake_torque_Nm = std::max(in.brake_torque_Nm, HillHold(in));
   if (s_.start_at_rest) StartAtRest(in);
   const double v_before = VehicleSpeed();
   const double friction1_J = s_.friction_J[kClutch1], friction2_J = s_.friction_J[kClutch2];
@@ -339,6 +346,7 @@ void Plant::UpdateOutputs(const PlantInputs& in, bool clamped, double governor) 
   o.solenoid2_coil_current_A = s_.hydraulics[1].coil_current_A;
   o.line_pressure_Pa = c.supply_Pa;
   o.brake_torque_Nm = torque[kBrakeLeft] + torque[kBrakeRight];
+  o.hill_hold_torque_Nm = s_.hill_hold.torque_Nm;  // 0 unless holding
   o.clutch1_lock_events = s_.lock_events[0];
   o.clutch2_lock_events = s_.lock_events[1];
   o.clutch1_breakaway_events = s_.breakaway_events[0];

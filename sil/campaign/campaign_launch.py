@@ -52,7 +52,11 @@ def scalar_metrics(metrics):
 
 
 def trace_figures(trace_path):
-    """Safety figures the metrics do not hold: clutch torque while the driver holds the brake."""
+    """Safety figures the metrics do not hold: clutch torque while the driver holds the brake.
+
+    brake_torque_Nm is the DRIVER's brake (the scenario's); the ESP's hill-hold
+    (hill_hold_torque_Nm, docs/plant-model.md section 17) is not, and clutch torque into it
+    is how the hold is handed over, so it is not counted."""
     against_brake = 0.0
     with open(trace_path, newline="") as f:
         reader = csv.reader(f)

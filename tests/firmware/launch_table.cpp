@@ -1,9 +1,11 @@
 // Prints issue 11's targets against what one strategy measures on the 12 standard launches,
 // a 70 % launch on 5 % and the two judder launches (sil/scenarios on the bench, float build,
 // sil/core metrics):
-//   launch_table [0|1] [Name=value ...] [--torque-estimate-bias=B]
+//   launch_table [0|1] [Name=value ...] [--torque-estimate-bias=B] [--hill-hold=0|1]
 //     0 paper baseline, 1 comfort (default); calibration overrides; B: the plant ECU's torque
-//     estimate off by this fraction (docs/plant-model.md section 4), e.g. -0.1; overrides
+//     estimate off by this fraction (docs/plant-model.md section 4), e.g. -0.1; --hill-hold:
+//     the ESP's hill-hold off or on (docs/plant-model.md section 17; default: the scenario's);
+//     overrides
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -16,11 +18,12 @@ namespace {
 constexpr const char* kUsage =
     "launch_table: issue 11's targets against one strategy on the 12 standard launches, a 70 %\n"
     "launch on a 5 % grade and the two judder launches (float build, the SIL's metrics).\n"
-    "usage: launch_table [0|1] [Name=value ...] [--torque-estimate-bias=B]\n"
+    "usage: launch_table [0|1] [Name=value ...] [--torque-estimate-bias=B] [--hill-hold=0|1]\n"
     "  0 paper baseline, 1 comfort (default)\n"
     "  Name=value              a calibration override (docs/controller.md names them)\n"
     "  --torque-estimate-bias=B  the plant ECU's torque estimate off by the fraction B\n"
     "                          (-0.5 < B < 0.5, e.g. -0.1)\n"
+    "  --hill-hold=0|1         the plant ESP's hill-hold off / on (default: as the scenario)\n"
     "Exit codes: 0 table printed, 2 bad argument or rejected calibration.\n";
 
 }  // namespace
@@ -39,8 +42,19 @@ int main(int argc, char** argv) {
   const auto strategy = static_cast<Strategy>(argc > 1 ? std::atoi(argv[1]) : 1);
   CalibrationBlock calibration = WithStrategy(strategy);
   double bias = 0.0;
+  int hill_hold = -1;  // -1: as the scenario
   constexpr const char* kBias = "--torque-estimate-bias=";
+  constexpr const char* kHillHold = "--hill-hold=";
   for (int a = 2; a < argc; ++a) {  // NAME=VALUE calibration overrides (tuning)
+    if (std::strncmp(argv[a], kHillHold, std::strlen(kHillHold)) == 0) {
+      const char* v = argv[a] + std::strlen(kHillHold);
+      if (std::strcmp(v, "0") != 0 && std::strcmp(v, "1") != 0) {
+        std::fprintf(stderr, "bad %s (0 or 1)\n", argv[a]);
+        return 2;
+      }
+      hill_hold = *v - '0';
+      continue;
+    }
     if (std::strncmp(argv[a], kBias, std::strlen(kBias)) == 0) {
       char* end = nullptr;
       bias = std::strtod(argv[a] + std::strlen(kBias), &end);
@@ -106,6 +120,7 @@ int main(int argc, char** argv) {
     }
     if (row.grade >= 0.0) launch.scenario.road_grade = row.grade;
     launch.params.engine.torque_estimate_bias_fraction = bias;
+    if (hill_hold >= 0) launch.params.hill_hold.enabled = hill_hold == 1;
     const LaunchFigures f = MeasureLaunch(launch);
     const auto& c = f.comfort;
     std::printf("| %s | %.1f | %.2f | %.3f | %.3f | %.2f | %.3f | %.3f | %.1f | %d/%d | %.1f |\n",

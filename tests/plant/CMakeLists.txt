@@ -8,6 +8,7 @@ dct_add_gtest(plant_test plant
     energy_test.cpp
     engine_intervention_test.cpp
     grade_start_test.cpp
+    hill_hold_test.cpp
     hydraulics_test.cpp
     modal_test.cpp
     stick_slip_test.cpp

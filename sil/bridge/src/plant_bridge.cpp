@@ -182,7 +182,7 @@ TcuFrameResult PlantBridge::ApplyTcuFrame(const hal::CanFrame& frame, std::uint6
   }
   if (frame.id == can::kTcuStatus.id) {
     const TcuFrameResult a = Authenticate(status_auth_, can::kTcuStatus, opened);
-    return Count(a == TcuFrameResult::kApplied ? ApplyStatus(opened) : a);
+    return Count(a == TcuFrameResult::kApplied ? ApplyStatus(opened, now_us) : a);
   }
   if (frame.id == can::kTcuAdaptation.id) return Count(ApplyAdaptation(frame));
   if (frame.id == can::kTcuClutchThermal.id) return Count(ApplyThermal(frame));
@@ -224,11 +224,12 @@ TcuFrameResult PlantBridge::ApplyEngineRequest(const hal::CanFrame& frame, std::
   return r;
 }
 
-TcuFrameResult PlantBridge::ApplyStatus(const hal::CanFrame& frame) {
+TcuFrameResult PlantBridge::ApplyStatus(const hal::CanFrame& frame, std::uint64_t now_us) {
   const TcuFrameResult r = CheckFrame(can::kTcuStatus, frame, status_receiver_);
   if (r != TcuFrameResult::kApplied) return r;
   namespace m = can::tcu_status;
   status_.received = true;
+  status_time_us_ = now_us;
   status_.phase = static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kPhase));
   status_.launch_mode = static_cast<std::uint8_t>(can::ExtractRaw(frame.data, m::kLaunchMode));
   status_.fault_latched = can::ExtractRaw(frame.data, m::kFaultLatched) != 0U;
@@ -314,6 +315,13 @@ void PlantBridge::UpdateActuators(std::uint64_t now_us, plant::PlantInputs& inpu
   inputs.engine_torque_request_type =
       static_cast<plant::EngineTorqueRequestType>(torque_request_in_force_.type);
   inputs.engine_torque_request_Nm = torque_request_in_force_.torque_Nm;
+
+  // The ESP reads the TCU's clutch torques off the vehicle CAN for its hill-hold; a lost
+  // TCU_STATUS (past its timeout) is no torque report (the ESP then holds to its time limit).
+  const bool status_ok = status_.received && !TimedOut(now_us, status_time_us_, can::kTcuStatus);
+  inputs.reported_clutch_torque_valid = status_ok;
+  inputs.reported_clutch1_torque_Nm = status_ok ? status_.clutch1_torque_target_Nm : 0.0;
+  inputs.reported_clutch2_torque_Nm = status_ok ? status_.clutch2_torque_target_Nm : 0.0;
 }
 
 }  // namespace dct::sil

@@ -60,6 +60,7 @@ const Column kColumns[] = {
     I("tcu_diagnostic_code", &TraceRow::tcu_diagnostic),
     D("clutch1_temperature_C", &TraceRow::clutch1_temperature_C),
     D("clutch2_temperature_C", &TraceRow::clutch2_temperature_C),
+    D("hill_hold_torque_Nm", &TraceRow::hill_hold_torque_Nm),
 };
 
 std::string BuildHeader() {

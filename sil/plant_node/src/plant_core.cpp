@@ -152,6 +152,7 @@ TraceRow PlantCore::MakeRow() const {
   r.tcu_diagnostic = s.diagnostic_code;
   r.clutch1_temperature_C = o.clutch1_temperature_C;
   r.clutch2_temperature_C = o.clutch2_temperature_C;
+  r.hill_hold_torque_Nm = o.hill_hold_torque_Nm;
   return r;
 }
 

@@ -146,6 +146,18 @@ struct VehicleParams {
   double tyre_road_friction;            // peak mu of the brush model
 };
 
+// The ESP's hill-hold (hill-start assist, docs/plant-model.md section 17): the brake system
+// keeps the torque that holds the car after the driver lifts off on a grade, and releases it as
+// the powertrain's reported wheel torque rises, at the latest after max_hold_time_s.
+struct HillHoldParams {
+  bool enabled;                 // false: the driver's brake alone (the behaviour before it)
+  double min_grade;             // rise over run above which it arms
+  double grade_margin;          // added to sin(alpha) in the held torque (ESP's grade tolerance)
+  double max_hold_time_s;       // hold time limit after the driver's lift-off
+  double release_rate_Nm_s;     // release ramp after the time limit
+  double standstill_speed_m_s;  // the ESP's standstill: wheel and vehicle speed below this
+};
+
 struct SensorParams {
   double speed_noise_rad_s;   // standard deviation on speed sensors, 0 = off
   double speed_offset_rad_s;  // added to every speed sensor reading
@@ -164,6 +176,7 @@ struct PlantParams {
   ClutchParams clutch2;
   HydraulicParams hydraulics;
   VehicleParams vehicle;
+  HillHoldParams hill_hold;
   SensorParams sensors;
   NumericsParams numerics;
 };

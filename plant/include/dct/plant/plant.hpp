@@ -65,6 +65,17 @@ struct EnergyAccounts {
   }
 };
 
+// The ESP's hill-hold (docs/plant-model.md section 17): off; armed (the driver's brake holds
+// the car at rest on a grade); holding (the driver has lifted off, the ESP keeps the brake).
+enum class HillHoldMode : std::uint8_t { kOff, kArmed, kHolding };
+struct HillHoldState {
+  HillHoldMode mode = HillHoldMode::kOff;
+  double torque_Nm = 0.0;    // brake torque the ESP holds (total at the wheels)
+  double limit_Nm = 0.0;     // what it may hold: the torque at lift-off, ramped out after the limit
+  double hold_time_s = 0.0;  // since the driver's brake fell below the held torque
+  double driver_Nm = 0.0;    // the driver's brake torque of the last period
+};
+
 struct PlantState {
   double time_s = 0.0;
   std::array<double, kNumBodies> angle_rad{};
@@ -94,6 +105,7 @@ struct PlantState {
   // tick % (delay + 1)); +infinity: no intervention, no cut.
   static constexpr std::size_t kMaxSparkDelayTicks = 50;
   std::array<double, kMaxSparkDelayTicks + 1> spark_target_Nm{};
+  HillHoldState hill_hold;
 };
 
 class Plant {
@@ -172,6 +184,7 @@ class Plant {
   void TyreForces(const Eigen::Ref<const Vec>& w, const TyreVec& u, Vec& f, TyreVec& du,
                   double& power) const;
   void StartAtRest(const PlantInputs& in);
+  double HillHold(const PlantInputs& in);
   std::array<double, kNumContacts> ContactTorques(const Ctx& c) const;
   double ContactSlip(int k) const;
   void SetLocked(Ctx& c, int k, bool locked);

@@ -28,6 +28,12 @@ struct PlantInputs {
   // treated as none and flagged in input_clamped.
   EngineTorqueRequestType engine_torque_request_type = EngineTorqueRequestType::kNone;
   double engine_torque_request_Nm = 0.0;
+  // The clutch torques the TCU reports on the vehicle CAN (TCU_STATUS Clutch1/2TorqueTarget),
+  // read only by the ESP's hill-hold (docs/plant-model.md section 17), as a real ESP reads the
+  // powertrain's torque. valid: received and not timed out. Clamped to 0..1100 Nm.
+  bool reported_clutch_torque_valid = false;
+  double reported_clutch1_torque_Nm = 0.0;
+  double reported_clutch2_torque_Nm = 0.0;
 };
 
 enum class ClutchState : std::uint8_t { kOpen, kSlipping, kLocked };
@@ -63,8 +69,11 @@ struct PlantOutputs {
   double solenoid1_coil_current_A = 0.0;
   double solenoid2_coil_current_A = 0.0;
   // Added by the plant owner (additive only):
-  double line_pressure_Pa = 0.0;          // supply pressure incl. pump ripple
-  double brake_torque_Nm = 0.0;           // actual total brake torque at the wheels
+  double line_pressure_Pa = 0.0;  // supply pressure incl. pump ripple
+  double brake_torque_Nm = 0.0;   // actual total brake torque at the wheels
+  // The ESP's hill-hold: the brake torque it holds beyond the driver's (0: not holding). The
+  // brake's capacity is max(driver's brake, this).
+  double hill_hold_torque_Nm = 0.0;
   std::uint32_t clutch1_lock_events = 0;  // slipping -> locked transitions since Reset
   std::uint32_t clutch2_lock_events = 0;
   std::uint32_t clutch1_breakaway_events = 0;  // locked -> slipping transitions since Reset

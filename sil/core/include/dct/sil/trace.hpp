@@ -37,7 +37,7 @@ struct TraceRow {
   double throttle_request = 0.0;
   int throttle_request_active = 0;
   double pedal = 0.0;
-  double brake_torque_Nm = 0.0;
+  double brake_torque_Nm = 0.0;      // the DRIVER's brake (the scenario's), not the ESP's hold
   double solenoid1_current_A = 0.0;  // commanded (as the plant applied it)
   double solenoid2_current_A = 0.0;
   int tcu_phase = 0;  // TCU_STATUS Phase (see docs/controller.md)
@@ -46,6 +46,9 @@ struct TraceRow {
   // Lumped clutch pack temperatures (plant truth; PT_CLUTCH_THERMAL carries them at 100 ms).
   double clutch1_temperature_C = 0.0;
   double clutch2_temperature_C = 0.0;
+  // The ESP's hill-hold brake torque beyond the driver's (plant truth, docs/plant-model.md
+  // section 17); the brakes hold with max(brake_torque_Nm, this).
+  double hill_hold_torque_Nm = 0.0;
 };
 
 // The CSV header: column names carry the unit ("_rad_s", "_Pa", ...; "_1" = dimensionless).

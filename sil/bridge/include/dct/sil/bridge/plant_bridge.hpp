@@ -133,8 +133,9 @@ class PlantBridge {
   // One frame from the TCU, received at now_us.
   TcuFrameResult ApplyTcuFrame(const hal::CanFrame& frame, std::uint64_t now_us);
 
-  // Writes the actuator fields of `inputs` (currents, throttle request) from the last
-  // accepted commands, applying the timeouts at now_us. Driver and road fields are untouched.
+  // Writes the actuator fields of `inputs` (currents, throttle request) and the TCU's reported
+  // clutch torques (TCU_STATUS, for the ESP's hill-hold) from the last accepted frames,
+  // applying the timeouts at now_us. Driver and road fields are untouched.
   void UpdateActuators(std::uint64_t now_us, plant::PlantInputs& inputs);
 
   [[nodiscard]] const TcuStatusView& tcu_status() const { return status_; }
@@ -157,7 +158,7 @@ class PlantBridge {
 
   TcuFrameResult ApplySolenoidCmd(const hal::CanFrame& frame, std::uint64_t now_us);
   TcuFrameResult ApplyEngineRequest(const hal::CanFrame& frame, std::uint64_t now_us);
-  TcuFrameResult ApplyStatus(const hal::CanFrame& frame);
+  TcuFrameResult ApplyStatus(const hal::CanFrame& frame, std::uint64_t now_us);
   TcuFrameResult ApplyAdaptation(const hal::CanFrame& frame);
   TcuFrameResult ApplyThermal(const hal::CanFrame& frame);
   TcuFrameResult ApplyMuSlope(const hal::CanFrame& frame);
@@ -194,6 +195,7 @@ class PlantBridge {
   EngineTorqueRequestView torque_request_;
   EngineTorqueRequestView torque_request_in_force_;
   TcuStatusView status_;
+  std::uint64_t status_time_us_ = 0;  // when the last TCU_STATUS was accepted
   TcuAdaptationView adaptation_;
   TcuThermalView thermal_;
   TcuMuSlopeView mu_slope_;

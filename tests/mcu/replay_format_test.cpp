@@ -226,6 +226,46 @@ TEST(ReplaySession, MissingAndExtraOutputsAreCaught) {
   }
 }
 
+// NV writes are compared by offset, length and the CRC-32 of their bytes, which the Board
+// computes after the step (outside the measured window) from its NV image: two writes over the
+// same bytes in one step are each compared with what they wrote, a changed byte is caught, and
+// a write recorded as failed is not applied to the image and is compared by the caller's bytes.
+TEST(ReplaySession, NvWritesAreComparedByTheirBytes) {
+  const std::uint8_t first[4] = {1, 2, 3, 4};
+  const std::uint8_t second[4] = {5, 6, 7, 8};
+  Step step;
+  step.output_count = 3;
+  for (std::size_t i = 0; i < 3; ++i) {
+    Output& o = step.outputs[i];
+    o.tag = Tag::kNvWrite;
+    o.value = i < 2 ? 16U : 32U;
+    o.length = 4;
+    o.crc = Crc32Of(i == 1 ? second : first, 4);
+    o.status = i < 2 ? hal::Status::kOk : hal::Status::kUnavailable;
+  }
+  const std::uint8_t nv[64] = {};
+  for (const std::size_t changed :
+       {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
+    ReplaySession session;
+    session.LoadNv(nv, sizeof nv);
+    ReplayBoard board(session);
+    session.Begin(step);
+    std::uint8_t bytes[3][4] = {{1, 2, 3, 4}, {5, 6, 7, 8}, {1, 2, 3, 4}};
+    if (changed < 3) bytes[changed][2] ^= 0x10U;
+    EXPECT_EQ(board.nv.Write(16, bytes[0], 4), hal::Status::kOk);
+    EXPECT_EQ(board.nv.Write(16, bytes[1], 4), hal::Status::kOk);
+    EXPECT_EQ(board.nv.Write(32, bytes[2], 4), hal::Status::kUnavailable);
+    session.End();
+    EXPECT_EQ(session.mismatch_count(), changed < 3 ? 1U : 0U) << changed;
+    if (changed < 3) {
+      EXPECT_EQ(session.first_mismatch().kind, MismatchKind::kDifferent);
+      EXPECT_EQ(session.first_mismatch().output_index, changed);
+    }
+    EXPECT_EQ(session.nv()[16], bytes[1][0]);  // the second write's bytes in the image
+    EXPECT_EQ(session.nv()[32], 0U) << "a failed write is not applied";
+  }
+}
+
 TEST(Recorder, RefusesStepsBeyondTheTargetCapacity) {
   HostBoard host;
   Recorder rec;

@@ -55,12 +55,14 @@ class ReplaySession {
     next_input_ = 0;
     actual_count_ = 0;
     overflow_ = false;
+    deferred_crc_ = nullptr;
   }
 
   // Compares what the firmware produced in the step with the recording. Outside the measured
   // window: during the step the Board only stores outputs, as a real driver would.
   void End() {
     if (step_ == nullptr) return;
+    FinishNvCrc();
     const std::size_t expected_count = step_->output_count;
     const std::size_t common = actual_count_ < expected_count ? actual_count_ : expected_count;
     for (std::size_t i = 0; i < common; ++i) {
@@ -110,6 +112,16 @@ class ReplaySession {
     return step_->outputs[actual_count_ - 1].status;
   }
 
+  // An NV write the image took whole: its CRC-32 (what the output compares) is computed from
+  // the image in End() or before the next write, outside the measured window: inside it the
+  // Board only copies the bytes, as a driver programming them would.
+  void DeferNvCrc(Output& o) { deferred_crc_ = &o; }
+  void FinishNvCrc() {
+    if (deferred_crc_ == nullptr) return;
+    deferred_crc_->crc = Crc32Of(nv_ + deferred_crc_->value, deferred_crc_->length);
+    deferred_crc_ = nullptr;
+  }
+
   [[nodiscard]] std::uint64_t now_us() const {
     return step_ != nullptr ? step_->now_us : last_now_us_;
   }
@@ -139,8 +151,9 @@ class ReplaySession {
   std::size_t next_input_ = 0;
   Output actual_[kMaxOutputsPerStep]{};
   std::size_t actual_count_ = 0;
-  bool overflow_ = false;  // outputs beyond the buffer, or outside a step
-  Output scratch_{};       // written when overflowing (the step is already a mismatch)
+  bool overflow_ = false;           // outputs beyond the buffer, or outside a step
+  Output scratch_{};                // written when overflowing (the step is already a mismatch)
+  Output* deferred_crc_ = nullptr;  // the step's NV write whose CRC is still to be computed
   std::uint32_t step_index_ = 0;
   std::uint32_t steps_compared_ = 0;
   std::size_t outputs_compared_ = 0;
@@ -222,10 +235,13 @@ class ReplayNv {
     o.tag = Tag::kNvWrite;
     o.value = static_cast<std::uint32_t>(offset);
     o.length = static_cast<std::uint32_t>(length);
-    o.crc = Crc32Of(src, length);
     const hal::Status recorded = s_.RecordedStatus();
+    s_.FinishNvCrc();  // an earlier write of this step, before its bytes can be overwritten
     if (recorded == hal::Status::kOk && offset <= s_.nv_size() && length <= s_.nv_size() - offset) {
       for (std::size_t i = 0; i < length; ++i) s_.nv()[offset + i] = src[i];
+      s_.DeferNvCrc(o);
+    } else {
+      o.crc = Crc32Of(src, length);
     }
     return recorded;
   }

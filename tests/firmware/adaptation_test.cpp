@@ -44,6 +44,13 @@ class AdaptationTest : public ::testing::Test {
   bool Launch(double kiss_Pa, double friction, double accel_rad_s2 = 20.0) {
     ControllerState<A> s;
     SensorInputs<A> in;
+    Slip(a, s, in, kiss_Pa, friction, accel_rad_s2);
+    s.phase = Phase::kLocked;
+    return a.Observe(in, s);
+  }
+  // Launch's slip phase into `adaptation`; s and in are the last step's, for the lock-up.
+  static void Slip(Adaptation<A>& adaptation, ControllerState<A>& s, SensorInputs<A>& in,
+                   double kiss_Pa, double friction, double accel_rad_s2) {
     s.engaged[0] = true;
     s.phase = Phase::kSlip;
     double drum = 100.0;
@@ -57,10 +64,8 @@ class AdaptationTest : public ::testing::Test {
       drum += accel_rad_s2 * 0.010;
       s.slip_mean = Lit<typename A::Speed>(drum - 40.0);
       s.hub_mean = Lit<typename A::Speed>(40.0);
-      (void)a.Observe(in, s);
+      (void)adaptation.Observe(in, s);
     }
-    s.phase = Phase::kLocked;
-    return a.Observe(in, s);
   }
   // A launch whose clutch's friction changes with slip, mu(s) = friction (1 + slope (s - 10)),
   // relative to the model's (mu-v slope monitor): the slip falls 140 -> 20 rad/s while the
@@ -69,6 +74,12 @@ class AdaptationTest : public ::testing::Test {
   bool SlopedLaunch(double kiss_Pa, double friction, double slope_per_rad_s) {
     ControllerState<A> s;
     SensorInputs<A> in;
+    SlopedSlip(a, s, in, kiss_Pa, friction, slope_per_rad_s);
+    s.phase = Phase::kLocked;
+    return a.Observe(in, s);
+  }
+  static void SlopedSlip(Adaptation<A>& adaptation, ControllerState<A>& s, SensorInputs<A>& in,
+                         double kiss_Pa, double friction, double slope_per_rad_s) {
     s.engaged[0] = true;
     s.phase = Phase::kSlip;
     constexpr double kAccel = 20.0;
@@ -83,10 +94,8 @@ class AdaptationTest : public ::testing::Test {
       drum += kAccel * 0.010;
       s.slip_mean = Lit<typename A::Speed>(slip_at(i - 2));
       s.hub_mean = Lit<typename A::Speed>(drum - slip_at(i - 2));
-      (void)a.Observe(in, s);
+      (void)adaptation.Observe(in, s);
     }
-    s.phase = Phase::kLocked;
-    return a.Observe(in, s);
   }
   double slope() const { return 1e-6 * a.mu_slope_e6(0); }
   double kiss() const { return ToDouble(a.kiss_pressure(0)); }
@@ -145,6 +154,139 @@ TYPED_TEST(AdaptationTest, AShortLaunchChangesNothing) {
   s.phase = Phase::kLocked;
   EXPECT_FALSE(this->a.Observe(in, s));
   EXPECT_EQ(this->a.launches(0), 0);
+}
+
+// The lock-up fit spread over 1 ms runs (what the Application does: ObserveDeferred, then one
+// FitStep per light run) gives the estimates, and the stored record, of the whole fit in one
+// call; the last stage reports the update.
+TYPED_TEST(AdaptationTest, TheStagedLockUpFitGivesTheEstimatesOfTheWholeFit) {
+  for (const double friction : {1.2, 0.8, 3.0}) {  // 3.0: a fit out of bounds, nothing moves
+    Adaptation<TypeParam> whole;
+    Adaptation<TypeParam> staged;
+    whole.Reset(this->c, this->p);
+    staged.Reset(this->c, this->p);
+    ControllerState<TypeParam> s;
+    SensorInputs<TypeParam> in;
+    this->Slip(whole, s, in, 150e3, friction, 20.0);
+    ControllerState<TypeParam> s2;
+    SensorInputs<TypeParam> in2;
+    this->Slip(staged, s2, in2, 150e3, friction, 20.0);
+    s.phase = s2.phase = Phase::kLocked;
+    const bool moved = whole.Observe(in, s);
+    EXPECT_EQ(moved, friction < 2.0);
+    EXPECT_FALSE(staged.ObserveDeferred(in2, s2));
+    EXPECT_TRUE(staged.fit_pending());
+    EXPECT_EQ(staged.launches(0), 0) << "nothing moves before the last stage";
+    int stages = 0;
+    FitStatus status = FitStatus::kBusy;
+    while (status == FitStatus::kBusy) {
+      status = staged.FitStep();
+      ++stages;
+    }
+    // moments, the slope's solve in up to three parts (this launch's slip rises with its model
+    // torque: too collinear, the solve gives up in its first part), the update
+    EXPECT_EQ(stages, 3) << friction;
+    EXPECT_EQ(status, moved ? FitStatus::kUpdated : FitStatus::kUnchanged) << friction;
+    EXPECT_FALSE(staged.fit_pending());
+    EXPECT_EQ(staged.FitStep(), FitStatus::kIdle);
+    ClutchAdaptationRecord rw[2];
+    ClutchAdaptationRecord rs[2];
+    whole.Store(rw);
+    staged.Store(rs);
+    std::uint8_t bw[kAdaptationBlockBytes] = {};
+    std::uint8_t bs[kAdaptationBlockBytes] = {};
+    SerialiseAdaptation(rw, bw);
+    SerialiseAdaptation(rs, bs);
+    EXPECT_TRUE(std::equal(bw, bw + sizeof bw, bs)) << friction;
+    EXPECT_EQ(whole.kiss_pressure(0), staged.kiss_pressure(0));
+    EXPECT_EQ(whole.friction(0), staged.friction(0));
+  }
+}
+
+// A launch whose friction falls with slip (the mu-v slope fits): all five stages, the slope
+// solve's three parts included, and the same slope, kiss point and friction as in one call.
+TYPED_TEST(AdaptationTest, TheStagedFitOfASlopedLaunchGivesTheSameSlope) {
+  Adaptation<TypeParam> whole;
+  whole.Reset(this->c, this->p);
+  ControllerState<TypeParam> s;
+  SensorInputs<TypeParam> in;
+  this->SlopedSlip(whole, s, in, 200e3, 1.1, -1.5e-3);
+  this->SlopedSlip(this->a, s, in, 200e3, 1.1, -1.5e-3);
+  s.phase = Phase::kLocked;
+  ASSERT_TRUE(whole.Observe(in, s));
+  EXPECT_FALSE(this->a.ObserveDeferred(in, s));
+  int stages = 0;
+  FitStatus status = FitStatus::kBusy;
+  while (status == FitStatus::kBusy && stages < 10) {
+    status = this->a.FitStep();
+    ++stages;
+  }
+  EXPECT_EQ(status, FitStatus::kUpdated);
+  EXPECT_EQ(stages, 5);
+  EXPECT_EQ(this->a.slope_launches(0), 1);
+  EXPECT_EQ(this->a.mu_slope_e6(0), whole.mu_slope_e6(0));
+  EXPECT_EQ(this->a.kiss_pressure(0), whole.kiss_pressure(0));
+  EXPECT_EQ(this->a.friction(0), whole.friction(0));
+}
+
+// Runs lost to overruns: a fit still pending at the next 10 ms observation is finished there,
+// before that observation, with the same result.
+TYPED_TEST(AdaptationTest, AFitStillPendingAtTheNextObservationIsFinishedFirst) {
+  Adaptation<TypeParam> whole;
+  whole.Reset(this->c, this->p);
+  ControllerState<TypeParam> s;
+  SensorInputs<TypeParam> in;
+  this->Slip(whole, s, in, 150e3, 1.2, 20.0);
+  this->Slip(this->a, s, in, 150e3, 1.2, 20.0);
+  s.phase = Phase::kLocked;
+  ASSERT_TRUE(whole.Observe(in, s));
+  EXPECT_FALSE(this->a.ObserveDeferred(in, s));
+  EXPECT_EQ(this->a.FitStep(), FitStatus::kBusy);  // one stage, then the next observation
+  EXPECT_TRUE(this->a.ObserveDeferred(in, s));
+  EXPECT_FALSE(this->a.fit_pending());
+  EXPECT_EQ(this->a.kiss_pressure(0), whole.kiss_pressure(0));
+  EXPECT_EQ(this->a.friction(0), whole.friction(0));
+  EXPECT_EQ(this->a.launches(0), 1);
+}
+
+// A board NV for the writer's failure: too small for the record.
+struct TinyNv {
+  [[nodiscard]] std::size_t size() const { return kAdaptationNvOffset; }
+  hal::Status Write(std::size_t, const std::uint8_t*, std::size_t) { return hal::Status::kOk; }
+};
+
+// The record's write spread over seven calls (the bytes, five CRC parts, the write) puts the
+// bytes SerialiseAdaptation gives into NV, once; a new Request restarts it; an NV too small
+// is a failure, not a write.
+TYPED_TEST(AdaptationTest, TheStagedNvWriteStoresTheSerialisedRecord) {
+  EXPECT_TRUE(this->Launch(150e3, 1.2));
+  hal::memory::MemoryBoard board;
+  AdaptationNvWriter writer;
+  EXPECT_EQ(writer.Step(this->a, board.nv), NvWriteStatus::kIdle);
+  writer.Request();
+  EXPECT_EQ(writer.Step(this->a, board.nv), NvWriteStatus::kBusy);
+  EXPECT_EQ(writer.Step(this->a, board.nv), NvWriteStatus::kBusy);
+  writer.Request();  // newer estimates: from the start
+  int steps = 0;
+  NvWriteStatus status = NvWriteStatus::kBusy;
+  while (status == NvWriteStatus::kBusy && steps < 20) {
+    status = writer.Step(this->a, board.nv);
+    ++steps;
+  }
+  EXPECT_EQ(status, NvWriteStatus::kWritten);
+  EXPECT_EQ(steps, 7);
+  EXPECT_FALSE(writer.busy());
+  ClutchAdaptationRecord r[2];
+  this->a.Store(r);
+  std::uint8_t expected[kAdaptationBlockBytes] = {};
+  SerialiseAdaptation(r, expected);
+  EXPECT_TRUE(
+      std::equal(expected, expected + sizeof expected, board.nv.data() + kAdaptationNvOffset));
+  TinyNv tiny;
+  writer.Request();
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(writer.Step(this->a, tiny), NvWriteStatus::kBusy);
+  EXPECT_EQ(writer.Step(this->a, tiny), NvWriteStatus::kFailed);
+  EXPECT_FALSE(writer.busy());
 }
 
 // --- The mu-v slope monitor ----------------------------------------------------------------

@@ -17,8 +17,12 @@
 // three-parameter fit at the lowest sampled slip, where the clutch locks, instead of the
 // launch-mean line (docs/controller.md, "Mu-v slope monitor").
 //
-// Allocation-free, fixed size (about 200 bytes), the same integer fit in both arithmetics;
-// the 64-bit divisions run once per launch, never in a 1 ms step without a lock-up.
+// Allocation-free, fixed size (about 290 bytes), the same integer fit in both arithmetics;
+// the 64-bit divisions and the binary32 solve run once per launch. The lock-up fit is spread
+// over five 1 ms runs per clutch fitted (FitStep: the line and the slope's moments, the slope's
+// solve in three parts, the update; docs/porting.md "The adapting launch"), so no single run
+// carries it whole; Observe runs it in one call (tests, host tools) with the same operations,
+// so the same numbers.
 
 #include <cstddef>
 #include <cstdint>
@@ -96,6 +100,14 @@ inline constexpr std::int32_t kJudderSlope_e6 = -200;
 inline constexpr std::int64_t kSlopeRefSlip_dr = 100;  // 10 rad/s = kMinSlip_rad_s, 0.1 rad/s
 }  // namespace adapt_detail
 
+// Progress of the lock-up fit (Adaptation::FitStep).
+enum class FitStatus : std::uint8_t {
+  kIdle = 0,       // no fit pending
+  kBusy = 1,       // one stage ran, more follow
+  kUpdated = 2,    // the last stage ran and an estimate moved: apply and store them
+  kUnchanged = 3,  // the last stage ran and no estimate moved (every launch fit out of bounds)
+};
+
 // What survives a reset, per clutch (NV record, adaptation_nv.hpp).
 struct ClutchAdaptationRecord {
   std::int32_t kiss_pressure_Pa = 0;
@@ -166,12 +178,21 @@ class Adaptation {
     }
   }
 
-  // 10 ms, after the clutch task. True when a launch just locked and an estimate moved (the
-  // caller applies and persists them).
+  // 10 ms, after the clutch task, with the whole lock-up fit in this call. True when a launch
+  // just locked and an estimate moved (the caller applies and persists them).
   [[nodiscard]] bool Observe(const SensorInputs<A>& in, const ControllerState<A>& s) {
+    const bool caught_up = ObserveDeferred(in, s);
+    return FinishFit() == FitStatus::kUpdated || caught_up;
+  }
+
+  // 10 ms, after the clutch task; a lock-up only starts the fit (fit_pending), which FitStep
+  // advances one stage per call. A fit still pending here (runs lost to overruns) is finished
+  // first, so the sums it reads are never those of a later launch: true when that moved an
+  // estimate.
+  [[nodiscard]] bool ObserveDeferred(const SensorInputs<A>& in, const ControllerState<A>& s) {
+    const bool caught_up = FinishFit() == FitStatus::kUpdated;
     const bool sliding = s.phase == Phase::kSlip || s.phase == Phase::kSync;
     const typename A::Speed drum = s.slip_mean + s.hub_mean;  // 40 ms mean drum speed
-    bool updated = false;
     if (sliding) {
       if (last_phase_ != Phase::kSlip && last_phase_ != Phase::kSync) ClearSums();  // a new launch
       constexpr typename A::Speed kMinSlip = Lit<typename A::Speed>(adapt_detail::kMinSlip_rad_s);
@@ -202,7 +223,8 @@ class Adaptation {
     } else {
       history_ = 0;
       if (s.phase == Phase::kLocked && last_phase_ != Phase::kLocked) {
-        for (int k = 0; k < 2; ++k) updated = Fit(k) || updated;
+        fit_updated_ = false;
+        BeginFit(0);
       }
       if (s.phase != Phase::kLocked) ClearSums();
     }
@@ -210,7 +232,45 @@ class Adaptation {
     previous_engine_torque_ = s.engine_torque;
     last_drum_ = drum;
     last_phase_ = s.phase;
-    return updated;
+    return caught_up;
+  }
+
+  [[nodiscard]] bool fit_pending() const { return stage_ != FitStage::kNone; }
+
+  // Every stage still pending, in this call; kIdle when none was.
+  FitStatus FinishFit() {
+    FitStatus status = FitStatus::kIdle;
+    while (fit_pending()) status = FitStep();
+    return status;
+  }
+
+  // One stage of the pending lock-up fit (kIdle when none): per clutch with enough samples and
+  // spread, the line's factor and the slope's moments, the slope's solve in up to three
+  // stages (SlopeSolver), then the bounded update: five stages for a clutch whose slope fits.
+  [[nodiscard]] FitStatus FitStep() {
+    if (stage_ == FitStage::kNone) return FitStatus::kIdle;
+    const int k = fit_clutch_;
+    const Sums& s = sums_[k];
+    switch (stage_) {
+      case FitStage::kMoments: {
+        const std::int64_t n = s.n;
+        line_factor_e4_ = (n * s.sxy - s.sx * s.sy) * 10000 / (n * s.sxx - s.sx * s.sx);
+        solver_.Start(MomentsOf(s));
+        stage_ = solver_.done() ? FitStage::kUpdate : FitStage::kSolve;
+        break;
+      }
+      case FitStage::kSolve:
+        if (solver_.Step(s, adapt_detail::kSlopeRefSlip_dr)) stage_ = FitStage::kUpdate;
+        break;
+      case FitStage::kUpdate:
+        fit_updated_ = Update(k) || fit_updated_;
+        BeginFit(k + 1);
+        break;
+      case FitStage::kNone:
+        break;
+    }
+    if (stage_ != FitStage::kNone) return FitStatus::kBusy;
+    return fit_updated_ ? FitStatus::kUpdated : FitStatus::kUnchanged;
   }
 
   [[nodiscard]] Pressure kiss_pressure(int k) const { return est_[k].kiss; }
@@ -227,6 +287,7 @@ class Adaptation {
 
  private:
   using Sums = SlopeSums;  // 0.1 Nm, 0.01 Nm^2; z = x s / 16 (mu_v_slope.hpp)
+  enum class FitStage : std::uint8_t { kNone, kMoments, kSolve, kUpdate };
   struct Estimate {
     Pressure kiss{};
     Ratio friction{};
@@ -271,24 +332,40 @@ class Adaptation {
     for (Sums& s : sums_) s = Sums{};
   }
 
-  // The launch's line y = f x + b and the bounded update of clutch k's estimate.
-  bool Fit(int k) {
-    using adapt_detail::kMinSamples;
+  // A clutch's launch is fitted only with >= kMinSamples samples and a model-torque spread of
+  // >= kMinSpread_dNm (n^2 var(x) below: the line's denominator).
+  [[nodiscard]] bool Fittable(int k) const {
     const Sums& s = sums_[k];
-    if (s.n < kMinSamples) return false;
+    if (s.n < adapt_detail::kMinSamples) return false;
     const std::int64_t n = s.n;
     const std::int64_t denominator = n * s.sxx - s.sx * s.sx;  // n^2 var(x)
-    if (denominator < n * n * adapt_detail::kMinSpread_dNm * adapt_detail::kMinSpread_dNm) {
-      return false;
+    return denominator >= n * n * adapt_detail::kMinSpread_dNm * adapt_detail::kMinSpread_dNm;
+  }
+  // The fit's first stage for the first fittable clutch from `from` on; none: the fit is done.
+  void BeginFit(int from) {
+    stage_ = FitStage::kNone;
+    for (int k = from; k < 2; ++k) {
+      if (Fittable(k)) {
+        fit_clutch_ = static_cast<std::uint8_t>(k);
+        stage_ = FitStage::kMoments;
+        return;
+      }
     }
-    std::int64_t factor_e4 = (n * s.sxy - s.sx * s.sy) * 10000 / denominator;
+  }
+
+  // The launch's line y = f x + b (its factor from the kMoments stage, the slope fit from kSolve)
+  // and the bounded update of clutch k's estimate.
+  bool Update(int k) {
+    const Sums& s = sums_[k];
+    const std::int64_t n = s.n;
+    std::int64_t factor_e4 = line_factor_e4_;
     // Kiss shift in model torque: mean(x) - mean(y) / f, 0.1 Nm.
     std::int64_t shift_dNm = 0;
     Estimate& e = est_[k];
     // The mu-v slope: a judder-prone launch (friction falling with slip) takes the factor and
     // the kiss shift at the lowest sampled slip, where the clutch locks: the launch-mean line
     // would under-read the friction there and the clutch would grab (docs/controller.md).
-    const SlopeFit slope = FitSlope(s, adapt_detail::kSlopeRefSlip_dr);
+    const SlopeFit& slope = solver_.fit();
     const bool slope_ok = slope.ok && slope.slope_e6 >= -adapt_detail::kLaunchSlopeMax_e6 &&
                           slope.slope_e6 <= adapt_detail::kLaunchSlopeMax_e6;
     if (slope_ok && slope.slope_e6 < adapt_detail::kJudderSlope_e6) {
@@ -348,6 +425,12 @@ class Adaptation {
   bool delayed_alone_[2] = {false, false};
   std::uint8_t history_ = 0;
   Phase last_phase_ = Phase::kReady;
+  // The pending lock-up fit: its stage and clutch, and what the earlier stages computed.
+  FitStage stage_ = FitStage::kNone;
+  std::uint8_t fit_clutch_ = 0;
+  bool fit_updated_ = false;
+  std::int64_t line_factor_e4_ = 0;
+  SlopeSolver solver_{};
 };
 
 }  // namespace dct::tcu

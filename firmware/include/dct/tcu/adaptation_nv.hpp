@@ -18,6 +18,7 @@
 
 #include "dct/bytes/crc32.hpp"
 #include "dct/bytes/little_endian.hpp"
+#include "dct/hal/status.hpp"
 #include "dct/tcu/adaptation.hpp"
 #include "dct/tcu/calibration.hpp"
 
@@ -38,8 +39,11 @@ enum class AdaptationSource : std::uint8_t {
   kRejected = 2,     // a record failed its check (magic, version, size, CRC or a bound)
 };
 
-constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
-                                   std::uint8_t (&out)[kAdaptationBlockBytes]) {
+inline constexpr std::size_t kAdaptationCrcAt = kAdaptationBlockBytes - 4;
+
+// Every byte before the CRC.
+constexpr void SerialiseAdaptationPayload(const ClutchAdaptationRecord (&r)[2],
+                                          std::uint8_t (&out)[kAdaptationBlockBytes]) {
   dct::bytes::PutU32(&out[0], kAdaptationMagic);
   dct::bytes::PutU16(&out[4], kAdaptationVersion);
   dct::bytes::PutU16(&out[6], static_cast<std::uint16_t>(kAdaptationPayloadBytes));
@@ -51,8 +55,12 @@ constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
     dct::bytes::PutU32(&out[at + 9], static_cast<std::uint32_t>(r[k].slope_e6));
     out[at + 13] = r[k].slope_launches;
   }
-  constexpr std::size_t kCrcAt = kAdaptationBlockBytes - 4;
-  dct::bytes::PutU32(&out[kCrcAt], dct::bytes::Crc32Of(out, kCrcAt));
+}
+
+constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
+                                   std::uint8_t (&out)[kAdaptationBlockBytes]) {
+  SerialiseAdaptationPayload(r, out);
+  dct::bytes::PutU32(&out[kAdaptationCrcAt], dct::bytes::Crc32Of(out, kAdaptationCrcAt));
 }
 
 // kCalibration for an erased or never-written record (every byte 0x00 or 0xFF), kRejected
@@ -67,10 +75,10 @@ constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
   if (blank) return AdaptationSource::kCalibration;
   const std::uint16_t version = dct::bytes::GetU16(&bytes[4]);
   const std::uint16_t length = dct::bytes::GetU16(&bytes[6]);
-  constexpr std::size_t kCrcAt = kAdaptationBlockBytes - 4;
   if (dct::bytes::GetU32(&bytes[0]) != kAdaptationMagic || version != kAdaptationVersion ||
       length != kAdaptationPayloadBytes ||
-      dct::bytes::Crc32Of(bytes, kCrcAt) != dct::bytes::GetU32(&bytes[kCrcAt])) {
+      dct::bytes::Crc32Of(bytes, kAdaptationCrcAt) !=
+          dct::bytes::GetU32(&bytes[kAdaptationCrcAt])) {
     return AdaptationSource::kRejected;
   }
   for (std::size_t k = 0; k < 2; ++k) {
@@ -83,5 +91,71 @@ constexpr void SerialiseAdaptation(const ClutchAdaptationRecord (&r)[2],
   }
   return AdaptationSource::kStored;
 }
+
+// Result of one AdaptationNvWriter::Step.
+enum class NvWriteStatus : std::uint8_t {
+  kIdle = 0,     // nothing to write
+  kBusy = 1,     // a stage ran (the bytes, or a part of the CRC), more follow
+  kWritten = 2,  // the record went to NV
+  kFailed = 3,   // the NV is too small or its Write failed: the previous record stands
+};
+
+// The record's write spread over 1 ms runs, so that no run carries it whole (docs/porting.md,
+// "The adapting launch"): stage 1 takes the estimates and serialises them (the same bytes as
+// SerialiseAdaptation), stages 2..6 compute the CRC-32 over the 36 bytes before it, 8 at a time
+// (bitwise, about 55 instructions a byte on the Cortex-M3), stage 7 writes the block. The
+// estimates are taken in stage 1, so a Request made while a write is under way (newer
+// estimates) starts it again. Allocation-free, 48 bytes.
+class AdaptationNvWriter {
+ public:
+  static constexpr std::size_t kCrcChunkBytes = 8;
+
+  void Request() { stage_ = Stage::kSerialise; }
+  void Cancel() { stage_ = Stage::kIdle; }
+  [[nodiscard]] bool busy() const { return stage_ != Stage::kIdle; }
+
+  template <class A, class Nv>
+  [[nodiscard]] NvWriteStatus Step(const Adaptation<A>& adaptation, Nv& nv) {
+    switch (stage_) {
+      case Stage::kIdle:
+        return NvWriteStatus::kIdle;
+      case Stage::kSerialise: {
+        ClutchAdaptationRecord records[2];
+        adaptation.Store(records);
+        SerialiseAdaptationPayload(records, bytes_);
+        crc_ = dct::bytes::Crc32{};
+        crc_done_ = 0;
+        stage_ = Stage::kCrc;
+        return NvWriteStatus::kBusy;
+      }
+      case Stage::kCrc: {
+        const std::size_t left = kAdaptationCrcAt - crc_done_;
+        const std::size_t length = left < kCrcChunkBytes ? left : kCrcChunkBytes;
+        crc_.Update(&bytes_[crc_done_], length);
+        crc_done_ = static_cast<std::uint8_t>(crc_done_ + length);
+        if (crc_done_ == kAdaptationCrcAt) {
+          dct::bytes::PutU32(&bytes_[kAdaptationCrcAt], crc_.value());
+          stage_ = Stage::kWrite;
+        }
+        return NvWriteStatus::kBusy;
+      }
+      case Stage::kWrite:
+        stage_ = Stage::kIdle;
+        if (nv.size() < kAdaptationNvOffset + kAdaptationBlockBytes ||
+            !hal::IsOk(nv.Write(kAdaptationNvOffset, bytes_, kAdaptationBlockBytes))) {
+          return NvWriteStatus::kFailed;
+        }
+        return NvWriteStatus::kWritten;
+    }
+    return NvWriteStatus::kIdle;
+  }
+
+ private:
+  enum class Stage : std::uint8_t { kIdle, kSerialise, kCrc, kWrite };
+  Stage stage_ = Stage::kIdle;
+  std::uint8_t crc_done_ = 0;  // CRC bytes done
+  dct::bytes::Crc32 crc_{};
+  std::uint8_t bytes_[kAdaptationBlockBytes] = {};
+};
 
 }  // namespace dct::tcu

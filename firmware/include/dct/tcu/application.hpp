@@ -185,7 +185,7 @@ class Application {
   void WriteSolenoids();
   void SendSlowFrames();
   void LoadAdaptation();
-  void Adapt(const SensorInputs<A>& in, bool strategy_ran, std::uint32_t window_slot);
+  void Adapt(const SensorInputs<A>& in, bool strategy_ran, bool light_run, bool quiet_run);
   void SuperviseAndKick();
   void CheckPlausibility(const SensorInputs<A>& in, std::uint32_t window_slot);
 
@@ -199,8 +199,8 @@ class Application {
   LaunchController<A> ctl_{};
   Adaptation<A> adapt_{};
   AdaptationSource adapt_source_ = AdaptationSource::kCalibration;
-  bool adapt_apply_pending_ = false;  // a launch moved the estimates: apply them in ready
-  bool adapt_write_pending_ = false;  // ... and write them to NV (on a run without frames)
+  bool adapt_apply_pending_ = false;   // a launch moved the estimates: apply them in ready
+  AdaptationNvWriter adapt_writer_{};  // ... and write them to NV, over quiet runs
   can::E2eSender engine_request_tx_{};
   can::E2eSender status_tx_{};
   can::E2eSender adaptation_tx_{};
@@ -355,29 +355,32 @@ void Application<Board, Arith>::LoadAdaptation() {
 }
 
 // After the clutch task: the 10 ms observation; new estimates are applied in ready (never
-// under a launch) and written on a 1 ms run half-way between two strategy runs, so the CRC
-// does not add to the run that sends the frames.
+// under a launch) and written to NV. Neither the lock-up fit nor the write is done whole in one
+// run (docs/porting.md, "The adapting launch"): the fit advances one stage in each light run
+// (no strategy task, no MAC: slots 3, 5, 6, 7, 9 in the SIL; 5 stages per clutch fitted), the
+// write one stage in each quiet run (light, and neither the plausibility checks nor the
+// fault-memory record: slots 6, 7, 9) without a fit stage, once the fit is done. The fit
+// advances after a fault too, so what is adapted never depends on when it was computed.
 template <class Board, class Arith>
-void Application<Board, Arith>::Adapt(const SensorInputs<A>& in, bool strategy_ran,
-                                      std::uint32_t window_slot) {
+void Application<Board, Arith>::Adapt(const SensorInputs<A>& in, bool strategy_ran, bool light_run,
+                                      bool quiet_run) {
+  const bool fit_now = light_run && adapt_.fit_pending();
+  if (fit_now && adapt_.FitStep() == FitStatus::kUpdated) {
+    adapt_apply_pending_ = true;
+    adapt_writer_.Request();
+  }
   if (fault_latched_) return;
-  if (strategy_ran && adapt_.Observe(in, ctl_.state())) {
-    adapt_apply_pending_ = adapt_write_pending_ = true;
+  if (strategy_ran && adapt_.ObserveDeferred(in, ctl_.state())) {  // finished a late fit
+    adapt_apply_pending_ = true;
+    adapt_writer_.Request();
   }
   if (adapt_apply_pending_ && ctl_.state().phase == Phase::kReady) {
     adapt_.Apply(params_);
     adapt_apply_pending_ = false;
   }
-  if (adapt_write_pending_ && window_slot == kStrategyDivider / 2) {
-    ClutchAdaptationRecord records[2];
-    adapt_.Store(records);
-    std::uint8_t bytes[kAdaptationBlockBytes] = {};
-    SerialiseAdaptation(records, bytes);
-    if (board_.nv.size() < kAdaptationNvOffset + kAdaptationBlockBytes ||
-        !hal::IsOk(board_.nv.Write(kAdaptationNvOffset, bytes, kAdaptationBlockBytes))) {
-      ++send_failures_;
-    }
-    adapt_write_pending_ = false;
+  if (quiet_run && !fit_now && adapt_writer_.busy() && !adapt_.fit_pending() &&
+      adapt_writer_.Step(adapt_, board_.nv) == NvWriteStatus::kFailed) {
+    ++send_failures_;
   }
 }
 
@@ -459,6 +462,7 @@ void Application<Board, Arith>::Restart() {
   }
   launches_ = 0;
   last_phase_ = Phase::kReady;
+  adapt_writer_.Cancel();    // a write not finished: the stored record stays the previous one
   diag_.OnReset(diag_ms_);   // a new operation cycle before Init records the calibration's tests
   hal::IgnoreError(Init());  // a bad block is the safe state again, as at power-on
 }
@@ -521,7 +525,13 @@ void Application<Board, Arith>::Poll() {
     status_due_ = false;
     ++macs;
   }
-  Adapt(in, strategy_due, window_slot);
+  // Light runs carry no strategy task and no MAC; quiet ones neither the signal plausibility
+  // checks nor the fault-memory record either: the lock-up fit advances in light runs, the
+  // adaptation's NV write and the diagnostic requests go in quiet ones.
+  const bool light_run = !strategy_due && macs == 0;
+  const bool quiet_run =
+      light_run && window_slot != kPlausibilityPhase && window_slot != kDtcRecordPhase;
+  Adapt(in, strategy_due, light_run, quiet_run);
   // TCU_ADAPTATION every 100 ms, on the run with period % 100 == 57 (adaptation_frame.hpp);
   // the slot compare first keeps the modulo off nine runs in ten. A missed period 57 (an
   // overrun) skips that frame: the next one follows 100 ms later.
@@ -558,10 +568,7 @@ void Application<Board, Arith>::Poll() {
   // checks or the fault-memory record (a few ms later at most), so its cost never adds to the
   // heavy runs; diagnostic frames are taken in and sent on runs without the strategy task or a
   // MAC (a MAC run with a consecutive frame was the fixed-point image's worst step: 5316).
-  const bool may_send = !strategy_due && macs == 0;
-  const bool may_serve =
-      may_send && window_slot != kPlausibilityPhase && window_slot != kDtcRecordPhase;
-  diag_.Step(board_.can, diag_ms_, may_serve, may_send,
+  diag_.Step(board_.can, diag_ms_, quiet_run, light_run,
              [this](uds::LiveData& v) { FillLiveData(v); });
   ++diag_ms_;
   SuperviseAndKick();

@@ -80,7 +80,8 @@ if(_mcu_can_record)
   target_sources(mcu_test PRIVATE mcu_replay_test.cpp)
   target_link_libraries(mcu_test PRIVATE dct_sil_record dct_firmware_float)
   target_compile_definitions(mcu_test PRIVATE
-    DCT_MCU_SCENARIO="${PROJECT_SOURCE_DIR}/sil/scenarios/launch_50_flat_two.toml")
+    DCT_MCU_SCENARIO="${PROJECT_SOURCE_DIR}/sil/scenarios/launch_50_flat_two.toml"
+    DCT_MCU_ADAPTING_SCENARIO="${PROJECT_SOURCE_DIR}/sil/scenarios/launch_50_flat_one.toml")
   if(TARGET dct-sil AND TARGET dct-tcu AND TARGET dct-plant)  # the SIL's own --record-io
     target_compile_definitions(mcu_test PRIVATE DCT_MCU_SIL="$<TARGET_FILE:dct-sil>")
     add_dependencies(mcu_test dct-sil dct-tcu dct-plant)
@@ -107,6 +108,7 @@ if(_mcu_can_record)
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${_budget_tmp}
     COMMAND ${CMAKE_COMMAND} -E touch ${_budget_stamp}
     DEPENDS mcu_test ${_mcu_done} ${PROJECT_SOURCE_DIR}/sil/scenarios/launch_50_flat_two.toml
+            ${PROJECT_SOURCE_DIR}/sil/scenarios/launch_50_flat_one.toml
     COMMENT "Firmware instructions per 1 ms step on the emulated Cortex-M4 (budget: float 4000, fixed 4600)"
     USES_TERMINAL)
   add_custom_target(dct_mcu_instruction_budget ${_all} DEPENDS ${_budget_stamp})

@@ -6,7 +6,9 @@
 //   the fixed build's image also on the M4 (mps2-an386), for its instruction counts
 // and the instructions per Poll() step (QEMU TCG plugin) stay within the build's budget (float
 // 4000, fixed 4600; issue 15's targets 2000 / 3000 are not reached: docs/porting.md), also with
-// a scripted UDS session running during the launch (docs/diagnostics.md).
+// a scripted UDS session running during the launch (docs/diagnostics.md), and on a one-clutch
+// launch that adapts: the kiss-point and friction fit at its lock-up and the write of the
+// adapted NV record are in the measured steps (the two-clutch launch adapts nothing).
 
 #include <gtest/gtest.h>
 
@@ -19,6 +21,7 @@
 #include "dct/replay/replay_board.hpp"
 #include "dct/replay_host/record_file.hpp"
 #include "dct/sil/record/record_launch.hpp"
+#include "dct/tcu/adaptation_nv.hpp"
 #include "dct/tcu/application.hpp"
 #include "qemu_run.hpp"
 #include "scratch_dir.hpp"
@@ -30,12 +33,17 @@ namespace {
 // build"): issue 15's target (2000 float, 3000 fixed) where the worst step meets it; where not,
 // the worst step of the four replays at the commit that set the bound (float 3444, fixed 3978,
 // both in the UDS session) plus at least 15 %, rounded up to 100, never above the previous
-// 5000 (issue 6). The build fails above them (dct_mcu_instruction_budget).
+// 5000 (issue 6); re-checked with the adapting launch's two replays added (worst of six: float
+// 3458, fixed 4067, still the UDS session): unchanged. The build fails above them
+// (dct_mcu_instruction_budget).
 constexpr std::uint64_t kFloatInstructionBudget = 4000;  // target 2000: not met
 constexpr std::uint64_t kFixedInstructionBudget = 4600;  // target 3000: not met
 constexpr std::uint64_t kFloatInstructionTarget = 2000;  // issue 15
 constexpr std::uint64_t kFixedInstructionTarget = 3000;  // issue 15
 constexpr const char* kScenario = DCT_MCU_SCENARIO;      // the standard 50 % two-clutch launch
+// The 50 % one-clutch launch from blank adaptation: clutch 1 carries the launch alone, so its
+// lock-up fits kiss point and friction and the TCU writes the adapted record.
+constexpr const char* kAdaptingScenario = DCT_MCU_ADAPTING_SCENARIO;
 
 constexpr std::uint64_t BudgetOf(replay::Arithmetic a) {
   return a == replay::Arithmetic::kFloat ? kFloatInstructionBudget : kFixedInstructionBudget;
@@ -128,6 +136,13 @@ class McuReplay : public ::testing::Test {
         std::printf("recorded %s: %u steps, clutch 1 locked at %.3f s, final phase %u\n",
                     o.out_path.c_str(), r.steps, r.clutch1_lock_time_s, r.final_phase);
       }
+      sil::RecordOptions adapting;
+      adapting.scenario_path = kAdaptingScenario;
+      adapting.arithmetic = a;
+      adapting.out_path = AdaptingRecordPath(a);
+      const sil::RecordResult ad = sil::RecordLaunch(adapting);
+      (a == replay::Arithmetic::kFloat ? float_adapt_error_ : fixed_adapt_error_) =
+          ad.ok ? "" : ad.error;
     }
   }
 
@@ -137,19 +152,38 @@ class McuReplay : public ::testing::Test {
                    (diagnostics ? "_uds" : "") + ".rec");
   }
 
+  static std::string AdaptingRecordPath(replay::Arithmetic a) {
+    return Scratch(std::string("launch_") + replay::ArithmeticName(a) + "_adapting.rec");
+  }
+
   // Replays `record` on `machine`; checks bit-exactness and returns per-step instructions.
   static Stats ReplayBitExact(const std::string& machine, const std::string& elf,
-                              replay::Arithmetic a, const char* label, bool diagnostics = false) {
+                              replay::Arithmetic a, const char* label, bool diagnostics = false,
+                              bool adapting = false) {
     Stats stats;
     const bool is_float = a == replay::Arithmetic::kFloat;
-    const std::string& error = diagnostics ? (is_float ? float_diag_error_ : fixed_diag_error_)
-                                           : (is_float ? float_error_ : fixed_error_);
+    const std::string& error = adapting      ? (is_float ? float_adapt_error_ : fixed_adapt_error_)
+                               : diagnostics ? (is_float ? float_diag_error_ : fixed_diag_error_)
+                                             : (is_float ? float_error_ : fixed_error_);
     EXPECT_TRUE(error.empty()) << "recording failed: " << error;
     if (!error.empty()) return stats;
     replay::Record record;
     std::string read_error;
-    const std::string path = RecordPath(a, diagnostics);
+    const std::string path = adapting ? AdaptingRecordPath(a) : RecordPath(a, diagnostics);
     EXPECT_TRUE(replay::ReadRecordFile(path, record, read_error)) << read_error;
+    // The adapting launch really adapted: its lock-up moved an estimate, so the TCU wrote the
+    // adaptation record, once; the standard launch writes none.
+    std::size_t record_writes = 0;
+    for (const replay::Step& step : record.steps) {
+      for (std::size_t i = 0; i < step.output_count; ++i) {
+        const replay::Output& o = step.outputs[i];
+        if (o.tag == replay::Tag::kNvWrite && o.value == tcu::kAdaptationNvOffset &&
+            o.length == tcu::kAdaptationBlockBytes) {
+          ++record_writes;
+        }
+      }
+    }
+    EXPECT_EQ(record_writes, adapting ? 1U : 0U) << "writes of the adaptation record in " << path;
     if (diagnostics) {  // the record holds the TCU's answers: the session really ran
       std::size_t answers = 0;
       for (const replay::Step& step : record.steps) {
@@ -187,6 +221,8 @@ class McuReplay : public ::testing::Test {
   static inline std::string fixed_error_ = "not recorded";
   static inline std::string float_diag_error_ = "not recorded";
   static inline std::string fixed_diag_error_ = "not recorded";
+  static inline std::string float_adapt_error_ = "not recorded";
+  static inline std::string fixed_adapt_error_ = "not recorded";
 };
 
 TEST_F(McuReplay, RecordingIsALaunchThatTheHostReplaysExactly) {
@@ -257,6 +293,26 @@ TEST_F(McuReplay, FixedBuildWithAUdsSessionOnCortexM4IsBitIdenticalAndWithinBudg
   if (!missing.empty()) GTEST_SKIP() << missing;
   const Stats s =
       ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFixed, "fixed-m4-uds", true);
+  EXPECT_GT(s.min, 0U);
+  EXPECT_LE(s.max, s.budget);
+}
+
+TEST_F(McuReplay, FloatBuildOnAnAdaptingLaunchOnCortexM4fIsBitIdenticalAndWithinBudget) {
+  const std::string elf = M4fImage("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  const Stats s = ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFloat,
+                                 "float-m4f-adapting", false, true);
+  EXPECT_GT(s.min, 0U);
+  EXPECT_LE(s.max, s.budget);
+}
+
+TEST_F(McuReplay, FixedBuildOnAnAdaptingLaunchOnCortexM4IsBitIdenticalAndWithinBudget) {
+  const std::string elf = M3Image("dct-replay");
+  const std::string missing = MissingForRun(elf);
+  if (!missing.empty()) GTEST_SKIP() << missing;
+  const Stats s = ReplayBitExact("mps2-an386", elf, replay::Arithmetic::kFixed, "fixed-m4-adapting",
+                                 false, true);
   EXPECT_GT(s.min, 0U);
   EXPECT_LE(s.max, s.budget);
 }

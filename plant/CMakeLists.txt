@@ -2,8 +2,8 @@
 add_library(dct_plant_io INTERFACE)
 target_include_directories(dct_plant_io INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
-# The scenario profile type and its TOML reader, shared by dct-plant-sim and the SIL's scenarios
-# (no Eigen: the SIL core links it without the plant model).
+# The scenario profile type and its TOML reader, used by the scenario model (sil/core) and the
+# plant's inputs (no Eigen: the SIL core links it without the plant model).
 add_library(dct_plant_profile STATIC src/profile.cpp src/profile_toml.cpp)
 target_link_libraries(dct_plant_profile PUBLIC dct_plant_io tomlplusplus::tomlplusplus)
 target_compile_features(dct_plant_profile PUBLIC cxx_std_20)
@@ -26,7 +26,4 @@ target_link_libraries(dct_plant PUBLIC dct_plant_io Eigen3::Eigen tomlplusplus::
 target_compile_features(dct_plant PUBLIC cxx_std_20)
 dct_set_warnings(dct_plant)
 
-# Offline tool: open-loop launch from a scenario file -> trace.csv
-add_executable(dct-plant-sim app/main.cpp app/scenario.cpp)
-target_link_libraries(dct-plant-sim PRIVATE dct_plant dct_plant_profile dct_hal_host CLI11::CLI11)  # hal_host: input-file checks
-dct_set_warnings(dct-plant-sim)
+# The plant alone from a scenario file (dct-plant-sim) is a bench tool: sil/CMakeLists.txt.

@@ -48,6 +48,14 @@ if(TARGET dct_plant AND TARGET dct_sil_bridge)
   dct_set_warnings(dct_sil_plant_node)
 endif()
 
+# The plant alone, driven by a scenario's [open_loop] actuator profiles: dct-plant-sim.
+if(TARGET dct_sil_plant_node)
+  add_executable(dct-plant-sim apps/dct_plant_sim_main.cpp)
+  target_link_libraries(dct-plant-sim PRIVATE dct_sil_plant_node CLI11::CLI11)
+  set_target_properties(dct-plant-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${DCT_SIL_BIN_DIR})
+  dct_set_warnings(dct-plant-sim)
+endif()
+
 # The firmware on the SIL board, both arithmetics in one library (chosen at run time by
 # dct-tcu --arithmetic; each is its own compile-time build of the same sources).
 if(TARGET dct_firmware_float AND TARGET dct_firmware_fixed AND TARGET dct_replay_host)

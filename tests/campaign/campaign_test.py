@@ -217,7 +217,7 @@ class CampaignTest(unittest.TestCase):
     def test_crashed_launch_is_a_failed_row_and_the_campaign_goes_on(self):
         fake = os.path.join(self.tmp, "fakebin")
         os.makedirs(fake, exist_ok=True)
-        os.symlink(os.path.join(os.path.dirname(BIN), "plant", "dct-plant-sim"),
+        os.symlink(os.path.join(BIN, "dct-plant-sim"),
                    os.path.join(fake, "dct-plant-sim"))
         script = self.write("fakebin/dct-sil", f"""#!/bin/sh
 for a in "$@"; do case "$prev" in --scenario) s="$a";; esac; prev="$a"; done

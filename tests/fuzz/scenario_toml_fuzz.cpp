@@ -1,6 +1,6 @@
-// Fuzz target: a scenario file as dct-sil, dct-plant and dct-tcu read it (sil::ParseScenario),
-// then what each side does with an accepted one: the plant applies [plant] (ParamsFromToml),
-// the TCU builds its calibration from [tcu] (ChooseCalibration).
+// Fuzz target: a scenario file as dct-sil, dct-plant, dct-tcu and dct-plant-sim read it
+// (sil::ParseScenario), then what each side does with an accepted one: the plant applies
+// [plant] (ParamsFromToml), the TCU builds its calibration from [tcu] (ChooseCalibration).
 // Properties: an error names the file; an accepted scenario has a duration of at least one
 // tick and profiles with strictly increasing times and values inside their ranges; an
 // accepted calibration passes the firmware's own checks.
@@ -44,6 +44,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   DCT_FUZZ_CHECK(std::isfinite(s.road_grade));
   CheckProfile(s.pedal, 0.0, 1.0);
   CheckProfile(s.brake_torque_Nm, 0.0, 2.0e4);
+  if (s.open_loop) {  // dct-plant-sim's actuators
+    CheckProfile(s.open_loop->clutch1_current_A, 0.0, 3.27);
+    CheckProfile(s.open_loop->clutch2_current_A, 0.0, 3.27);
+    CheckProfile(s.open_loop->throttle_request, 0.0, 1.0);
+    DCT_FUZZ_CHECK(s.open_loop->output_every_ms >= 1 && s.open_loop->output_every_ms <= 1000);
+  }
   const auto params = dct::plant::ParamsFromToml(s.plant_overrides, dct::plant::DefaultParams());
   if (!params.ok()) DCT_FUZZ_CHECK(!params.error().empty());
   const dct::sil::CalibrationChoice c =

@@ -136,40 +136,53 @@ std::string RunSim(const std::string& scenario, int* status) {
 
 TEST(BadInput, ScenarioFileErrorsNameTheField) {
   int status = 0;
-  const std::string profile = "[profile]\npedal = 0.3\nclutch1_current_A = 0.5\n";
-  EXPECT_NE(RunSim(profile, &status).find("[scenario] table is missing"), std::string::npos);
+  const std::string head = "[scenario]\nname = \"bad\"\n";
+  const std::string driver = "[driver]\npedal = 0.3\n";
+  const std::string open_loop = "[open_loop]\nclutch1_current_A = 0.5\n";
+  const std::string body = driver + open_loop;
+  EXPECT_NE(RunSim(body, &status).find("scenario: missing table [scenario]"), std::string::npos);
   EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim("[scenario]\n" + profile, &status).find("scenario.duration_s is missing"),
+  EXPECT_NE(RunSim(head + body, &status).find("scenario.duration_s: missing"), std::string::npos);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(RunSim(head + "duration_s = -2\n" + body, &status)
+                .find("scenario.duration_s: -2 is outside 0.001 .. 600"),
             std::string::npos);
   EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim("[scenario]\nduration_s = -2\n" + profile, &status)
-                .find("scenario.duration_s must be > 0"),
+  EXPECT_NE(RunSim(head + "duration_s = 1\n[driver]\npedal = nan\n" + open_loop, &status)
+                .find("driver.pedal: must be finite, got nan"),
+            std::string::npos);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(RunSim(head + "duration_s = 1\n" + driver, &status)
+                .find("open_loop: missing table [open_loop]"),
             std::string::npos);
   EXPECT_NE(status, 0);
   EXPECT_NE(
-      RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = nan\nclutch1_current_A = 0\n", &status)
-          .find("profile.pedal: must be finite, got nan"),
+      RunSim(head + "duration_s = 1\n" + driver + "[open_loop]\nclutch2_current_A = 0\n", &status)
+          .find("open_loop.clutch1_current_A: missing"),
       std::string::npos);
   EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n[profile]\npedal = 0.2\n", &status)
-                .find("profile.clutch1_current_A: missing"),
+  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "output_every_ms = 0\n", &status)
+                .find("open_loop.output_every_ms: must be an integer 1 .. 1000"),
             std::string::npos);
   EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n" + profile +
-                       "[plant.hydraulics]\nline_pressure_Pa = -3\n",
+  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "throttle_request = 2\n", &status)
+                .find("open_loop.throttle_request: value 2 is outside 0 .. 1"),
+            std::string::npos);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "[plant.hydraulics]\nline_pressure_Pa = -3\n",
                    &status)
-                .find("plant.hydraulics.line_pressure_Pa must be > 0"),
+                .find("plant: hydraulics.line_pressure_Pa must be > 0"),
             std::string::npos);
   EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n" + profile + "road_grade = 0.1\n", &status)
-                .find("profile.road_grade is now profile.grade_percent"),
+  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "[road]\ngrade_percent = 100\n", &status)
+                .find("road.grade_percent: 100 is outside -40 .. 40"),
             std::string::npos);
   EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim("[scenario]\nduration_s = 1\n" + profile + "grade_percent = 100\n", &status)
-                .find("profile.grade_percent: value 100 is outside -60 .. 60"),
+  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "[profile]\npedal = 0.3\n", &status)
+                .find("profile: unknown field"),
             std::string::npos);
   EXPECT_NE(status, 0);
-  RunSim("[scenario]\nduration_s = 0.1\n" + profile, &status);
+  RunSim(head + "duration_s = 0.1\n" + body, &status);
   EXPECT_EQ(status, 0);
 }
 
@@ -196,8 +209,9 @@ double LastValue(const std::string& dir, const std::string& name) {
 TEST(OfflineTool, TraceUsesTheSilVocabularyAndParamsApplyToScenarioRuns) {
   const std::string dir = PrivateDir() + "offline_params";
   const std::string scenario = dir + ".toml", params = dir + "_params.toml";
-  std::ofstream(scenario) << "[scenario]\nduration_s = 0.05\n[profile]\npedal = 0.2\n"
-                             "clutch1_current_A = 0.3\ngrade_percent = 10\n";
+  std::ofstream(scenario) << "[scenario]\nname = \"offline\"\nduration_s = 0.05\n"
+                             "[driver]\npedal = 0.2\n[road]\ngrade_percent = 10\n"
+                             "[open_loop]\nclutch1_current_A = 0.3\n";
   std::ofstream(params) << "[hydraulics]\nline_pressure_Pa = 1.5e6\n";
   const std::string sim = std::string(DCT_PLANT_SIM) + " --scenario " + scenario;
   ASSERT_EQ(std::system((sim + " --out " + dir + "_default > /dev/null").c_str()), 0);

@@ -1,7 +1,7 @@
 #pragma once
 // A test-local open-loop launch on clutch 1 (no firmware): brake released at 0.2 s, pedal to
 // 30 %, fast fill, kiss-point hold, pressure ramp through the slip phase, full pressure after
-// lock-up. Same shape as plant/scenarios/open_loop_launch.toml.
+// lock-up. Same shape as sil/scenarios/open_loop/open_loop_30_flat_one.toml.
 #include <algorithm>
 #include <array>
 

@@ -88,6 +88,40 @@ TEST(Scenario, ErrorsNameTheField) {
             std::string::npos);
 }
 
+TEST(Scenario, OpenLoopTableForThePlantAlone) {
+  const ScenarioResult closed = ParseScenario(kGood, "s.toml");
+  ASSERT_TRUE(closed.scenario) << closed.error;
+  EXPECT_FALSE(closed.scenario->open_loop);
+  const std::string text = std::string(kGood) + R"(
+[open_loop]
+clutch1_current_A = { time_s = [0.0, 1.0], value = [0.0, 1.0] }
+throttle_request = 0.2
+throttle_request_active = true
+output_every_ms = 10
+)";
+  const ScenarioResult r = ParseScenario(text, "s.toml");
+  ASSERT_TRUE(r.scenario) << r.error;
+  ASSERT_TRUE(r.scenario->open_loop);
+  const OpenLoop& o = *r.scenario->open_loop;
+  EXPECT_DOUBLE_EQ(o.clutch1_current_A.At(0.25), 0.25);
+  EXPECT_DOUBLE_EQ(o.clutch2_current_A.At(0.25), 0.0);  // absent: 0
+  EXPECT_DOUBLE_EQ(o.throttle_request.At(3.0), 0.2);
+  EXPECT_TRUE(o.throttle_request_active);
+  EXPECT_EQ(o.output_every_ms, 10);
+  EXPECT_NE(ErrorOf(Replace(text, "clutch1_current_A", "clutch3_current_A"))
+                .find("open_loop.clutch3_current_A: unknown field"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(text, "output_every_ms = 10", "output_every_ms = 1.5"))
+                .find("open_loop.output_every_ms: must be an integer 1 .. 1000"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(text, "throttle_request_active = true", "throttle_request_active = 1"))
+                .find("open_loop.throttle_request_active: must be true or false"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(text, "value = [0.0, 1.0]", "value = [0.0, 4.0]"))
+                .find("open_loop.clutch1_current_A.value[1]"),
+            std::string::npos);
+}
+
 TEST(Scenario, MissingFileIsNamed) {
   const ScenarioResult r = LoadScenarioFile("/nonexistent/x.toml");
   EXPECT_FALSE(r.scenario);
@@ -106,6 +140,17 @@ TEST(Scenario, EveryShippedScenarioLoads) {
     ++count;
   }
   EXPECT_GE(count, 13);  // 3 pedals x 2 grades x 2 modes + judder
+  // The plant-alone scenarios (dct-plant-sim) are the same format, with [open_loop].
+  const std::string open_loop_dir = std::string(DCT_SIL_SCENARIO_DIR) + "/open_loop";
+  int open_loop_count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(open_loop_dir)) {
+    const ScenarioResult r = LoadScenarioFile(entry.path().string());
+    ASSERT_TRUE(r.scenario) << r.error;
+    EXPECT_TRUE(r.scenario->open_loop) << entry.path();
+    EXPECT_EQ(r.scenario->name + ".toml", entry.path().filename().string());
+    ++open_loop_count;
+  }
+  EXPECT_GE(open_loop_count, 1);
 }
 
 }  // namespace

@@ -318,7 +318,7 @@ TEST(SilExitCodes, ToolsUseTheirDocumentedCodes) {
   const std::string cal = Bin("dct-calibration");
   const std::string plant_sim = DCT_PLANT_SIM_BIN;
   const std::string plant_scenario =
-      std::string(DCT_SOURCE_DIR) + "/plant/scenarios/open_loop_launch.toml";
+      std::string(DCT_SOURCE_DIR) + "/sil/scenarios/open_loop/open_loop_30_flat_one.toml";
   ExpectCodes({
       {{cal, "--bogus"}, kUsage, "--bogus"},
       {{cal, "--check", "/dev/zero"}, kUsage, "not a regular file"},

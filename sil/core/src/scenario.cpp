@@ -1,7 +1,9 @@
 #include "dct/sil/scenario.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -83,7 +85,7 @@ std::string OptionalString(const toml::table& t, const std::string& prefix, cons
   return node->as_string()->get();
 }
 
-// A profile in the shape dct-plant-sim's profiles have (dct/plant/profile_toml.hpp).
+// A profile (dct/plant/profile_toml.hpp): a constant or { time_s = [...], value = [...] }.
 Profile ReadProfile(const toml::table& t, const std::string& prefix, const std::string& key,
                     double lo, double hi, bool required) {
   const std::string field = prefix + key;
@@ -105,8 +107,36 @@ LaunchMode ReadLaunchMode(const toml::table& t, const std::string& prefix) {
   Fail(prefix + "launch_mode", "'" + text + "' is not one of one_clutch, two_clutch, calibration");
 }
 
+constexpr double kMaxSolenoidCurrent_A = 3.27;  // the VFS driver's range (TCU_SOLENOID_CMD)
+constexpr std::int64_t kMaxOutputEvery_ms = 1000;
+
+OpenLoop ReadOpenLoop(const toml::table& t) {
+  RejectUnknownKeys(t, "open_loop.",
+                    {"clutch1_current_A", "clutch2_current_A", "throttle_request",
+                     "throttle_request_active", "output_every_ms"});
+  OpenLoop o;
+  o.clutch1_current_A =
+      ReadProfile(t, "open_loop.", "clutch1_current_A", 0.0, kMaxSolenoidCurrent_A, true);
+  o.clutch2_current_A =
+      ReadProfile(t, "open_loop.", "clutch2_current_A", 0.0, kMaxSolenoidCurrent_A, false);
+  o.throttle_request = ReadProfile(t, "open_loop.", "throttle_request", 0.0, 1.0, false);
+  if (const toml::node* n = t.get("throttle_request_active")) {
+    const std::optional<bool> v = n->value_exact<bool>();
+    if (!v) Fail("open_loop.throttle_request_active", "must be true or false");
+    o.throttle_request_active = *v;
+  }
+  if (const toml::node* n = t.get("output_every_ms")) {
+    const std::optional<std::int64_t> v = n->value_exact<std::int64_t>();
+    if (!v || *v < 1 || *v > kMaxOutputEvery_ms) {
+      Fail("open_loop.output_every_ms", "must be an integer 1 .. 1000");
+    }
+    o.output_every_ms = static_cast<int>(*v);
+  }
+  return o;
+}
+
 Scenario Build(const toml::table& root) {
-  RejectUnknownKeys(root, "", {"scenario", "driver", "road", "tcu", "plant"});
+  RejectUnknownKeys(root, "", {"scenario", "driver", "road", "tcu", "plant", "open_loop"});
   Scenario s;
   const toml::table& sc = *SubTable(root, "scenario", true);
   RejectUnknownKeys(sc, "scenario.", {"name", "description", "duration_s", "launch_mode"});
@@ -143,6 +173,9 @@ Scenario Build(const toml::table& root) {
     }
   }
   if (const toml::table* plant = SubTable(root, "plant", false)) s.plant_overrides = *plant;
+  if (const toml::table* open_loop = SubTable(root, "open_loop", false)) {
+    s.open_loop = ReadOpenLoop(*open_loop);
+  }
   return s;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // A piecewise-linear function of time: the one profile type of every scenario (the SIL's driver
-// inputs and dct-plant-sim's open-loop inputs), so both read and evaluate profiles alike.
+// inputs and dct-plant-sim's open-loop actuators), so both read and evaluate profiles alike.
 
 #include <utility>
 #include <vector>

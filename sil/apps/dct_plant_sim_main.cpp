@@ -1,4 +1,5 @@
-// dct-plant-sim: the plant driven by an open-loop launch profile; writes DIR/trace.csv.
+// dct-plant-sim: the plant alone, driven by a scenario's [open_loop] actuator profiles (the
+// SIL's scenario format, docs/sil.md); writes DIR/trace.csv.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -12,7 +13,8 @@
 #include "dct/plant/linear_model.hpp"
 #include "dct/plant/param_table.hpp"
 #include "dct/plant/plant.hpp"
-#include "scenario.hpp"
+#include "dct/sil/plant_node/plant_core.hpp"
+#include "dct/sil/scenario.hpp"
 
 namespace {
 
@@ -42,6 +44,21 @@ void WriteRow(std::FILE* f, const PlantOutputs& o, const dct::plant::PlantInputs
                o.engine_torque_Nm, in.solenoid1_current_A, in.solenoid2_current_A,
                o.solenoid1_coil_current_A, o.solenoid2_coil_current_A, o.line_pressure_Pa,
                o.brake_torque_Nm, o.clutch1_temperature_C, o.clutch2_temperature_C);
+}
+
+// The plant's inputs at time t: the driver and the road of the scenario, the actuators of its
+// [open_loop] table.
+dct::plant::PlantInputs InputsAt(const dct::sil::Scenario& s, const dct::sil::OpenLoop& o,
+                                 double t) {
+  dct::plant::PlantInputs in;
+  in.pedal_position = s.pedal.At(t);
+  in.brake_torque_Nm = s.brake_torque_Nm.At(t);
+  in.road_grade = s.road_grade;
+  in.throttle_request = o.throttle_request.At(t);
+  in.throttle_request_active = o.throttle_request_active;
+  in.solenoid1_current_A = o.clutch1_current_A.At(t);
+  in.solenoid2_current_A = o.clutch2_current_A.At(t);
+  return in;
 }
 
 // base with the overrides of --params applied (none when the option is empty).
@@ -85,13 +102,15 @@ int PrintModes(const dct::plant::PlantParams& p) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "dct-plant-sim: the 13-body DCT plant driven by an open-loop launch profile.\n"
+      "dct-plant-sim: the 13-body DCT plant alone, driven by a scenario's [open_loop] actuator\n"
+      "profiles (the SIL's scenario format, docs/sil.md).\n"
       "Writes OUT/trace.csv (units in the column names). See docs/plant-model.md.\n"
       "Exit codes: 0 ok, 2 bad option or input file (nothing written), 3 cannot create "
       "OUT/trace.csv, 4 writing it failed."};
   std::string scenario_path, out_dir, params_file;
   bool print_params = false, vfs_curve = false, modes = false, force = false;
-  app.add_option("--scenario", scenario_path, "scenario TOML file")->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario_path, "scenario TOML file with an [open_loop] table")
+      ->check(CLI::ExistingFile);
   app.add_option("--out", out_dir,
                  "output directory (created); one that holds a trace.csv is refused without "
                  "--force");
@@ -143,15 +162,30 @@ int main(int argc, char** argv) {
                  app.help().c_str());
     return 2;
   }
-  auto sc = dct::plant::app::LoadScenario(scenario_path);
-  if (!sc) {
-    std::fprintf(stderr, "dct-plant-sim: %s\n", sc.error().c_str());
+  const dct::sil::ScenarioResult loaded = dct::sil::LoadScenarioFile(scenario_path);
+  if (!loaded.scenario) {
+    std::fprintf(stderr, "dct-plant-sim: %s\n", loaded.error.c_str());
     return 2;
   }
-  auto s = sc.value();
-  const auto params = WithOverrides(s.params, params_file);
+  const dct::sil::Scenario& s = *loaded.scenario;
+  if (!s.open_loop) {
+    std::fprintf(stderr,
+                 "dct-plant-sim: %s: open_loop: missing table [open_loop] (the actuator profiles"
+                 " that stand in for the TCU, at least open_loop.clutch1_current_A); a scenario"
+                 " without one runs closed loop with dct-sil\n",
+                 scenario_path.c_str());
+    return 2;
+  }
+  const dct::sil::OpenLoop& open_loop = *s.open_loop;
+  std::string params_error;
+  const std::optional<dct::plant::PlantParams> scenario_params =
+      dct::sil::PlantParamsFor(s, params_error);
+  if (!scenario_params) {
+    std::fprintf(stderr, "dct-plant-sim: %s\n", params_error.c_str());
+    return 2;
+  }
+  const auto params = WithOverrides(*scenario_params, params_file);
   if (!params) return 2;
-  s.params = *params;
   const std::string trace_path = (std::filesystem::path(out_dir) / "trace.csv").string();
   std::error_code ec;
   if (std::filesystem::exists(trace_path, ec) && !force) {
@@ -168,13 +202,13 @@ int main(int argc, char** argv) {
     return 3;
   }
   std::fputs(kHeader, f);
-  dct::plant::Plant plant(s.params);
+  dct::plant::Plant plant(*params);
   const long periods = std::lround(s.duration_s / dct::plant::kExchangePeriod_s);
   for (long n = 0; n < periods; ++n) {
     const dct::plant::PlantInputs in =
-        s.InputsAt(static_cast<double>(n) * dct::plant::kExchangePeriod_s);
+        InputsAt(s, open_loop, static_cast<double>(n) * dct::plant::kExchangePeriod_s);
     const PlantOutputs& o = plant.Advance(in);
-    if ((n + 1) % s.output_every_ms == 0) WriteRow(f, o, in);
+    if ((n + 1) % open_loop.output_every_ms == 0) WriteRow(f, o, in);
   }
   const bool ok = std::fclose(f) == 0;
   const auto e = plant.energy();

@@ -9,7 +9,8 @@
 #include <limits>
 #include <string>
 
-#include <stdlib.h>  // mkdtemp
+#include <stdlib.h>    // mkdtemp
+#include <sys/wait.h>  // WEXITSTATUS
 
 #include "dct/plant/plant.hpp"
 
@@ -134,54 +135,38 @@ std::string RunSim(const std::string& scenario, int* status) {
   return text;
 }
 
-TEST(BadInput, ScenarioFileErrorsNameTheField) {
+// A scenario dct-plant-sim refuses: exit status 2 (docs/sil.md) and a message with `message`.
+void ExpectRefused(const std::string& scenario, const std::string& message) {
   int status = 0;
+  EXPECT_NE(RunSim(scenario, &status).find(message), std::string::npos) << scenario;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << scenario;
+}
+
+TEST(BadInput, ScenarioFileErrorsNameTheField) {
   const std::string head = "[scenario]\nname = \"bad\"\n";
   const std::string driver = "[driver]\npedal = 0.3\n";
   const std::string open_loop = "[open_loop]\nclutch1_current_A = 0.5\n";
   const std::string body = driver + open_loop;
-  EXPECT_NE(RunSim(body, &status).find("scenario: missing table [scenario]"), std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + body, &status).find("scenario.duration_s: missing"), std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + "duration_s = -2\n" + body, &status)
-                .find("scenario.duration_s: -2 is outside 0.001 .. 600"),
-            std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + "duration_s = 1\n[driver]\npedal = nan\n" + open_loop, &status)
-                .find("driver.pedal: must be finite, got nan"),
-            std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + "duration_s = 1\n" + driver, &status)
-                .find("open_loop: missing table [open_loop]"),
-            std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(
-      RunSim(head + "duration_s = 1\n" + driver + "[open_loop]\nclutch2_current_A = 0\n", &status)
-          .find("open_loop.clutch1_current_A: missing"),
-      std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "output_every_ms = 0\n", &status)
-                .find("open_loop.output_every_ms: must be an integer 1 .. 1000"),
-            std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "throttle_request = 2\n", &status)
-                .find("open_loop.throttle_request: value 2 is outside 0 .. 1"),
-            std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "[plant.hydraulics]\nline_pressure_Pa = -3\n",
-                   &status)
-                .find("plant: hydraulics.line_pressure_Pa must be > 0"),
-            std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "[road]\ngrade_percent = 100\n", &status)
-                .find("road.grade_percent: 100 is outside -40 .. 40"),
-            std::string::npos);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(RunSim(head + "duration_s = 1\n" + body + "[profile]\npedal = 0.3\n", &status)
-                .find("profile: unknown field"),
-            std::string::npos);
-  EXPECT_NE(status, 0);
+  const std::string one_s = head + "duration_s = 1\n";
+  ExpectRefused(body, "scenario: missing table [scenario]");
+  ExpectRefused(head + body, "scenario.duration_s: missing");
+  ExpectRefused(head + "duration_s = -2\n" + body,
+                "scenario.duration_s: -2 is outside 0.001 .. 600");
+  ExpectRefused(one_s + "[driver]\npedal = nan\n" + open_loop,
+                "driver.pedal: must be finite, got nan");
+  ExpectRefused(one_s + driver, "open_loop: missing table [open_loop]");
+  ExpectRefused(one_s + driver + "[open_loop]\nclutch2_current_A = 0\n",
+                "open_loop.clutch1_current_A: missing");
+  ExpectRefused(one_s + body + "output_every_ms = 0\n",
+                "open_loop.output_every_ms: must be an integer 1 .. 1000");
+  ExpectRefused(one_s + body + "throttle_request = 2\n",
+                "open_loop.throttle_request: value 2 is outside 0 .. 1");
+  ExpectRefused(one_s + body + "[plant.hydraulics]\nline_pressure_Pa = -3\n",
+                "plant: hydraulics.line_pressure_Pa must be > 0");
+  ExpectRefused(one_s + body + "[road]\ngrade_percent = 100\n",
+                "road.grade_percent: 100 is outside -40 .. 40");
+  ExpectRefused(one_s + body + "[profile]\npedal = 0.3\n", "profile: unknown field");
+  int status = 0;
   RunSim(head + "duration_s = 0.1\n" + body, &status);
   EXPECT_EQ(status, 0);
 }
